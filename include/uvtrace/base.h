@@ -12,6 +12,14 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+/* -ffast-math (also implied by -Ofast) lets the compiler assume that no
+ * value is NaN or infinite and reassociate sums: every finiteness test and
+ * every "never NaN" promise in these headers, and the watertight triangle
+ * test's exact signs, would silently stop holding (docs/NUMERICS.md). */
+#ifdef __FAST_MATH__
+#error "uvtrace must not be compiled with -ffast-math or -Ofast: it relies on IEEE NaN, infinity and rounding"
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
