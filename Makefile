@@ -240,6 +240,7 @@ help:
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
 	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
+	@echo "make mutate       plant each bug of tests/mutation/ alone; fails if the tests miss one (MUTANTS=names)"
 
 clean:
 	rm -rf build uvtrace.pc demo.png demo.ppm
@@ -271,6 +272,15 @@ deps:
 	  echo "  macOS:  brew install pkg-config openimageio glfw   (valgrind and Xvfb are not needed there)"; \
 	  exit 1; \
 	fi
+
+# `make mutate`: the mutation check (tests/mutation/README.md). Each mutant,
+# a small realistic bug, is applied alone to a copy of the tree under TMPDIR;
+# one of the test programs it names must fail. Not part of `make test`.
+# MUTANTS="a b" runs only those.
+MUTANTS ?=
+.PHONY: mutate
+mutate:
+	@tests/mutation/run.sh $(MUTANTS)
 
 # `make fuzz`: the libFuzzer harnesses of tests/fuzz/ (scene, OBJ, PPM/PFM,
 # the CLI's option parser), built with clang -fsanitize=fuzzer,address,undefined
