@@ -21,6 +21,7 @@
 
 #include "check.h"
 #include "testutil.h"
+#include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
 
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
@@ -748,6 +749,243 @@ static void consistency(void)
     CHECK_INT(far_off, 0);
 }
 
+/* ---- the open interval at rounding distance ---- */
+/* interval_and_record() checks t == tmin with t = 1 exact, where the
+ * comparison T > tmin * |det| before the division already decides. After
+ * the division, t = T / |det| can round onto tmin although T > tmin |det|;
+ * a hit must still not be reported at t == tmin (or t == tmax): a shadow
+ * ray started at tmin = t must not find the surface it left. For random
+ * hits, tmin = t and tmax = t must both give no hit. */
+static void interval_at_t(hit_fn fn, const char *name)
+{
+    int n, hits = 0, bad_lo = 0, bad_hi = 0;
+    for (n = 0; n < 20000; n++) {
+        uvt_triangle tri;
+        uvt_ray r;
+        uvt_hit h;
+        uvt_vec3 target;
+        double a = rnd_in(0.05, 0.9), b = rnd_in(0.05, 0.9 - a);
+        tri.p[0] = rnd_v3(-4, 4);
+        tri.p[1] = rnd_v3(-4, 4);
+        tri.p[2] = rnd_v3(-4, 4);
+        target = uvt_v3_add(tri.p[0], uvt_v3_add(uvt_v3_scale(uvt_v3_sub(tri.p[1], tri.p[0]), (uvt_real)a),
+                                                   uvt_v3_scale(uvt_v3_sub(tri.p[2], tri.p[0]), (uvt_real)b)));
+        r.origin = rnd_v3(-8, 8);
+        r.dir = uvt_v3_sub(target, r.origin);
+        if (!fn(tri, r, -UVT_REAL_MAX, UVT_REAL_MAX, &h)) continue;
+        hits++;
+        if (fn(tri, r, h.t, UVT_REAL_MAX, NULL)) bad_lo++;
+        if (fn(tri, r, -UVT_REAL_MAX, h.t, NULL)) bad_hi++;
+    }
+    printf("%s: %d random hits, none at tmin = t or tmax = t: %d, %d\n", name, hits, bad_lo, bad_hi);
+    CHECK(hits > 15000);
+    CHECK_INT(bad_lo, 0);
+    CHECK_INT(bad_hi, 0);
+}
+
+/* ---- the wider-precision fallback of the watertight edge functions ----
+ * The edge function of a ray and an edge A B is ax by - ay bx in the ray's
+ * sheared frame. When both products round to the same uvt_real, the
+ * difference is exactly 0 although the exact value is not: the ray's trace
+ * misses the edge by less than the rounding of a product. Treated as 0, the
+ * trace would count as ON the edge, and both triangles sharing it would be
+ * hit. watertight.h re-evaluates an exact 0 in a wider type (double for the
+ * float build, long double for the double build), which decides the side.
+ *
+ * The cases: a ray from the origin along a coordinate axis, so the shear
+ * constants are 0 and the sheared coordinates are the vertex coordinates
+ * themselves, exactly. A and B lie on either side of the origin on a line
+ * through it (up to the rounding of the products); C1 and C2 lie on either
+ * side of that line, at the distance |B - A| from it. T1 = (A, B, C1) and
+ * T2 = (B, A, C2) share the edge AB. The exact sign of E = bx ay - by ax,
+ * computed in binary128 (a product of two uvt_reals is exact there), says
+ * on which side of AB the origin lies, hence which triangle is hit: the
+ * origin is on the side of C1 when E < 0 (see the sign derivation in
+ * fallback_case). Exactly that one must be hit, by uvt_triangle_hit and by
+ * a renderer (its BVH) over a mesh holding both faces, in either order.
+ *
+ * The double build's wider type, x87 long double, has a 64-bit significand:
+ * each product is rounded there by at most 2^-64 of itself, so the sign of
+ * the re-evaluated difference is exact when |E| > 2^-62 |bx ay|. The
+ * generated cases keep that margin; the float build's re-evaluation in
+ * double is exact (24 + 24 bits fit in 53) and needs none. */
+typedef struct fb_stats {
+    int cases, one_hit, right_face, renderer_right;
+} fb_stats;
+
+/* The 2D setup placed in 3D: the ray runs along axis `axis` (0, 1, 2), in
+ * direction sign `sgn` (+1, -1); the 2D coordinates (x, y) go to the other
+ * two axes in the order the watertight test's permutation uses them
+ * (kx = axis + 1, ky = axis + 2 mod 3, swapped for a negative direction),
+ * so that the 2D edge function above is the one the test computes, and the
+ * depth along the ray axis is sgn * z. */
+static uvt_vec3 fb_place(int axis, int sgn, uvt_real x, uvt_real y, uvt_real z)
+{
+    uvt_real c[3];
+    int kx = axis == 2 ? 0 : axis + 1, ky = kx == 2 ? 0 : kx + 1;
+    if (sgn < 0) {
+        int t = kx;
+        kx = ky;
+        ky = t;
+    }
+    c[axis] = sgn * z;
+    c[kx] = x;
+    c[ky] = y;
+    return uvt_v3(c[0], c[1], c[2]);
+}
+
+static void fallback_case(uvt_real ax, uvt_real ay, uvt_real bx, uvt_real by, int axis, int sgn,
+                          fb_stats *st)
+{
+    /* C1 = (-dy, dx) with (dx, dy) = B - A: the left normal of AB, about
+     * |B - A| away from the line. The orientation of (A, B, X) is
+     * cross(B - A, X - A); for X = C1 it is |B - A|^2 - E > 0 (E is tiny),
+     * for X = origin it is by ax - bx ay = -E. So the origin is on C1's side
+     * of AB exactly when -E > 0. Both orientations are evaluated in
+     * binary128 on the vertices as rounded. */
+    uvt_real dx = bx - ax, dy = by - ay;
+    uvt_real c1x = -dy, c1y = dx, c2x = dy, c2y = -dx;
+    qreal E = (qreal)bx * (qreal)ay - (qreal)by * (qreal)ax;
+    qreal o1 = ((qreal)bx - ax) * ((qreal)c1y - ay) - ((qreal)by - ay) * ((qreal)c1x - ax);
+    qreal o2 = ((qreal)ax - bx) * ((qreal)c2y - by) - ((qreal)ay - by) * ((qreal)c2x - bx);
+    /* T2 = (B, A, C2): the origin's orientation there is +E. */
+    bool want1 = (-E > 0) == (o1 > 0), want2 = (E > 0) == (o2 > 0);
+    uvt_real z[4];
+    uvt_triangle t1, t2;
+    uvt_ray ray;
+    bool h1, h2;
+    int order;
+
+    z[0] = (uvt_real)rnd_in(1, 4);
+    z[1] = (uvt_real)rnd_in(1, 4);
+    z[2] = (uvt_real)rnd_in(1, 4);
+    z[3] = (uvt_real)rnd_in(1, 4);
+    t1.p[0] = fb_place(axis, sgn, ax, ay, z[0]);
+    t1.p[1] = fb_place(axis, sgn, bx, by, z[1]);
+    t1.p[2] = fb_place(axis, sgn, c1x, c1y, z[2]);
+    t2.p[0] = t1.p[1];
+    t2.p[1] = t1.p[0];
+    t2.p[2] = fb_place(axis, sgn, c2x, c2y, z[3]);
+    ray = uvt_ray_make(uvt_v3(0, 0, 0), fb_place(axis, sgn, 0, 0, 1));
+
+    st->cases++;
+    CHECK(E != 0 && want1 != want2); /* the setup: one side, not the edge */
+    h1 = uvt_triangle_hit(t1, ray, 0, UVT_REAL_MAX, NULL);
+    h2 = uvt_triangle_hit(t2, ray, 0, UVT_REAL_MAX, NULL);
+    if (h1 != h2) st->one_hit++;
+    if (h1 == want1 && h2 == want2) st->right_face++;
+    else if (st->cases - st->right_face <= 3)
+        fprintf(stderr, "    fallback: A (%.17g, %.17g) B (%.17g, %.17g) axis %d%c: hits %d %d, want %d %d\n",
+                (double)ax, (double)ay, (double)bx, (double)by, axis, sgn > 0 ? '+' : '-', h1, h2, want1,
+                want2);
+
+    /* The same through a renderer: one mesh, both faces, in both orders
+     * (so that neither the tie rule nor the order can pick the face). */
+    for (order = 0; order < 2; order++) {
+        uvt_vec3 pos[4];
+        uvt_face f[2];
+        uvt_mesh m;
+        uvt_scene s;
+        uvt_renderer *r = NULL;
+        uvt_scene_hit sh;
+        int k;
+        pos[0] = t1.p[0];
+        pos[1] = t1.p[1];
+        pos[2] = t1.p[2];
+        pos[3] = t2.p[2];
+        memset(f, 0, sizeof f);
+        for (k = 0; k < 2; k++) {
+            int which = order == 0 ? k : 1 - k; /* 0 = T1, 1 = T2 */
+            f[k].n = 3;
+            f[k].v[0] = which == 0 ? 0 : 1;
+            f[k].v[1] = which == 0 ? 1 : 0;
+            f[k].v[2] = which == 0 ? 2 : 3;
+            f[k].vt[0] = f[k].vn[0] = -1;
+        }
+        memset(&m, 0, sizeof m);
+        m.positions = pos;
+        m.n_positions = 4;
+        m.faces = f;
+        m.n_faces = 2;
+        m.material = -1;
+        memset(&s, 0, sizeof s);
+        s.meshes = &m;
+        s.n_meshes = 1;
+        if (uvt_renderer_new(&s, &r) != UVT_OK) {
+            CHECK(!"uvt_renderer_new failed");
+            continue;
+        }
+        if (uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh)) {
+            int which = order == 0 ? (int)sh.face : 1 - (int)sh.face;
+            if ((which == 0 && want1) || (which == 1 && want2)) st->renderer_right++;
+        }
+        uvt_renderer_free(r);
+    }
+}
+
+static uvt_real rnd_real_mag(double lo, double hi)
+{
+    uvt_real v = (uvt_real)rnd_in(lo, hi);
+    return rnd() < 0.5 ? -v : v;
+}
+
+static void watertight_fallback(void)
+{
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    const uvt_real h = UVT_R(1) / 4096; /* 2^-12 */
+    const qreal margin = 0;             /* double holds both products exactly */
+#else
+    const uvt_real h = UVT_R(1) / 1073741824; /* 2^-30 */
+    const qreal margin = 1 / (qreal)4611686018427387904.0; /* 2^-62 */
+#endif
+    fb_stats st;
+    int axis, sgn, tries = 0, n;
+    memset(&st, 0, sizeof st);
+
+    /* The worked case: A = (-1, -(1 + h)), B = (1 + h, 1 + 2h): the
+     * products (1 + h)^2 = 1 + 2h + h^2 and 1 + 2h round to the same
+     * uvt_real (h^2 is below half an ulp of 1, or exactly half with the
+     * even neighbour 1 + 2h), the exact edge function is -h^2, so the
+     * origin is on C1's side, in T1. */
+    {
+        uvt_real ax = -1, ay = -(1 + h), bx = 1 + h, by = 1 + 2 * h;
+        uvt_real p = bx * ay, q = by * ax;
+        qreal E = (qreal)bx * (qreal)ay - (qreal)by * (qreal)ax;
+        CHECK(p == q);                           /* rounds to 0 in uvt_real */
+        CHECK(E == -((qreal)h * (qreal)h));      /* exactly -h^2 */
+        for (axis = 0; axis < 3; axis++)
+            for (sgn = -1; sgn <= 1; sgn += 2) fallback_case(ax, ay, bx, by, axis, sgn, &st);
+    }
+
+    /* Generated cases: B random, A = -s B, then ay moved ulp by ulp around
+     * ax by / bx until bx ay and by ax round to the same uvt_real while
+     * the exact difference is not 0 (and keeps the margin). */
+    for (n = 0; n < 300 && tries < 200000; tries++) {
+        uvt_real bx = rnd_real_mag(0.5, 2), by = rnd_real_mag(0.5, 2);
+        uvt_real s = (uvt_real)rnd_in(0.5, 2), ax = -s * bx, ay0 = -s * by, ay;
+        int k;
+        ay = ay0;
+        for (k = 0; k < 8; k++) ay = NEXTAFTER(ay, -UVT_REAL_MAX);
+        for (k = 0; k < 17; k++, ay = NEXTAFTER(ay, UVT_REAL_MAX)) {
+            uvt_real p = bx * ay, q = by * ax;
+            qreal E = (qreal)bx * (qreal)ay - (qreal)by * (qreal)ax;
+            qreal P = (qreal)bx * (qreal)ay;
+            if (p != q || E == 0) continue;
+            if (fabsq(E) <= margin * fabsq(P)) continue;
+            fallback_case(ax, ay, bx, by, n % 3, (n / 3) % 2 ? -1 : 1, &st);
+            n++;
+            break;
+        }
+    }
+    printf("watertight fallback: %d edge functions that round to 0 (exactly not): one face hit in %d, the "
+           "right one in %d; renderer (2 face orders) right in %d of %d\n",
+           st.cases, st.one_hit, st.right_face, st.renderer_right, 2 * st.cases);
+    CHECK(st.cases >= 300);
+    CHECK_INT(st.one_hit, st.cases);
+    CHECK_INT(st.right_face, st.cases);
+    CHECK_INT(st.renderer_right, 2 * st.cases);
+}
+
 int main(void)
 {
     printf("test_triangle: uvt_real = %s\n", UVT_REAL_NAME);
@@ -763,5 +1001,8 @@ int main(void)
     barycentric();
     interpolation();
     consistency();
+    interval_at_t(uvt_triangle_hit, "watertight");
+    interval_at_t(uvt_triangle_hit_mt, "Moeller-Trumbore");
+    watertight_fallback();
     return check_done();
 }
