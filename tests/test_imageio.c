@@ -391,6 +391,36 @@ static void test_16bit(void)
         CHECK_NEAR(img.data[2], 1.0, SRGB_TOL);
     }
     uvt_image_free(&img);
+
+    /* The 255/256 boundary: a maxval of 256 or more takes two bytes per
+     * sample, big-endian (the Netpbm rule). Codes 0x0100 = 256 and
+     * 0x0080 = 128 of maxval 256 read, raw, as 256 / 256 = 1 and
+     * 128 / 256 = 0.5 (both exact in float). Two data bytes are one sample,
+     * not two: the file is truncated. Maxval 255 beside it: one byte each. */
+    {
+        static const unsigned char m256[] = {'P', '5', ' ', '2', ' ', '1', ' ', '2', '5', '6', '\n',
+                                             0x01, 0x00, 0x00, 0x80};
+        static const unsigned char m255[] = {'P', '5', ' ', '2', ' ', '1', ' ', '2', '5', '5', '\n',
+                                             0xFF, 0x80};
+        memset(&img, 0, sizeof img);
+        CHECK_INT(uvt_image_decode_pnm(m256, sizeof m256, "256.pgm", UVT_IO_RAW, &img, &diag), UVT_OK);
+        CHECK_INT(img.width, 2);
+        CHECK_INT(img.height, 1);
+        CHECK_INT(img.channels, 1);
+        if (img.data && img.width == 2 && img.height == 1 && img.channels == 1) {
+            CHECK(img.data[0] == 1.0f);
+            CHECK(img.data[1] == 0.5f);
+        }
+        uvt_image_free(&img);
+        CHECK_FAILS(uvt_image_decode_pnm(m256, sizeof m256 - 2, "256.pgm", UVT_IO_RAW, &img, &diag), img,
+                    diag, UVT_ERR_FORMAT, "need 4 bytes, the file has 2");
+        CHECK_INT(uvt_image_decode_pnm(m255, sizeof m255, "255.pgm", UVT_IO_RAW, &img, &diag), UVT_OK);
+        if (img.data && img.width == 2 && img.channels == 1) {
+            CHECK(img.data[0] == 1.0f);
+            CHECK_NEAR(img.data[1], 128.0 / 255.0, FLT_EPSILON);
+        }
+        uvt_image_free(&img);
+    }
 }
 
 static uint32_t float_bits(float f)

@@ -1049,6 +1049,245 @@ static void test_cancel_and_errors(void)
     uvt_image_free(&b.tex.image);
 }
 
+/* ---- ties between spheres, and between a sphere and a face -------------- */
+/* ORDER OF HITS (render.h): on exactly equal t the smaller global primitive
+ * number wins, and spheres are numbered before faces. Two identical spheres
+ * report bit-identical t, so the first (material 0, red) must win over the
+ * second (material 1, green). The ray from the origin along -z meets the
+ * sphere of centre (0, 0, -3), radius 1, at t = c / q = 8 / 4 = 2 exactly
+ * (a = 1, beta = -3, c = 8, disc 1, q = 4), and the triangle in the plane
+ * z = -2 at T / det = 2 det / det = 2 exactly (every sheared depth is 2, and
+ * doubling commutes with rounding): the tangent triangle ties with the
+ * sphere, which must win. Each is checked through uvt_renderer_intersect
+ * and through uvt_render_pixel on a 1 x 1 camera, whose single ray is the
+ * axis (ambient 1, no lights: the colour is the winner's albedo). */
+static void test_ties(void)
+{
+    uvt_scene s;
+    uvt_sphere_object so[2];
+    uvt_material mats[3];
+    uvt_vec3 pos[3];
+    uvt_face f;
+    uvt_mesh m;
+    uvt_renderer *r = NULL;
+    uvt_scene_hit sh;
+    uvt_ray axis = uvt_ray_make(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1));
+    uvt_camera cam = make_camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 60, 1, 1);
+    uvt_render_options opt;
+    uvt_vec3 c;
+    uvt_sphere ball;
+    int pass;
+
+    ball.center = uvt_v3(0, 0, -3);
+    ball.radius = 1;
+    mats[0] = material(1, 0, 0);
+    mats[1] = material(0, 1, 0);
+    mats[2] = material(0, 0, 1);
+    pos[0] = uvt_v3(-1, -1, -2);
+    pos[1] = uvt_v3(1, -1, -2);
+    pos[2] = uvt_v3(0, 1, -2);
+    memset(&f, 0, sizeof f);
+    f.n = 3;
+    f.v[0] = 0;
+    f.v[1] = 1;
+    f.v[2] = 2;
+    f.vt[0] = f.vn[0] = -1;
+    memset(&m, 0, sizeof m);
+    m.positions = pos;
+    m.n_positions = 3;
+    m.faces = &f;
+    m.n_faces = 1;
+    m.material = 2;
+    uvt_render_options_init(&opt);
+    opt.threads = 1;
+
+    /* The two references: t = 2 for the sphere and for the triangle. */
+    {
+        uvt_hit h;
+        uvt_triangle tri;
+        tri.p[0] = pos[0];
+        tri.p[1] = pos[1];
+        tri.p[2] = pos[2];
+        CHECK(uvt_sphere_hit(ball, axis, 0, UVT_REAL_MAX, &h) && h.t == 2);
+        CHECK(uvt_triangle_hit(tri, axis, 0, UVT_REAL_MAX, &h) && h.t == 2);
+    }
+
+    /* pass 0: two identical spheres; pass 1: a sphere and the tangent
+     * triangle; pass 2: both spheres and the triangle. */
+    for (pass = 0; pass < 3; pass++) {
+        scene_empty(&s);
+        so[0].sphere = ball;
+        so[0].material = 0;
+        so[1] = so[0];
+        so[1].material = 1;
+        s.spheres = so;
+        s.n_spheres = pass == 1 ? 1 : 2;
+        s.materials = mats;
+        s.n_materials = 3;
+        s.ambient = uvt_v3(1, 1, 1);
+        if (pass > 0) {
+            s.meshes = &m;
+            s.n_meshes = 1;
+        }
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        if (!r) continue;
+        CHECK(uvt_renderer_intersect(r, axis, 0, UVT_REAL_MAX, &sh));
+        CHECK(sh.hit.t == 2);
+        CHECK_INT(sh.kind, UVT_KIND_SPHERE);
+        CHECK_INT(sh.object, 0);
+        CHECK_INT(sh.primitive, 0);
+        CHECK_INT(sh.material, 0);
+        c = uvt_render_pixel(r, &cam, &opt, 0, 0);
+        if (!(c.x == 1 && c.y == 0 && c.z == 0)) {
+            fprintf(stderr, "    tie pass %d: pixel (%g, %g, %g), expected the first sphere's red\n", pass,
+                    (double)c.x, (double)c.y, (double)c.z);
+            CHECK(!"the first sphere wins the tie");
+        }
+        /* From tmin = 2 on (open), neither the tie nor the triangle
+         * counts: the sphere's far side at t = 4. */
+        if (pass == 1) {
+            CHECK(uvt_renderer_intersect(r, axis, 2, UVT_REAL_MAX, &sh) && sh.kind == UVT_KIND_SPHERE &&
+                  sh.hit.t == 4); /* beyond the tie: the sphere's far side */
+        }
+        uvt_renderer_free(r);
+        r = NULL;
+    }
+}
+
+/* ---- the sample positions: one per stratum, in the documented order ----
+ * render.h: spp = N > 1 uses gx x gy strata, gx = ceil(sqrt N),
+ * gy = ceil(N / gx); sample k lies in stratum (k mod gx, k div gx),
+ * jittered within it by a hash of (pixel x, pixel y, k) alone. The samples
+ * themselves are not visible through the API, only the mean of a pixel, so
+ * each stratum is probed on its own: a quad that covers exactly that
+ * stratum of the pixel (its corners are the camera rays through the
+ * stratum's corners, met with the plane z = -1; the pixel-to-plane map is
+ * affine, so the quad is a rectangle and its (alpha, beta) are the sample's
+ * fractions across the stratum), with vt = its corners' (alpha, beta).
+ *   NORMAL AOV: each sample on the quad gives 0.5 in red, a miss 0, so the
+ *     pixel's red is 0.5 count / N: the number of samples in the stratum;
+ *   UV AOV: a lone sample gives (u, v) = its jitter (jx, jy) in [0, 1)^2,
+ *     the pixel N times less.
+ * The order is then checked through the jitter: it depends on (x, y, k)
+ * only, not on N, so sample k must show the same (jx, jy) in its stratum
+ * under every N > k; with another order (column-major, say) the strata of
+ * sample k differ between N = 4 and N = 5 and the jitters do not match. */
+static void stratum_probe(const uvt_camera *cam, int x, int y, int spp, int gx, int gy, int i, int j,
+                          int *count, double *jx, double *jy)
+{
+    uvt_vec3 pos[4];
+    uvt_vec2 vt[4];
+    uvt_face f;
+    uvt_mesh m;
+    uvt_scene s;
+    uvt_renderer *r = NULL;
+    uvt_render_options opt;
+    uvt_vec3 nrm, uv;
+    int k;
+    static const int cx[4] = {0, 1, 1, 0}, cy[4] = {0, 0, 1, 1};
+    for (k = 0; k < 4; k++) {
+        uvt_ray ray = uvt_camera_ray(cam, (uvt_real)x + (uvt_real)(i + cx[k]) / (uvt_real)gx,
+                                     (uvt_real)y + (uvt_real)(j + cy[k]) / (uvt_real)gy);
+        pos[k] = uvt_v3_scale(ray.dir, -1 / ray.dir.z);
+        vt[k] = uvt_v2((uvt_real)cx[k], (uvt_real)cy[k]);
+    }
+    memset(&f, 0, sizeof f);
+    f.n = 4;
+    for (k = 0; k < 4; k++) f.v[k] = f.vt[k] = k;
+    f.vn[0] = -1;
+    memset(&m, 0, sizeof m);
+    m.positions = pos;
+    m.n_positions = 4;
+    m.uvs = vt;
+    m.n_uvs = 4;
+    m.faces = &f;
+    m.n_faces = 1;
+    m.material = -1;
+    scene_empty(&s);
+    s.meshes = &m;
+    s.n_meshes = 1;
+    *count = -1;
+    *jx = *jy = -1;
+    if (uvt_renderer_new(&s, &r) != UVT_OK) {
+        CHECK(!"uvt_renderer_new (stratum probe)");
+        return;
+    }
+    uvt_render_options_init(&opt);
+    opt.spp = spp;
+    opt.aov = UVT_AOV_NORMAL;
+    nrm = uvt_render_pixel(r, cam, &opt, x, y);
+    opt.aov = UVT_AOV_UV;
+    uv = uvt_render_pixel(r, cam, &opt, x, y);
+    uvt_renderer_free(r);
+    *count = (int)lround(2.0 * spp * (double)nrm.x);
+    *jx = (double)uv.x * spp;
+    *jy = (double)uv.y * spp;
+}
+
+static void test_strata(void)
+{
+    static const int spps[4] = {4, 9, 2, 5}, grid[4][2] = {{2, 2}, {3, 3}, {2, 1}, {3, 2}};
+    static const int pixels[3][2] = {{0, 0}, {3, 1}, {1, 2}};
+    uvt_camera cam = make_camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 90, 4, 3);
+    int p, a, probes = 0, bad_count = 0, bad_range = 0, bad_order = 0, matched = 0, distinct = 1;
+    for (p = 0; p < 3; p++) {
+        int x = pixels[p][0], y = pixels[p][1];
+        double jit[9][2];
+        bool known[9];
+        int k;
+        for (k = 0; k < 9; k++) known[k] = false;
+        for (a = 0; a < 4; a++) {
+            int N = spps[a], gx = grid[a][0], gy = grid[a][1], i, j;
+            for (j = 0; j < gy; j++)
+                for (i = 0; i < gx; i++) {
+                    int count, want;
+                    double jx, jy;
+                    k = j * gx + i; /* the sample the order puts here */
+                    want = k < N ? 1 : 0;
+                    stratum_probe(&cam, x, y, N, gx, gy, i, j, &count, &jx, &jy);
+                    probes++;
+                    if (count != want) {
+                        if (bad_count++ < 4)
+                            fprintf(stderr, "    pixel (%d, %d) spp %d stratum (%d, %d): %d samples, expected %d\n",
+                                    x, y, N, i, j, count, want);
+                        continue;
+                    }
+                    if (!want) continue;
+                    if (!(jx >= 0 && jx < 1 && jy >= 0 && jy < 1)) {
+                        bad_range++;
+                        continue;
+                    }
+                    if (!known[k]) {
+                        known[k] = true;
+                        jit[k][0] = jx;
+                        jit[k][1] = jy;
+                    } else if (fabs(jit[k][0] - jx) > 1e-4 || fabs(jit[k][1] - jy) > 1e-4) {
+                        if (bad_order++ < 4)
+                            fprintf(stderr,
+                                    "    pixel (%d, %d) spp %d: stratum (%d, %d) holds jitter (%.6f, %.6f), "
+                                    "sample %d had (%.6f, %.6f) at a smaller spp\n",
+                                    x, y, N, i, j, jx, jy, k, jit[k][0], jit[k][1]);
+                    } else {
+                        matched++;
+                    }
+                }
+        }
+        /* The hash must move the samples: not all jitters alike. */
+        for (k = 1; k < 9; k++)
+            if (known[k] && known[0] && fabs(jit[k][0] - jit[0][0]) < 1e-3 && fabs(jit[k][1] - jit[0][1]) < 1e-3)
+                distinct = 0;
+    }
+    printf("strata: %d probes (spp 4, 9, 2, 5 at 3 pixels), %d jitters matched across spp\n", probes, matched);
+    CHECK_INT(probes, 3 * (4 + 9 + 2 + 6));
+    CHECK_INT(bad_count, 0);
+    CHECK_INT(bad_range, 0);
+    CHECK_INT(bad_order, 0);
+    /* Samples 0, 1 appear under 4 spp values, 2, 3 under 3, 4 under 2:
+     * 3 + 3 + 2 + 2 + 1 matches per pixel. */
+    CHECK_INT(matched, 3 * 11);
+    CHECK(distinct);
+}
+
 int main(void)
 {
     printf("uvt_real = %s\n", UVT_REAL_NAME);
@@ -1059,6 +1298,8 @@ int main(void)
     test_lambert();
     test_shadow();
     test_spp();
+    test_ties();
+    test_strata();
     test_threads_and_nan();
     test_cancel_and_errors();
     return check_done();

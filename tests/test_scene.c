@@ -508,6 +508,37 @@ static void test_build(void)
     for (i = 0; i < (int)s.n_spheres; i++)
         if (s.spheres[i].sphere.center.x != (uvt_real)i || s.spheres[i].material != i % 2) break;
     CHECK_INT(i, 1000);
+    /* A centre with a NaN, +inf or -inf coordinate (each of x, y, z) is
+     * refused with UVT_ERR_ARG and leaves the scene as it was: the scene
+     * parser rejects such numbers as text, so only the C API can pass them. */
+    {
+        uvt_sphere_object *before = (uvt_sphere_object *)malloc(1000 * sizeof *before);
+        const uvt_sphere_object *array = s.spheres;
+        uvt_real bad_value[3];
+        int axis, kind, refused = 0, unchanged = 0;
+        bad_value[0] = z / z;  /* NaN */
+        bad_value[1] = 1 / z;  /* +inf */
+        bad_value[2] = -1 / z; /* -inf */
+        CHECK(before != NULL);
+        if (before) memcpy(before, s.spheres, 1000 * sizeof *before);
+        for (axis = 0; axis < 3; axis++)
+            for (kind = 0; kind < 3; kind++) {
+                uvt_sphere_object c = so;
+                uvt_real v[3] = {1, 2, 3};
+                v[axis] = bad_value[kind];
+                c.material = 0;
+                c.sphere.radius = 1;
+                c.sphere.center = uvt_v3(v[0], v[1], v[2]);
+                if (uvt_scene_add_sphere(&s, c) == UVT_ERR_ARG) refused++;
+                else fprintf(stderr, "    centre coordinate %d = %g accepted\n", axis, (double)v[axis]);
+                if (s.n_spheres == 1000 && s.spheres == array && before &&
+                    memcmp(before, s.spheres, 1000 * sizeof *before) == 0)
+                    unchanged++;
+            }
+        CHECK_INT(refused, 9);
+        CHECK_INT(unchanged, 9);
+        free(before);
+    }
 
     /* Meshes: ownership passes also on failure. */
     CHECK_INT(uvt_scene_add_mesh(&s, one_triangle(1)), UVT_OK);

@@ -11,7 +11,11 @@
  *    Moeller-Trumbore's leaks are printed, not asserted;
  *  - accuracy of t and (s, t, w) against a binary128 (__float128)
  *    reference on ordinary, sliver and needle triangles, against an error
- *    bound derived below from UVT_REAL_EPSILON and a condition number.
+ *    bound derived below from UVT_REAL_EPSILON and a condition number;
+ *  - the open interval after rounding: no hit at tmin = t or tmax = t;
+ *  - the wider-precision fallback: edge functions that round to exactly 0
+ *    but are not 0 (binary128), where exactly the face on the exact side
+ *    must be hit, alone and through a renderer's BVH.
  */
 #include <quadmath.h>
 #include <stdint.h>
