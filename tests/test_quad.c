@@ -990,12 +990,59 @@ static void interpolation(void)
     CHECK(worst <= 16 * eps);
 }
 
+/* ---- the closed parameter square: edges and corners are hit ----
+ * uvt_quad_hit accepts alpha, beta in [0, 1] with both ends included (quad.h),
+ * so a ray through an edge or a corner of the patch hits it, with those
+ * coordinates; just outside (by 2^-10 of the size) it misses. Rays along -z
+ * at (a, b) on the unit square, on a trapezoid (p0 p1 parallel to p3 p2,
+ * c = 0) and on a saddle, whose edges are straight lines between the
+ * corners, so every edge point is P(a, b) for a or b in {0, 1}. */
+static void closed_edges(void)
+{
+    uvt_quad qs[3];
+    static const double ab[5] = {0, 0.25, 0.5, 0.75, 1};
+    int k, i, j, edge_hits = 0, edge_rays = 0, outside_hits = 0, far_off = 0;
+    qs[0] = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(1, 1, 0), uvt_v3(0, 1, 0));
+    qs[1] = quad_make(uvt_v3(0, 0, 0), uvt_v3(2, 0, 0), uvt_v3(UVT_R(1.5), 1, 0), uvt_v3(UVT_R(0.5), 1, 0));
+    qs[2] = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 1), uvt_v3(1, 1, 0), uvt_v3(0, 1, 1));
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 5; j++)
+            for (i = 0; i < 5; i++) {
+                uvt_real a = (uvt_real)ab[i], b = (uvt_real)ab[j];
+                uvt_vec3 p = uvt_quad_point(qs[k], a, b);
+                uvt_hit h;
+                if (i != 0 && i != 4 && j != 0 && j != 4) continue; /* the boundary only */
+                edge_rays++;
+                if (uvt_quad_hit(qs[k], uvt_ray_make(uvt_v3(p.x, p.y, 5), uvt_v3(0, 0, -1)), 0, 10, &h)) {
+                    edge_hits++;
+                    if (fabs((double)h.coords.x - ab[i]) > 8 * eps || fabs((double)h.coords.y - ab[j]) > 8 * eps)
+                        far_off++;
+                } else {
+                    fprintf(stderr, "    quad %d: no hit at the edge point (alpha, beta) = (%g, %g)\n", k, ab[i], ab[j]);
+                }
+                /* Outside, across the edge or the corner. */
+                {
+                    uvt_real da = i == 0 ? -1 : i == 4 ? 1 : 0, db = j == 0 ? -1 : j == 4 ? 1 : 0;
+                    uvt_vec3 q = uvt_quad_point(qs[k], a + da / 1024, b + db / 1024);
+                    if (uvt_quad_hit(qs[k], uvt_ray_make(uvt_v3(q.x, q.y, 5), uvt_v3(0, 0, -1)), 0, 10, NULL))
+                        outside_hits++;
+                }
+            }
+    printf("closed edges: %d of %d edge and corner rays hit, %d outside hit\n", edge_hits, edge_rays,
+           outside_hits);
+    CHECK_INT(edge_rays, 3 * 16);
+    CHECK_INT(edge_hits, edge_rays);
+    CHECK_INT(far_off, 0);
+    CHECK_INT(outside_hits, 0);
+}
+
 int main(void)
 {
     worked_numbers();
     ray_patch_random();
     ray_patch_degenerate();
     two_triangles();
+    closed_edges();
     inverse_bilinear();
     inverse_degenerate();
     inverse_3d();

@@ -1288,6 +1288,129 @@ static void test_strata(void)
     CHECK(distinct);
 }
 
+/* ---- the uv AOV keeps [0, 1] closed; the light must be on the surface's side ----
+ * render.h: in the uv AOV, values in [0, 1] are kept as they are, others
+ * reduced to u - floor(u), so u = 1 stays 1 (a texture's right edge), 2 is
+ * 0 and -0.25 is 0.75. A quad whose four vt are equal has that (u, v) at
+ * every point, exactly (the blend of equal values is the value). */
+static void test_uv_aov_ends(void)
+{
+    static const double cases[][4] = {/* vt u, v -> AOV u, v */
+                                      {1, 1, 1, 1},       {1, 0, 1, 0},      {0, 1, 0, 1},
+                                      {0.5, 1, 0.5, 1},   {2, 0.5, 0, 0.5},  {-0.25, 3.5, 0.75, 0.5},
+                                      {1.25, -1, 0.25, 0}};
+    uvt_ray axis = uvt_ray_make(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1));
+    size_t n;
+    for (n = 0; n < sizeof cases / sizeof cases[0]; n++) {
+        uvt_vec3 pos[4];
+        uvt_vec2 vt[4];
+        uvt_face f;
+        uvt_mesh m;
+        uvt_scene s;
+        uvt_renderer *r = NULL;
+        uvt_vec3 c;
+        int k;
+        pos[0] = uvt_v3(-1, -1, -2);
+        pos[1] = uvt_v3(1, -1, -2);
+        pos[2] = uvt_v3(1, 1, -2);
+        pos[3] = uvt_v3(-1, 1, -2);
+        memset(&f, 0, sizeof f);
+        f.n = 4;
+        for (k = 0; k < 4; k++) {
+            vt[k] = uvt_v2((uvt_real)cases[n][0], (uvt_real)cases[n][1]);
+            f.v[k] = f.vt[k] = k;
+        }
+        f.vn[0] = -1;
+        memset(&m, 0, sizeof m);
+        m.positions = pos;
+        m.n_positions = 4;
+        m.uvs = vt;
+        m.n_uvs = 4;
+        m.faces = &f;
+        m.n_faces = 1;
+        m.material = -1;
+        scene_empty(&s);
+        s.meshes = &m;
+        s.n_meshes = 1;
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        if (!r) continue;
+        c = uvt_render_ray(r, axis, UVT_AOV_UV);
+        if (!(c.x == (uvt_real)cases[n][2] && c.y == (uvt_real)cases[n][3] && c.z == 0)) {
+            fprintf(stderr, "    uv AOV of vt (%g, %g): got (%g, %g, %g), expected (%g, %g, 0)\n", cases[n][0],
+                    cases[n][1], (double)c.x, (double)c.y, (double)c.z, cases[n][2], cases[n][3]);
+            CHECK(!"uv AOV value");
+        }
+        uvt_renderer_free(r);
+    }
+}
+
+/* render.h: a light on the far side of the (flipped) geometric normal
+ * contributes nothing even if an interpolated normal leans toward it. The
+ * triangle in z = -2 faces the eye (geometric normal +z); its vertex normals
+ * all lean to +x, n = (1, 0, 0.2) / |.|. A directional light travelling along
+ * (-1, 0, 0.001) comes from l = (1, 0, -0.001) / |.|: behind the surface
+ * (ng . l < 0) yet n . l > 0. The colour must be the ambient term alone,
+ * 0.25 x albedo 1. The eye's axis ray hits at x = 0, and the triangle's edge
+ * is at x = 64 UVT_REAL_EPSILON: the shadow ray, started 128 eps (|p| + ...)
+ * above the plane, crosses it only about 1000 times that far along +x,
+ * beyond the edge, so the shadow test alone cannot hide the light here (a
+ * silhouette edge); only the side test does. A light from the front,
+ * travelling along -z (l = +z), adds n . l = 0.2 / |(1, 0, 0.2)| = 0.19612. */
+static void test_light_side(void)
+{
+    uvt_vec3 pos[3], nrm[3];
+    uvt_face f;
+    uvt_mesh m;
+    uvt_scene s;
+    uvt_material mat = material(1, 1, 1);
+    uvt_light light;
+    uvt_renderer *r = NULL;
+    uvt_ray axis = uvt_ray_make(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1));
+    uvt_vec3 c;
+    int k, pass;
+    pos[0] = uvt_v3(-1, 0, -2);
+    pos[1] = uvt_v3(64 * UVT_REAL_EPSILON, -1, -2);
+    pos[2] = uvt_v3(64 * UVT_REAL_EPSILON, 1, -2);
+    for (k = 0; k < 3; k++) nrm[k] = uvt_v3(1, 0, UVT_R(0.2));
+    memset(&f, 0, sizeof f);
+    f.n = 3;
+    for (k = 0; k < 3; k++) f.v[k] = f.vn[k] = k;
+    f.vt[0] = -1;
+    memset(&m, 0, sizeof m);
+    m.positions = pos;
+    m.n_positions = 3;
+    m.normals = nrm;
+    m.n_normals = 3;
+    m.faces = &f;
+    m.n_faces = 1;
+    m.material = 0;
+    for (pass = 0; pass < 2; pass++) {
+        memset(&light, 0, sizeof light);
+        light.kind = UVT_LIGHT_DIRECTIONAL;
+        light.direction = pass == 0 ? uvt_v3(-1, 0, UVT_R(0.001)) : uvt_v3(0, 0, -1);
+        light.color = uvt_v3(1, 1, 1);
+        scene_empty(&s);
+        s.meshes = &m;
+        s.n_meshes = 1;
+        s.materials = &mat;
+        s.n_materials = 1;
+        s.lights = &light;
+        s.n_lights = 1;
+        s.ambient = uvt_v3(UVT_R(0.25), UVT_R(0.25), UVT_R(0.25));
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        if (!r) continue;
+        c = uvt_render_ray(r, axis, UVT_AOV_COLOR);
+        if (pass == 0) {
+            CHECK_NEAR(c.x, 0.25, 0);
+            CHECK_NEAR(c.y, 0.25, 0);
+        } else {
+            CHECK_NEAR(c.x, 0.25 + 0.2 / sqrt(1.04), 8 * EPS);
+        }
+        uvt_renderer_free(r);
+        r = NULL;
+    }
+}
+
 int main(void)
 {
     printf("uvt_real = %s\n", UVT_REAL_NAME);
@@ -1300,6 +1423,8 @@ int main(void)
     test_spp();
     test_ties();
     test_strata();
+    test_uv_aov_ends();
+    test_light_side();
     test_threads_and_nan();
     test_cancel_and_errors();
     return check_done();
