@@ -68,12 +68,24 @@ PUB_CPPFLAGS := -Iinclude -D_POSIX_C_SOURCE=200809L
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(patsubst lib/%.c,$(B)/obj/%.o,$(LIB_SRC))
 LIBS := -lm -pthread
+# OpenImageIO is not linked into libuvtrace: lib/imageio_oiio.cpp becomes the
+# module $(MODULE) (libuvtrace-oiio.so.VERSION), which lib/oiio_module.c
+# dlopen()s the first time a format needs it. It is built beside the
+# libraries and installed into $(LIBDIR). dlopen is in glibc's libc since
+# 2.34; -ldl only where it is not.
+MODULE_NAME := libuvtrace-oiio.so.$(VERSION)
+MODULE := $(B)/$(MODULE_NAME)
 ifeq ($(WITH_OIIO),1)
-  LIB_OBJ += $(B)/obj/imageio_oiio.o
   OIIO_CFLAGS := $(shell pkg-config --cflags OpenImageIO)
   OIIO_LIBS := $(shell pkg-config --libs OpenImageIO)
-  LIBS += $(OIIO_LIBS) -lstdc++
-  LIB_CPPFLAGS += -DUVT_WITH_OIIO=1
+  OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO)
+  DL_HASH := \#
+  DL_LIBS := $(shell printf '$(DL_HASH)include <dlfcn.h>\nint main(void) { return dlopen("x", 0) != 0; }\n' | \
+               $(CC) -x c - -o /dev/null >/dev/null 2>&1 || echo -ldl)
+  LIBS += $(DL_LIBS)
+  LIB_CPPFLAGS += -DUVT_WITH_OIIO=1 -DUVT_OIIO_VERSION='"$(OIIO_VERSION)"' \
+                  -DUVT_MODULE_NAME='"$(MODULE_NAME)"' -DUVT_MODULE_LIBDIR='"$(LIBDIR)"'
+  OIIO_MODULE := $(MODULE)
 endif
 
 STATIC := $(B)/libuvtrace.a
@@ -102,7 +114,7 @@ HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
 all: lib cli examples $(B)/tools/make_textures
 
-lib: $(STATIC) $(SHARED)
+lib: $(STATIC) $(SHARED) $(OIIO_MODULE)
 cli: $(CLI)
 examples: $(EXAMPLE_BIN)
 
@@ -119,9 +131,16 @@ $(B)/obj/%.o: lib/%.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
 	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
 
 $(B)/obj/imageio_oiio.o: lib/imageio_oiio.cpp $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden $(CXXFLAGS) -c $< -o $@
 
-$(STATIC): $(LIB_OBJ)
+# The module: every OpenImageIO symbol resolved now (-z defs; not with the
+# sanitizers, whose runtime comes from the program).
+$(MODULE): $(B)/obj/imageio_oiio.o
+	$(CXX) -shared $(SAN_FLAGS) $(LDFLAGS) -o $@ $< $(OIIO_LIBS) $(if $(filter 1,$(SAN)),,-Wl,-z,defs)
+
+# Anything linked with the library (the command, tests, examples) finds the
+# module beside it at run time, so it is built with the library.
+$(STATIC): $(LIB_OBJ) | $(OIIO_MODULE)
 	rm -f $@
 	$(AR) rcs $@ $^
 
@@ -200,9 +219,8 @@ $(B):
 
 uvtrace.pc: uvtrace.pc.in include/uvtrace/version.h Makefile
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
-	    -e 's|@VERSION@|$(VERSION)|' -e 's|@CFLAGS@|$(REAL_DEF)|' \
-	    -e 's|@REQUIRES_PRIVATE@|$(if $(filter 1,$(WITH_OIIO)),OpenImageIO)|' \
-	    -e 's|@LIBS_PRIVATE@|-lm -pthread$(if $(filter 1,$(WITH_OIIO)), -lstdc++)|' $< > $@
+	    -e 's|@VERSION@|$(VERSION)|' -e 's|@CFLAGS@|$(REAL_DEF)|' -e 's|@MODULE_NAME@|$(MODULE_NAME)|' \
+	    -e 's|@LIBS_PRIVATE@|$(strip -lm -pthread $(DL_LIBS))|' $< > $@
 
 install: lib cli uvtrace.pc
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR)/uvtrace $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
@@ -213,6 +231,9 @@ install: lib cli uvtrace.pc
 	ln -sf libuvtrace.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION)
 	ln -sf libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so
 	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/uvtrace
+ifeq ($(WITH_OIIO),1)
+	install -m 755 $(MODULE) $(DESTDIR)$(LIBDIR)/$(MODULE_NAME)
+endif
 	install -m 644 uvtrace.pc $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
 
 uninstall:
@@ -220,6 +241,7 @@ uninstall:
 	-rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null
 	rm -f $(DESTDIR)$(LIBDIR)/libuvtrace.a $(DESTDIR)$(LIBDIR)/libuvtrace.so \
 	      $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(VERSION) \
+	      $(DESTDIR)$(LIBDIR)/$(MODULE_NAME) \
 	      $(DESTDIR)$(BINDIR)/uvtrace $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
 
 # Installs into a temporary DESTDIR, builds an example against it through

@@ -11,10 +11,14 @@
  *                    depth divided by the largest finite depth in the image
  *                    (the background, depth 0, stays black), also raw.
  *
- * Nothing is written unless the render finished: a SIGINT or SIGTERM sets
- * the renderer's cancel flag, the render stops at the next tile, and the
+ * OUT is checked before the render starts (uvt_image_save_check: the
+ * folder, the format, its size limit, an existing read-only file, a
+ * directory, FIFO or device), so a bad -o costs nothing. Nothing is written
+ * unless the render finished: a SIGINT, SIGTERM or SIGHUP sets the
+ * renderer's cancel flag, the render stops at the next tile, and the
  * command exits 1 with "interrupted", leaving any existing OUT untouched
- * (uvt_image_save itself replaces OUT atomically).
+ * (uvt_image_save itself replaces OUT atomically; signals during the write:
+ * cli/signals.c).
  */
 #include <errno.h>
 #include <math.h>
@@ -26,31 +30,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-
-/* ---- Interruption --------------------------------------------------------
- * The handler only stores to a volatile sig_atomic_t (async-signal-safe);
- * the renderer reads the same object through opt.cancel before each tile.
- * uvt_render_options.cancel is `const volatile int *`, so sig_atomic_t must
- * be int-sized here (it is int on glibc, musl and the BSDs). */
-typedef char cli_sig_atomic_is_int[sizeof(sig_atomic_t) == sizeof(int) ? 1 : -1];
-static volatile sig_atomic_t interrupted;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    if (interrupted) _exit(CLI_EXIT_FAIL); /* a second Ctrl-C: stop now */
-    interrupted = 1;
-}
-
-static bool install_handlers(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = 0;
-    return sigaction(SIGINT, &sa, NULL) == 0 && sigaction(SIGTERM, &sa, NULL) == 0;
-}
 
 /* ---- Progress ------------------------------------------------------------ */
 
@@ -116,52 +95,13 @@ static void progress_clear(progress_state *p)
 
 /* ---- Output ---------------------------------------------------------------- */
 
-/* Where a diagnostic about the probe file should point: at OUT. */
-static void report_save_error(const char *out, uvt_diag *diag, uvt_status st)
+/* "uvtrace: file:line:column: message" for a failed library call. */
+static void report(const char *file, uvt_diag *diag, uvt_status st)
 {
     char msg[1024];
+    if (diag->file[0] == '\0') snprintf(diag->file, sizeof diag->file, "%s", file);
     if (diag->message[0] == '\0') snprintf(diag->message, sizeof diag->message, "%s", uvt_strerror(st));
-    snprintf(diag->file, sizeof diag->file, "%s", out);
-    diag->line = 0;
     cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
-}
-
-/* Before a render that may take minutes, makes sure OUT can be written at
- * all: saves a 1 x 1 image to a hidden file next to OUT with the same
- * extension, and removes it. Catches a missing folder, a read-only folder
- * and a format this build cannot write (PNG without OpenImageIO) - with
- * uvt_image_save's own message. */
-static bool probe_output(const char *out)
-{
-    char probe[4096];
-    const char *slash = strrchr(out, '/');
-    size_t dirlen = slash ? (size_t)(slash - out) + 1 : 0;
-    const char *base = out + dirlen;
-    uvt_image img;
-    uvt_diag diag;
-    uvt_status st;
-    int n;
-
-    n = snprintf(probe, sizeof probe, "%.*s.uvtrace-probe-%ld-%s", (int)dirlen, out,
-                 (long)getpid(), base);
-    if (n < 0 || (size_t)n >= sizeof probe) {
-        cli_error("%s: path too long", out);
-        return false;
-    }
-    if (uvt_image_new(&img, 1, 1, 3) != UVT_OK) {
-        cli_error("out of memory");
-        return false;
-    }
-    memset(&diag, 0, sizeof diag);
-    st = uvt_image_save(probe, &img, 0, &diag);
-    uvt_image_free(&img);
-    if (st != UVT_OK) {
-        remove(probe); /* in case a writer left something behind */
-        report_save_error(out, &diag, st);
-        return false;
-    }
-    remove(probe);
-    return true;
 }
 
 /* For 8-bit output of the depth AOV: depth / (largest finite depth). */
@@ -190,26 +130,22 @@ int cli_render_main(int argc, char **argv)
     uvt_diag diag;
     uvt_status st;
     progress_state prog;
-    char msg[1024];
     double t0, t_render, seconds;
     int rc, threads_used;
     unsigned flags;
 
     if ((rc = cli_render_parse(argc, argv, &ra)) >= 0) return rc;
 
-    if (!install_handlers()) {
+    if (!cli_install_handlers()) {
         cli_error("cannot install signal handlers: %s", strerror(errno));
         return CLI_EXIT_FAIL;
     }
-    if (!probe_output(ra.out)) return CLI_EXIT_FAIL;
 
     t0 = now_seconds();
     memset(&diag, 0, sizeof diag);
     st = uvt_scene_load(ra.scene, &scene, &diag);
     if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ra.scene);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        report(ra.scene, &diag, st);
         return CLI_EXIT_FAIL;
     }
     st = uvt_renderer_new(&scene, &renderer);
@@ -224,11 +160,19 @@ int cli_render_main(int argc, char **argv)
         camera.width = ra.width;
         camera.height = ra.height;
     }
+    memset(&diag, 0, sizeof diag);
+    st = uvt_image_save_check(ra.out, camera.width, camera.height, 3, &diag);
+    if (st != UVT_OK) {
+        report(ra.out, &diag, st);
+        uvt_renderer_free(renderer);
+        uvt_scene_free(&scene);
+        return CLI_EXIT_FAIL;
+    }
     uvt_render_options_init(&opt);
     opt.spp = ra.spp;
     opt.threads = ra.threads;
     opt.aov = ra.aov;
-    opt.cancel = (const volatile int *)&interrupted;
+    opt.cancel = cli_cancel_flag();
     memset(&prog, 0, sizeof prog);
     prog.last_percent = -1;
     if (!ra.quiet && isatty(STDERR_FILENO)) {
@@ -239,11 +183,11 @@ int cli_render_main(int argc, char **argv)
     t_render = now_seconds();
     prog.start = t_render;
     rc = CLI_EXIT_FAIL;
-    st = interrupted ? UVT_ERR_CANCELLED : uvt_render(renderer, &camera, &opt, &img);
+    st = cli_interrupted() ? UVT_ERR_CANCELLED : uvt_render(renderer, &camera, &opt, &img);
     seconds = now_seconds() - t_render;
     progress_clear(&prog);
 
-    if (st == UVT_ERR_CANCELLED || (st == UVT_OK && interrupted)) {
+    if (st == UVT_ERR_CANCELLED || (st == UVT_OK && cli_interrupted())) {
         cli_error("interrupted; %s not written", ra.out);
     } else if (st != UVT_OK) {
         cli_error("%s: render failed: %s", ra.scene, uvt_strerror(st));
@@ -253,11 +197,11 @@ int cli_render_main(int argc, char **argv)
         if (ra.aov != UVT_AOV_COLOR) flags = UVT_IO_RAW;
         if (ra.aov == UVT_AOV_DEPTH && !is_float) normalize_depth(&img);
         memset(&diag, 0, sizeof diag);
-        st = uvt_image_save(ra.out, &img, flags, &diag);
+        st = cli_save(ra.out, &img, flags, &diag);
         if (st != UVT_OK) {
-            if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ra.out);
-            if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-            cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+            report(ra.out, &diag, st);
+        } else if (cli_interrupted()) {
+            cli_error("interrupted while writing %s, which was finished first", ra.out);
         } else {
             rc = CLI_EXIT_OK;
             if (!ra.quiet) {

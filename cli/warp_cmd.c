@@ -14,6 +14,7 @@
  * image, x to the right, y down, pixel (i, j) covers [i, i + 1) x [j, j + 1)
  * and has its centre at (i + 0.5, j + 0.5).
  */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -61,6 +62,10 @@ int cli_warp_main(int argc, char **argv)
     int rc, out_w, out_h;
 
     if ((rc = cli_warp_parse(argc, argv, &wa)) >= 0) return rc;
+    if (!cli_install_handlers()) {
+        cli_error("cannot install signal handlers: %s", strerror(errno));
+        return CLI_EXIT_FAIL;
+    }
     memset(&map, 0, sizeof map);
     map.kind = wa.kind;
     map.affine = wa.affine;
@@ -87,6 +92,16 @@ int cli_warp_main(int argc, char **argv)
     map.in_h = in.height;
     map.clip = wa.have_background;
 
+    memset(&diag, 0, sizeof diag);
+    st = uvt_image_save_check(wa.out, out_w, out_h, in.channels, &diag);
+    if (st != UVT_OK) {
+        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
+        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
+        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        uvt_image_free(&in);
+        return CLI_EXIT_FAIL;
+    }
+
     rc = CLI_EXIT_FAIL;
     st = uvt_image_new(&out, out_w, out_h, in.channels);
     if (st == UVT_OK)
@@ -95,13 +110,17 @@ int cli_warp_main(int argc, char **argv)
                                (float)wa.background[2], 1.0f));
     if (st != UVT_OK) {
         cli_error("%s: warp failed: %s", wa.in, uvt_strerror(st));
+    } else if (cli_interrupted()) {
+        cli_error("interrupted; %s not written", wa.out);
     } else {
         memset(&diag, 0, sizeof diag);
-        st = uvt_image_save(wa.out, &out, wa.raw ? UVT_IO_RAW : 0u, &diag);
+        st = cli_save(wa.out, &out, wa.raw ? UVT_IO_RAW : 0u, &diag);
         if (st != UVT_OK) {
             if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
             if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
             cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        } else if (cli_interrupted()) {
+            cli_error("interrupted while writing %s, which was finished first", wa.out);
         } else {
             rc = CLI_EXIT_OK;
         }

@@ -3,8 +3,12 @@
  * destination's folder, fsync, rename). The codecs live in pnm.c and, when
  * built with OpenImageIO, imageio_oiio.cpp.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
+
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +20,7 @@
 
 #include "imageio_internal.h"
 #include "internal.h"
+#include "text.h"
 
 #if defined(UVT_WITH_OIIO) && UVT_WITH_OIIO
 #define UVT__HAVE_OIIO 1
@@ -39,23 +44,28 @@ typedef struct ext_info {
     const char *ext;  /* lower case, no dot */
     const char *name; /* for "PNG files need OpenImageIO" */
     ext_kind kind;
+    int max_side;     /* the format's own limit on width and height, or 0:
+                         only UVT_IMAGE_MAX_DIM */
 } ext_info;
 
+/* Format limits (known before any work is done, uvt_image_save_check):
+ * JPEG 65500 pixels a side (libjpeg's JPEG_MAX_DIMENSION), WebP 16383 (its
+ * 14-bit fields), GIF and TGA 65535 (16-bit fields), ICO 256. */
 static const ext_info ext_table[] = {
-    {"ppm", "PPM", EXT_PPM},          {"pgm", "PGM", EXT_PGM},
-    {"pnm", "PNM", EXT_PNM},          {"pfm", "PFM", EXT_PFM},
-    {"png", "PNG", EXT_OIIO8},        {"jpg", "JPEG", EXT_OIIO8},
-    {"jpeg", "JPEG", EXT_OIIO8},      {"jpe", "JPEG", EXT_OIIO8},
-    {"tif", "TIFF", EXT_OIIO8},       {"tiff", "TIFF", EXT_OIIO8},
-    {"bmp", "BMP", EXT_OIIO8},        {"tga", "TGA", EXT_OIIO8},
-    {"gif", "GIF", EXT_OIIO8},        {"webp", "WebP", EXT_OIIO8},
-    {"psd", "PSD", EXT_OIIO8},        {"sgi", "SGI", EXT_OIIO8},
-    {"jp2", "JPEG 2000", EXT_OIIO8},  {"j2k", "JPEG 2000", EXT_OIIO8},
-    {"heic", "HEIF", EXT_OIIO8},      {"avif", "AVIF", EXT_OIIO8},
-    {"ico", "ICO", EXT_OIIO8},        {"dpx", "DPX", EXT_OIIO8},
-    {"tx", "TIFF texture", EXT_OIIO8}, {"dds", "DDS", EXT_OIIO8},
-    {"exr", "OpenEXR", EXT_OIIOFLOAT}, {"sxr", "OpenEXR", EXT_OIIOFLOAT},
-    {"hdr", "Radiance HDR", EXT_OIIOFLOAT}, {"rgbe", "Radiance HDR", EXT_OIIOFLOAT},
+    {"ppm", "PPM", EXT_PPM, 0},           {"pgm", "PGM", EXT_PGM, 0},
+    {"pnm", "PNM", EXT_PNM, 0},           {"pfm", "PFM", EXT_PFM, 0},
+    {"png", "PNG", EXT_OIIO8, 0},         {"jpg", "JPEG", EXT_OIIO8, 65500},
+    {"jpeg", "JPEG", EXT_OIIO8, 65500},   {"jpe", "JPEG", EXT_OIIO8, 65500},
+    {"tif", "TIFF", EXT_OIIO8, 0},        {"tiff", "TIFF", EXT_OIIO8, 0},
+    {"bmp", "BMP", EXT_OIIO8, 0},         {"tga", "TGA", EXT_OIIO8, 65535},
+    {"gif", "GIF", EXT_OIIO8, 65535},     {"webp", "WebP", EXT_OIIO8, 16383},
+    {"psd", "PSD", EXT_OIIO8, 0},         {"sgi", "SGI", EXT_OIIO8, 65535},
+    {"jp2", "JPEG 2000", EXT_OIIO8, 0},   {"j2k", "JPEG 2000", EXT_OIIO8, 0},
+    {"heic", "HEIF", EXT_OIIO8, 0},       {"avif", "AVIF", EXT_OIIO8, 0},
+    {"ico", "ICO", EXT_OIIO8, 256},       {"dpx", "DPX", EXT_OIIO8, 0},
+    {"tx", "TIFF texture", EXT_OIIO8, 0}, {"dds", "DDS", EXT_OIIO8, 0},
+    {"exr", "OpenEXR", EXT_OIIOFLOAT, 0}, {"sxr", "OpenEXR", EXT_OIIOFLOAT, 0},
+    {"hdr", "Radiance HDR", EXT_OIIOFLOAT, 0}, {"rgbe", "Radiance HDR", EXT_OIIOFLOAT, 0},
 };
 
 /* The extension of path's last component, lower-cased into ext (at most
@@ -76,10 +86,15 @@ static bool path_extension(const char *path, char *ext, size_t size)
     return true;
 }
 
-/* Classifies path; *info is the table row, or NULL. */
+/* Classifies path; *info is the table row, or NULL. Only an extension
+ * that is not built in asks OpenImageIO (loading its module). */
 static ext_kind classify(const char *path, char *ext, size_t size, const ext_info **info)
 {
     size_t i;
+#if UVT__HAVE_OIIO
+    const uvt__oiio_module *m;
+    const char *why;
+#endif
     *info = NULL;
     if (!path_extension(path, ext, size)) return EXT_NONE;
     for (i = 0; i < sizeof ext_table / sizeof ext_table[0]; i++) {
@@ -87,15 +102,17 @@ static ext_kind classify(const char *path, char *ext, size_t size, const ext_inf
             *info = &ext_table[i];
 #if UVT__HAVE_OIIO
             /* In the table but missing from this OpenImageIO build (e.g.
-             * no WebP plugin): unknown to us. */
-            if (ext_table[i].kind >= EXT_OIIO8 && !uvt__oiio_knows_extension(ext))
+             * no WebP plugin): unknown to us. A module that cannot be
+             * loaded is reported when the file is read or written. */
+            if (ext_table[i].kind >= EXT_OIIO8 && (m = uvt__oiio_get(&why)) != NULL &&
+                !m->knows_extension(ext))
                 return EXT_UNKNOWN;
 #endif
             return ext_table[i].kind;
         }
     }
 #if UVT__HAVE_OIIO
-    if (uvt__oiio_knows_extension(ext)) return EXT_OIIO8;
+    if ((m = uvt__oiio_get(&why)) != NULL && m->knows_extension(ext)) return EXT_OIIO8;
 #endif
     return EXT_UNKNOWN;
 }
@@ -113,18 +130,42 @@ static uvt_status extension_error(const char *path, ext_kind kind, const char *e
                          "unknown image file extension '.%s': this build handles %s", ext,
                          UVT__HAVE_OIIO ? ".ppm, .pgm, .pnm, .pfm and the formats of OpenImageIO"
                                         : ".ppm, .pgm, .pnm and .pfm");
+#if UVT__HAVE_OIIO
+    {
+        const char *why;
+        (void)uvt__oiio_get(&why);
+        return uvt__fail(diag, UVT_ERR_UNSUPPORTED, path, 0, 0,
+                         "%s files need OpenImageIO, but %s: install it (make deps, or apt-get "
+                         "install libopenimageio-dev) and rebuild, or use .ppm or .pfm",
+                         info->name, why);
+    }
+#else
     return uvt__fail(diag, UVT_ERR_UNSUPPORTED, path, 0, 0,
                      "%s files need OpenImageIO: install it (make deps, or apt-get install "
                      "libopenimageio-dev) and rebuild, or use .ppm or .pfm",
                      info->name);
+#endif
 }
+
+/* The module, or NULL after the "needs OpenImageIO" error. */
+#if UVT__HAVE_OIIO
+static const uvt__oiio_module *need_oiio(const char *path, ext_kind kind, const char *ext,
+                                         const ext_info *info, uvt_diag *diag)
+{
+    const char *why;
+    const uvt__oiio_module *m = uvt__oiio_get(&why);
+    if (!m) (void)extension_error(path, kind, ext, info, diag);
+    return m;
+}
+#endif
 
 bool uvt_imageio_has_oiio(void) { return UVT__HAVE_OIIO != 0; }
 
 const char *uvt_imageio_backend(void)
 {
 #if UVT__HAVE_OIIO
-    return uvt__oiio_backend();
+    return "OpenImageIO " UVT_OIIO_VERSION " (module " UVT_MODULE_NAME ", loaded on first use) "
+           "+ built-in PPM/PGM/PFM";
 #else
     return "built-in PPM/PGM/PFM only";
 #endif
@@ -135,75 +176,33 @@ const char *uvt_imageio_backend(void)
  * header (and, for P5/P6, ignored trailing bytes). */
 #define UVT__MAX_FILE_BYTES ((size_t)UVT_IMAGE_MAX_TEXELS * 4u + ((size_t)1 << 20))
 
-/* Opens path for reading and refuses directories: UVT_ERR_IO with the
- * system's words for anything else that goes wrong. Returns the fd in *fd. */
-static uvt_status open_for_reading(const char *path, int *fd, struct stat *st, uvt_diag *diag)
-{
-    int e;
-    *fd = open(path, O_RDONLY);
-    if (*fd < 0) {
-        e = errno;
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", strerror(e));
-    }
-    if (fstat(*fd, st) != 0) {
-        e = errno;
-        close(*fd);
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot stat: %s", strerror(e));
-    }
-    if (S_ISDIR(st->st_mode)) {
-        close(*fd);
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s (a directory, not an image file)",
-                         strerror(EISDIR));
-    }
-    return UVT_OK;
-}
-
-/* Reads the whole file into a malloc'ed buffer (the caller frees it). */
+/* Reads the whole regular file into a malloc'ed buffer (the caller frees
+ * it); the size limit is checked before anything is allocated or read. */
 static uvt_status read_whole_file(const char *path, unsigned char **out, size_t *out_size,
                                   uvt_diag *diag)
 {
-    struct stat st;
+    unsigned long long size;
     int fd, e;
     uvt_status s;
-    unsigned char *buf = NULL;
-    size_t cap, len = 0;
+    unsigned char *buf;
+    size_t len = 0;
     *out = NULL;
     *out_size = 0;
-    if ((s = open_for_reading(path, &fd, &st, diag))) return s;
-    if (S_ISREG(st.st_mode) && (uintmax_t)st.st_size > (uintmax_t)UVT__MAX_FILE_BYTES) {
+    if ((s = uvt__open_regular(path, &fd, &size, diag))) return s;
+    if (size > (unsigned long long)UVT__MAX_FILE_BYTES) {
         close(fd);
         return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0,
-                         "file of %llu bytes is larger than any image within the limits",
-                         (unsigned long long)st.st_size);
+                         "file of %llu bytes is larger than any image within the limits", size);
     }
-    /* Regular files: their size plus one byte, so EOF shows on the first
-     * pass; pipes and the like grow as they go. */
-    cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 65536;
-    buf = (unsigned char *)malloc(cap);
+    /* Its size plus one byte, so that EOF shows on the first pass; a file
+     * that grows while it is read is cut there. */
+    buf = (unsigned char *)malloc((size_t)size + 1);
     if (!buf) {
         close(fd);
         return uvt__fail(diag, UVT_ERR_NOMEM, path, 0, 0, "out of memory reading the file");
     }
-    for (;;) {
-        ssize_t n;
-        if (len == cap) {
-            unsigned char *bigger;
-            if (cap > UVT__MAX_FILE_BYTES) {
-                free(buf);
-                close(fd);
-                return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0,
-                                 "file is larger than any image within the limits");
-            }
-            bigger = (unsigned char *)realloc(buf, cap * 2);
-            if (!bigger) {
-                free(buf);
-                close(fd);
-                return uvt__fail(diag, UVT_ERR_NOMEM, path, 0, 0, "out of memory reading the file");
-            }
-            buf = bigger;
-            cap *= 2;
-        }
-        n = read(fd, buf + len, cap - len);
+    while (len < (size_t)size + 1) {
+        ssize_t n = read(fd, buf + len, (size_t)size + 1 - len);
         if (n < 0) {
             if (errno == EINTR) continue;
             e = errno;
@@ -215,8 +214,27 @@ static uvt_status read_whole_file(const char *path, unsigned char **out, size_t 
         len += (size_t)n;
     }
     close(fd);
+    if (len > (size_t)size) len = (size_t)size;
     *out = buf;
     *out_size = len;
+    return UVT_OK;
+}
+
+/* The same rule for every format as the PFM reader's: a NaN or infinite
+ * value is rejected with its position (OpenImageIO passes EXR and HDR
+ * values through as stored). */
+static uvt_status check_finite(const char *path, const uvt_image *img, uvt_diag *diag)
+{
+    const int C = img->channels;
+    size_t i, n = (size_t)img->width * (size_t)img->height * (size_t)C;
+    for (i = 0; i < n; i++)
+        if (!isfinite(img->data[i])) {
+            size_t t = i / (size_t)C;
+            return uvt__fail(diag, UVT_ERR_FORMAT, path, 0, 0,
+                             "texel (%d, %d) channel %d is %s (texels count from the top-left)",
+                             (int)(t % (size_t)img->width), (int)(t / (size_t)img->width),
+                             (int)(i % (size_t)C), isnan(img->data[i]) ? "NaN" : "infinite");
+        }
     return UVT_OK;
 }
 
@@ -266,20 +284,26 @@ uvt_status uvt_image_load(const char *path, unsigned flags, uvt_image *img, uvt_
     }
 #if UVT__HAVE_OIIO
     if (kind == EXT_OIIO8 || kind == EXT_OIIOFLOAT) {
-        char msg[256];
+        char msg[512];
         int fd, int_bits = 0;
-        struct stat st;
-        /* Our own checks first, so a missing file or a directory reads the
-         * same whatever the format. */
-        if ((s = open_for_reading(path, &fd, &st, diag))) return s;
+        unsigned long long size;
+        const uvt__oiio_module *m;
+        /* Our own checks first, so a missing file, a directory, a FIFO or
+         * a device reads the same whatever the format, and OpenImageIO
+         * never sees a stream it could spin or block on. */
+        if ((s = uvt__open_regular(path, &fd, &size, diag))) return s;
         close(fd);
         /* OIIO 2.4.7 reads uninitialised bytes when sniffing an empty
          * file (valgrind shows it); say what it is before that. */
-        if (S_ISREG(st.st_mode) && st.st_size == 0)
-            return uvt__fail(diag, UVT_ERR_FORMAT, path, 0, 0, "empty file (0 bytes)");
+        if (size == 0) return uvt__fail(diag, UVT_ERR_FORMAT, path, 0, 0, "empty file (0 bytes)");
+        if (!(m = need_oiio(path, kind, ext, info, diag))) return UVT_ERR_UNSUPPORTED;
         msg[0] = '\0';
-        if ((s = uvt__oiio_read(path, img, &int_bits, msg, sizeof msg)))
+        if ((s = m->read(path, img, &int_bits, msg, sizeof msg)))
             return uvt__fail(diag, s, path, 0, 0, "%s", msg);
+        if (!int_bits && (s = check_finite(path, img, diag))) {
+            uvt_image_free(img);
+            return s;
+        }
         if (int_bits && !(flags & UVT_IO_RAW)) srgb_decode_colour(img, int_bits);
         return UVT_OK;
     }
@@ -322,8 +346,8 @@ static uint64_t splitmix64(uint64_t *state)
 /* Creates "<dir>/.<base>.tmp-XXXXXX.<ext>" with O_EXCL (mode 0666 minus
  * the umask); the name keeps the extension last so that OpenImageIO picks
  * the format from it. mkstemps would do this but is not POSIX. */
-static uvt_status create_temp(const char *path, const char *ext, char **tmp_out, int *fd_out,
-                              uvt_diag *diag)
+static uvt_status create_temp(const char *user, const char *path, const char *ext,
+                              char **tmp_out, int *fd_out, uvt_diag *diag)
 {
     static const char digits[] = "abcdefghijklmnopqrstuvwxyz0123456789";
     const char *slash = strrchr(path, '/');
@@ -336,7 +360,7 @@ static uvt_status create_temp(const char *path, const char *ext, char **tmp_out,
     int attempt, e = 0;
     *tmp_out = NULL;
     *fd_out = -1;
-    if (!tmp) return uvt__fail(diag, UVT_ERR_NOMEM, path, 0, 0, "out of memory");
+    if (!tmp) return uvt__fail(diag, UVT_ERR_NOMEM, user, 0, 0, "out of memory");
     /* No shared state, so threads need no lock: time in ns, the process,
      * and this call's stack address (distinct per thread). O_EXCL makes a
      * collision harmless: it only costs another try. */
@@ -363,9 +387,9 @@ static uvt_status create_temp(const char *path, const char *ext, char **tmp_out,
     }
     free(tmp);
     if (dir_len)
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot create a file in '%.*s': %s",
+        return uvt__fail(diag, UVT_ERR_IO, user, 0, 0, "cannot create a file in '%.*s': %s",
                          (int)(dir_len > 1 ? dir_len - 1 : dir_len), path, strerror(e));
-    return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
+    return uvt__fail(diag, UVT_ERR_IO, user, 0, 0,
                      "cannot create a file in the current folder: %s", strerror(e));
 }
 
@@ -389,7 +413,8 @@ static unsigned char *to_8bit(const uvt_image *img, unsigned flags)
 
 /* Writes the image into the open temporary file fd/tmp; closes fd. */
 static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind kind,
-                             const uvt_image *img, unsigned flags, uvt_diag *diag)
+                             const uvt__oiio_module *oiio, const uvt_image *img, unsigned flags,
+                             uvt_diag *diag)
 {
     int e;
     if (kind >= EXT_PPM && kind <= EXT_PFM) {
@@ -421,7 +446,7 @@ static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind
     }
 #if UVT__HAVE_OIIO
     {
-        char msg[256];
+        char msg[512];
         uvt_status s;
         unsigned char *bytes = NULL;
         const void *pixels = img->data;
@@ -432,8 +457,8 @@ static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind
             pixels = bytes;
         }
         msg[0] = '\0';
-        s = uvt__oiio_write(tmp, img->width, img->height, img->channels, pixels,
-                            kind == EXT_OIIO8, msg, sizeof msg);
+        s = oiio->write(tmp, img->width, img->height, img->channels, pixels,
+                        kind == EXT_OIIO8, msg, sizeof msg);
         free(bytes);
         if (s) return uvt__fail(diag, s, path, 0, 0, "%s", msg);
         fd = open(tmp, O_RDONLY);
@@ -448,6 +473,7 @@ static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind
     }
 #else
     (void)tmp;
+    (void)oiio;
     close(fd);
     return uvt__fail(diag, UVT_ERR_UNSUPPORTED, path, 0, 0, "no codec");
 #endif
@@ -475,44 +501,159 @@ static void sync_folder(const char *path)
     }
 }
 
-uvt_status uvt_image_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag)
-{
+/* What uvt_image_save and uvt_image_save_check decide before writing. */
+typedef struct output_plan {
     char ext[16];
     const ext_info *info;
     ext_kind kind;
-    uvt_status s;
-    struct stat st;
+    const uvt__oiio_module *oiio; /* for the OpenImageIO formats */
+    char *target;                 /* the file to replace: path, or where its link leads
+                                     (malloc'ed) */
     bool exists;
-    char *tmp;
-    int fd, e;
-    size_t len;
+    mode_t mode;                  /* the existing file's permission bits */
+} output_plan;
 
+static void plan_free(output_plan *p)
+{
+    free(p->target);
+    p->target = NULL;
+}
+
+/* The checks that need no pixels: the destination (see OUTPUT FILES in
+ * imageio.h), the format, and the format's size limit. */
+static uvt_status plan_output(const char *path, int width, int height, output_plan *p,
+                              uvt_diag *diag)
+{
+    struct stat st;
+    size_t len;
+    int e;
+    memset(p, 0, sizeof *p);
+    p->kind = EXT_NONE;
     if (!path || !path[0]) return uvt__fail(diag, UVT_ERR_ARG, "", 0, 0, "no file name");
     len = strlen(path);
     if (path[len - 1] == '/')
         return uvt__fail(diag, UVT_ERR_ARG, path, 0, 0, "the path names a folder, not a file");
+    if (lstat(path, &st) == 0) {
+        if (S_ISLNK(st.st_mode)) {
+            /* A link is followed: its target is replaced, the link kept. */
+            p->target = realpath(path, NULL);
+            if (!p->target) {
+                e = errno;
+                return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
+                                 "cannot follow the symbolic link: %s", strerror(e));
+            }
+            if (stat(p->target, &st) != 0) {
+                e = errno;
+                plan_free(p);
+                return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot follow the symbolic link: %s",
+                                 strerror(e));
+            }
+        }
+        if (S_ISDIR(st.st_mode)) {
+            plan_free(p);
+            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s (a directory)",
+                             strerror(EISDIR));
+        }
+        if (!S_ISREG(st.st_mode)) {
+            plan_free(p);
+            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
+                             "cannot replace: not a regular file (%s); images are written only "
+                             "to regular files",
+                             S_ISFIFO(st.st_mode)   ? "a FIFO"
+                             : S_ISSOCK(st.st_mode) ? "a socket"
+                             : S_ISCHR(st.st_mode)  ? "a character device"
+                             : S_ISBLK(st.st_mode)  ? "a block device"
+                                                    : "not a file");
+        }
+        if (access(p->target ? p->target : path, W_OK) != 0 && (errno == EACCES || errno == EROFS)) {
+            e = errno;
+            plan_free(p);
+            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s (the file is %s)",
+                             strerror(e), e == EACCES ? "read-only" : "on a read-only file system");
+        }
+        p->exists = true;
+        p->mode = st.st_mode & 07777;
+    } else if (errno != ENOENT) {
+        e = errno;
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot write: %s", strerror(e));
+    }
+    if (!p->target) {
+        if (!(p->target = (char *)malloc(len + 1)))
+            return uvt__fail(diag, UVT_ERR_NOMEM, path, 0, 0, "out of memory");
+        memcpy(p->target, path, len + 1);
+    }
+    p->kind = classify(path, p->ext, sizeof p->ext, &p->info);
+    if (p->kind < EXT_PPM || (!UVT__HAVE_OIIO && p->kind > EXT_PFM)) {
+        plan_free(p);
+        return extension_error(path, p->kind, p->ext, p->info, diag);
+    }
+#if UVT__HAVE_OIIO
+    if (p->kind >= EXT_OIIO8 && !(p->oiio = need_oiio(path, p->kind, p->ext, p->info, diag))) {
+        plan_free(p);
+        return UVT_ERR_UNSUPPORTED;
+    }
+#endif
+    if (p->info && p->info->max_side > 0 && (width > p->info->max_side || height > p->info->max_side)) {
+        plan_free(p);
+        return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0,
+                         "%s images are at most %d pixels wide and high, not %d x %d",
+                         p->info->name, p->info->max_side, width, height);
+    }
+    return UVT_OK;
+}
+
+uvt_status uvt_image_save_check(const char *path, int width, int height, int channels,
+                                uvt_diag *diag)
+{
+    output_plan p;
+    uvt_status s;
+    char *tmp;
+    int fd;
+    if (width < 1 || height < 1 || width > UVT_IMAGE_MAX_DIM || height > UVT_IMAGE_MAX_DIM ||
+        channels < 1 || channels > 4)
+        return uvt__fail(diag, UVT_ERR_ARG, path ? path : "", 0, 0,
+                         "invalid image: %d x %d x %d", width, height, channels);
+    if ((s = plan_output(path, width, height, &p, diag))) return s;
+    /* The folder must take a new file: the same temporary name as a save
+     * would use, created and removed at once. */
+    s = create_temp(path, p.target, p.ext, &tmp, &fd, diag);
+    if (!s) {
+        close(fd);
+        (void)unlink(tmp);
+        free(tmp);
+    }
+    plan_free(&p);
+    return s;
+}
+
+uvt_status uvt_image_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag)
+{
+    output_plan p;
+    uvt_status s;
+    char *tmp;
+    int fd, e;
+
+    if (!path || !path[0]) return uvt__fail(diag, UVT_ERR_ARG, "", 0, 0, "no file name");
     if ((s = check_image(path, img, diag))) return s;
-    kind = classify(path, ext, sizeof ext, &info);
-    if (kind < EXT_PPM || (!UVT__HAVE_OIIO && kind > EXT_PFM))
-        return extension_error(path, kind, ext, info, diag);
-
-    exists = stat(path, &st) == 0;
-    if (exists && S_ISDIR(st.st_mode))
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s (a directory)",
-                         strerror(EISDIR));
-    if ((s = create_temp(path, ext, &tmp, &fd, diag))) return s;
-    if (exists && S_ISREG(st.st_mode)) (void)fchmod(fd, st.st_mode & 07777);
-
-    s = write_temp(path, tmp, fd, kind, img, flags, diag);
-    if (!s && rename(tmp, path) != 0) {
+    if ((s = plan_output(path, img->width, img->height, &p, diag))) return s;
+    if ((s = create_temp(path, p.target, p.ext, &tmp, &fd, diag))) {
+        plan_free(&p);
+        return s;
+    }
+    s = write_temp(path, tmp, fd, p.kind, p.oiio, img, flags, diag);
+    /* The old file's permission bits, set once the data is written (a
+     * read-only mode set earlier would lock OpenImageIO out of the file). */
+    if (!s && p.exists) (void)chmod(tmp, p.mode);
+    if (!s && rename(tmp, p.target) != 0) {
         e = errno;
         s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s", strerror(e));
     }
     if (s) {
         (void)unlink(tmp);
     } else {
-        sync_folder(path);
+        sync_folder(p.target);
     }
     free(tmp);
+    plan_free(&p);
     return s;
 }

@@ -1,6 +1,10 @@
 /* imageio_oiio.cpp - the OpenImageIO bridge: PNG, JPEG, TIFF, EXR, HDR and
- * the rest, behind the small C interface of imageio_internal.h. Compiled
- * only when the library is built with OpenImageIO (WITH_OIIO=1).
+ * the rest, behind the small C interface of imageio_internal.h. Built only
+ * with OpenImageIO (WITH_OIIO=1), as a module of its own
+ * (libuvtrace-oiio.so.VERSION) that libuvtrace loads on first use
+ * (oiio_module.c): its one exported symbol is uvt__oiio_module_v1, and it
+ * calls nothing of libuvtrace (images are allocated with calloc, which
+ * uvt_image_free pairs with).
  *
  * Nothing here prints and no exception leaves: every entry point catches
  * everything and returns a status with OIIO's own words in msg. OIIO keeps
@@ -11,6 +15,7 @@
  * same text still arrives in msg).
  */
 #include <cstddef>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -40,9 +45,25 @@ std::string or_default(const std::string &text, const char *fallback)
     return text.empty() ? std::string(fallback) : text;
 }
 
-} // namespace
+/* What uvt_image_new does, without calling into libuvtrace. */
+bool new_image(uvt_image *img, int w, int h, int c)
+{
+    img->data = static_cast<float *>(std::calloc((size_t)w * (size_t)h * (size_t)c, sizeof(float)));
+    if (!img->data) return false;
+    img->width = w;
+    img->height = h;
+    img->channels = c;
+    return true;
+}
 
-extern "C" uvt_status uvt__oiio_read(const char *path, uvt_image *img, int *int_bits,
+void free_image(uvt_image *img)
+{
+    std::free(img->data);
+    img->data = nullptr;
+    img->width = img->height = img->channels = 0;
+}
+
+uvt_status oiio_read(const char *path, uvt_image *img, int *int_bits,
                                      char *msg, size_t msgsize)
 {
     img->width = img->height = img->channels = 0;
@@ -90,12 +111,11 @@ extern "C" uvt_status uvt__oiio_read(const char *path, uvt_image *img, int *int_
         if (!(b == OIIO::TypeDesc::HALF || b == OIIO::TypeDesc::FLOAT ||
               b == OIIO::TypeDesc::DOUBLE))
             *int_bits = (int)spec.format.size() * 8;
-        uvt_status s = uvt_image_new(img, spec.width, spec.height, keep);
-        if (s) {
+        if (!new_image(img, spec.width, spec.height, keep)) {
             in->close();
             (void)in->geterror();
             set_msg(msg, msgsize, "out of memory");
-            return s;
+            return UVT_ERR_NOMEM;
         }
         if (!in->read_image(0, 0, 0, keep, OIIO::TypeDesc::FLOAT, img->data)) {
             set_msg(msg, msgsize,
@@ -103,28 +123,38 @@ extern "C" uvt_status uvt__oiio_read(const char *path, uvt_image *img, int *int_
                         or_default(in->geterror(), "unknown error"));
             in->close();
             (void)in->geterror();
-            uvt_image_free(img);
+            free_image(img);
             return UVT_ERR_FORMAT;
         }
+        /* Some decoders finish "successfully" on damaged data and only
+         * leave a message: libjpeg fills the rest of a truncated JPEG with
+         * grey and says "Premature end of JPEG file". Any such message is a
+         * failure: no partly grey texture. */
+        const std::string late = in->geterror();
         in->close();
         (void)in->geterror();
+        if (!late.empty()) {
+            set_msg(msg, msgsize, "the decoder reports damaged or missing data: " + late);
+            free_image(img);
+            return UVT_ERR_FORMAT;
+        }
         return UVT_OK;
     } catch (const std::bad_alloc &) {
-        uvt_image_free(img);
+        free_image(img);
         set_msg(msg, msgsize, "out of memory");
         return UVT_ERR_NOMEM;
     } catch (const std::exception &ex) {
-        uvt_image_free(img);
+        free_image(img);
         set_msg(msg, msgsize, std::string("OpenImageIO failed: ") + ex.what());
         return UVT_ERR_FORMAT;
     } catch (...) {
-        uvt_image_free(img);
+        free_image(img);
         set_msg(msg, msgsize, "OpenImageIO failed with an unknown exception");
         return UVT_ERR_FORMAT;
     }
 }
 
-extern "C" uvt_status uvt__oiio_write(const char *path, int width, int height, int channels,
+uvt_status oiio_write(const char *path, int width, int height, int channels,
                                       const void *pixels, int is_uint8, char *msg,
                                       size_t msgsize)
 {
@@ -218,7 +248,7 @@ extern "C" uvt_status uvt__oiio_write(const char *path, int width, int height, i
     }
 }
 
-extern "C" int uvt__oiio_knows_extension(const char *ext)
+int oiio_knows_extension(const char *ext)
 {
     try {
         /* "extension_list" reads "tiff:tif,tiff,tx;png:png;...": one
@@ -252,7 +282,12 @@ extern "C" int uvt__oiio_knows_extension(const char *ext)
     }
 }
 
-extern "C" const char *uvt__oiio_backend(void)
-{
-    return "OpenImageIO " OIIO_VERSION_STRING " + built-in PPM/PGM/PFM";
+} // namespace
+
+/* The module's only export (imageio_internal.h). */
+extern "C" {
+extern __attribute__((visibility("default"))) const uvt__oiio_module uvt__oiio_module_v1;
+const uvt__oiio_module uvt__oiio_module_v1 = {UVT__OIIO_ABI, oiio_read, oiio_write,
+                                              oiio_knows_extension,
+                                              "OpenImageIO " OIIO_VERSION_STRING};
 }

@@ -1,13 +1,69 @@
 /* text.c - whole-file reading and strict number parsing for the text
  * readers. */
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
 
 #include "internal.h"
 #include "text.h"
 #include "uvtrace/vec.h"
+
+/* What a non-regular file is, for the message. */
+static const char *file_kind(mode_t m)
+{
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISSOCK(m)) return "a socket";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    return "not a file";
+}
+
+static uvt_status check_regular(const char *path, const struct stat *st, uvt_diag *diag)
+{
+    if (S_ISDIR(st->st_mode))
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s (a directory, not a file)",
+                         strerror(EISDIR));
+    if (!S_ISREG(st->st_mode))
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
+                         "cannot read: not a regular file (%s); only regular files are read",
+                         file_kind(st->st_mode));
+    return UVT_OK;
+}
+
+uvt_status uvt__open_regular(const char *path, int *fd, unsigned long long *size,
+                             uvt_diag *diag)
+{
+    struct stat st;
+    uvt_status s;
+    int e, flags;
+    *fd = -1;
+    *size = 0;
+    if (stat(path, &st) != 0) {
+        e = errno;
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", strerror(e));
+    }
+    if ((s = check_regular(path, &st, diag))) return s;
+    *fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
+    if (*fd < 0) {
+        e = errno;
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", strerror(e));
+    }
+    if (fstat(*fd, &st) != 0 || (s = check_regular(path, &st, diag))) {
+        e = errno;
+        close(*fd);
+        *fd = -1;
+        return s ? s : uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot stat: %s", strerror(e));
+    }
+    flags = fcntl(*fd, F_GETFL);
+    if (flags >= 0) (void)fcntl(*fd, F_SETFL, flags & ~O_NONBLOCK);
+    *size = (unsigned long long)st.st_size;
+    return UVT_OK;
+}
 
 uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_t *len,
                           uvt_diag *diag)
@@ -15,13 +71,25 @@ uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_
     FILE *f;
     char *buf = NULL;
     size_t n = 0, cap = 0;
+    unsigned long long size;
+    int fd;
+    uvt_status s;
     *data = NULL;
     *len = 0;
+    if ((s = uvt__open_regular(path, &fd, &size, diag))) return s;
+    if (size > (unsigned long long)max_bytes) {
+        close(fd);
+        return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0, "file is larger than %lu bytes",
+                         (unsigned long)max_bytes);
+    }
     errno = 0;
-    f = fopen(path, "rb");
-    if (!f)
+    f = fdopen(fd, "rb");
+    if (!f) {
+        int e = errno;
+        close(fd);
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s",
-                         errno ? strerror(errno) : "unknown reason");
+                         e ? strerror(e) : "unknown reason");
+    }
     for (;;) {
         size_t got;
         if (n + 1 >= cap) {

@@ -5,10 +5,23 @@
 
 #include "uvtrace/base.h"
 
+/* Opens path for reading only when it is a regular file: a directory, a
+ * FIFO, a socket or a device (/dev/zero, /dev/urandom behind any name,
+ * through a symbolic link or not) is refused BEFORE anything is read, so a
+ * FIFO without a writer cannot block and an endless device cannot be read
+ * into memory. The file is stat()ed first (a socket cannot even be
+ * opened), then opened with O_NONBLOCK (a FIFO swapped in between cannot
+ * block the open) and fstat()ed again. UVT_ERR_IO with the system's words
+ * ("Is a directory", or "not a regular file (a FIFO)"); on success *fd is
+ * open (blocking mode) and *size is the file's size in bytes. */
+uvt_status uvt__open_regular(const char *path, int *fd, unsigned long long *size,
+                             uvt_diag *diag);
+
 /* Reads all of path into a malloc'ed buffer (*data, freed by the caller;
  * NUL-terminated, *len excludes the NUL). Fails with UVT_ERR_IO (cannot open
- * or read, the OS reason in the message; a directory fails here),
- * UVT_ERR_LIMIT (more than max_bytes) or UVT_ERR_NOMEM; *data is NULL then. */
+ * or read, the OS reason in the message; not a regular file: see
+ * uvt__open_regular), UVT_ERR_LIMIT (more than max_bytes, known from the
+ * size before anything is read) or UVT_ERR_NOMEM; *data is NULL then. */
 uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_t *len,
                           uvt_diag *diag);
 

@@ -863,7 +863,7 @@ static void test_bad_binary_and_files(void)
 
         CHECK(mkdir(tpath("adir.ppm"), 0777) == 0);
         CHECK_FAILS(uvt_image_load(tpath("adir.ppm"), 0, &img, &diag), img, diag, UVT_ERR_IO,
-                    "a directory, not an image file");
+                    "a directory, not a file");
         CHECK(strstr(diag.message, strerror(EISDIR)) != NULL);
         catalogue_size++;
 

@@ -1,0 +1,72 @@
+/* signals.c - what `uvtrace render` and `uvtrace warp` do on SIGINT, SIGTERM,
+ * SIGHUP and SIGXFSZ, so that no signal can end the command while a
+ * temporary output file exists:
+ *
+ *   SIGINT, SIGTERM, SIGHUP  the first sets the cancel flag (the render
+ *                            stops at its next tile, the warp before its
+ *                            output is written; the command exits 1 with
+ *                            "interrupted"); a second one ends the process
+ *                            at once with status 1 - but never during the
+ *                            final write, when all three are blocked
+ *                            (cli_save): the write finishes or fails and
+ *                            cleans up, then the signal takes effect;
+ *   SIGXFSZ                  ignored: a write beyond `ulimit -f` then fails
+ *                            with EFBIG, reported as "File too large", and
+ *                            the temporary file is removed.
+ *
+ * The handler only stores to a volatile sig_atomic_t or calls _exit, both
+ * async-signal-safe.
+ */
+#include <pthread.h>
+#include <signal.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+/* uvt_render_options.cancel is `const volatile int *`, so sig_atomic_t must
+ * be int-sized here (it is int on glibc, musl and the BSDs). */
+typedef char cli_sig_atomic_is_int[sizeof(sig_atomic_t) == sizeof(int) ? 1 : -1];
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    if (interrupted) _exit(CLI_EXIT_FAIL); /* a second Ctrl-C: stop now */
+    interrupted = 1;
+}
+
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+
+bool cli_install_handlers(void)
+{
+    struct sigaction sa;
+    size_t k;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = SIG_IGN;
+    sigemptyset(&sa.sa_mask);
+    if (sigaction(SIGXFSZ, &sa, NULL) != 0) return false;
+    sa.sa_handler = on_signal;
+    /* SIGTERM last: tests/cli/run.sh waits for it to be caught. */
+    for (k = 0; k < sizeof stop_signals / sizeof stop_signals[0]; k++) sigaddset(&sa.sa_mask, stop_signals[k]);
+    return sigaction(SIGHUP, &sa, NULL) == 0 && sigaction(SIGINT, &sa, NULL) == 0 &&
+           sigaction(SIGTERM, &sa, NULL) == 0;
+}
+
+bool cli_interrupted(void) { return interrupted != 0; }
+
+const volatile int *cli_cancel_flag(void) { return (const volatile int *)&interrupted; }
+
+uvt_status cli_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag)
+{
+    sigset_t block, old;
+    uvt_status st;
+    size_t k;
+    sigemptyset(&block);
+    for (k = 0; k < sizeof stop_signals / sizeof stop_signals[0]; k++) sigaddset(&block, stop_signals[k]);
+    /* Only this thread runs now (the render's workers have been joined). */
+    (void)pthread_sigmask(SIG_BLOCK, &block, &old);
+    st = uvt_image_save(path, img, flags, diag);
+    (void)pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return st;
+}
