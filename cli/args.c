@@ -249,6 +249,19 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
         if (!uvt_homography_invert(h, &wa->homography))
             return cli_usage("warp", "--homography: the matrix is singular");
     } else {
+        /* A quad whose four corners lie on one line (all equal, in the
+         * worst case) bounds no region: like a singular --affine, there is
+         * no map to invert. Twice the signed area of each of the four
+         * triangles of three corners; all zero means collinear. */
+        static const int tri[4][3] = {{0, 1, 2}, {0, 2, 3}, {0, 1, 3}, {1, 2, 3}};
+        bool flat = true;
+        for (k = 0; k < 4; k++) {
+            const double *p = &fwd[2 * tri[k][0]], *q = &fwd[2 * tri[k][1]], *r = &fwd[2 * tri[k][2]];
+            if ((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) != 0) flat = false;
+        }
+        if (flat)
+            return cli_usage("warp", "--quad: the four corners lie on one line, so the quad "
+                                     "bounds no region");
         for (k = 0; k < 4; k++)
             wa->quad.corner[k] = uvt_v2((uvt_real)fwd[2 * k], (uvt_real)fwd[2 * k + 1]);
     }

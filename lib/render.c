@@ -394,11 +394,21 @@ static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *s
     return col;
 }
 
+/* An overflow saturates: +-inf (ambient 1e30 times a colour of 1e308) is
+ * +-UVT_REAL_MAX, which the pixel store then turns into +-FLT_MAX; only
+ * NaN, which has no magnitude, becomes 0. */
+static uvt_real saturate(uvt_real v)
+{
+    if (v > UVT_REAL_MAX) return UVT_REAL_MAX;
+    if (v < -UVT_REAL_MAX) return -UVT_REAL_MAX;
+    return v == v ? v : 0;
+}
+
 static uvt_vec3 finite_or_zero(uvt_vec3 c)
 {
-    if (!(c.x - c.x == 0)) c.x = 0;
-    if (!(c.y - c.y == 0)) c.y = 0;
-    if (!(c.z - c.z == 0)) c.z = 0;
+    c.x = saturate(c.x);
+    c.y = saturate(c.y);
+    c.z = saturate(c.z);
     return c;
 }
 

@@ -867,17 +867,12 @@ static uvt_status sc_texture(sc_parser *p, const sc_token *kw)
     img.data = NULL;
     if (!(p->flags & UVT_SCENE_NO_FILES)) {
         uvt_diag idiag;
-        FILE *f;
-        errno = 0;
-        f = fopen(path, "rb");
-        if (!f) {
-            int err = errno;
-            st = sc_fail(p, UVT_ERR_IO, pt->col, "cannot open texture \"%s\": %s", path,
-                         err ? strerror(err) : "unknown reason");
+        char why[256];
+        if (!uvt__openable(path, why, sizeof why)) {
+            st = sc_fail(p, UVT_ERR_IO, pt->col, "cannot open texture \"%s\": %s", path, why);
             free(path);
             return st;
         }
-        fclose(f);
         memset(&idiag, 0, sizeof idiag);
         st = uvt_image_load(path, io_flags, &img, &idiag);
         if (st) {
@@ -1140,17 +1135,12 @@ static uvt_status sc_mesh(sc_parser *p, const sc_token *kw)
     m.faces = NULL;
     if (!(p->flags & UVT_SCENE_NO_FILES)) {
         uvt_diag odiag;
-        FILE *f;
-        errno = 0;
-        f = fopen(path, "rb");
-        if (!f) {
-            int err = errno;
-            st = sc_fail(p, UVT_ERR_IO, pt->col, "cannot open OBJ file \"%s\": %s", path,
-                         err ? strerror(err) : "unknown reason");
+        char why[256];
+        if (!uvt__openable(path, why, sizeof why)) {
+            st = sc_fail(p, UVT_ERR_IO, pt->col, "cannot open OBJ file \"%s\": %s", path, why);
             free(path);
             return st;
         }
-        fclose(f);
         memset(&odiag, 0, sizeof odiag);
         st = uvt_mesh_load_obj(path, &m, &odiag);
         if (st) {

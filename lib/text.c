@@ -65,6 +65,24 @@ uvt_status uvt__open_regular(const char *path, int *fd, unsigned long long *size
     return UVT_OK;
 }
 
+bool uvt__openable(const char *path, char *why, size_t size)
+{
+    uvt_diag d;
+    unsigned long long n;
+    const char *m;
+    int fd;
+    memset(&d, 0, sizeof d);
+    if (uvt__open_regular(path, &fd, &n, &d) == UVT_OK) {
+        close(fd);
+        return true;
+    }
+    m = d.message;
+    if (strncmp(m, "cannot open: ", 13) == 0) m += 13;
+    else if (strncmp(m, "cannot read: ", 13) == 0) m += 13;
+    snprintf(why, size, "%s", m);
+    return false;
+}
+
 uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_t *len,
                           uvt_diag *diag)
 {

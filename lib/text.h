@@ -17,6 +17,12 @@
 uvt_status uvt__open_regular(const char *path, int *fd, unsigned long long *size,
                              uvt_diag *diag);
 
+/* Can path be opened by uvt__open_regular? The file is opened and closed
+ * again; on failure why (size bytes) gets the reason in the words of the
+ * system, e.g. "No such file or directory", or "not a regular file (a
+ * FIFO); only regular files are read". */
+bool uvt__openable(const char *path, char *why, size_t size);
+
 /* Reads all of path into a malloc'ed buffer (*data, freed by the caller;
  * NUL-terminated, *len excludes the NUL). Fails with UVT_ERR_IO (cannot open
  * or read, the OS reason in the message; not a regular file: see

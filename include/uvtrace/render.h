@@ -225,10 +225,11 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
  * normal by 128 UVT_REAL_EPSILON (|p|_max + |eye|_max + scene size), which
  * covers the rounding error of the hit point (no self-shadowing "acne"),
  * to the light (t in (0, 1) toward a point light; unbounded for a
- * directional one). A miss gives scene->background. A non-finite result
- * component is written as 0; in the image that uvt_render writes, a finite
- * value beyond the float range is stored as +-FLT_MAX, so no pixel is ever
- * inf or NaN. */
+ * directional one). A miss gives scene->background. A result component
+ * that overflowed to +-inf (ambient 1e30 on a colour of 1e308) saturates
+ * to +-UVT_REAL_MAX, a NaN one is written as 0, in every AOV; in the image
+ * that uvt_render writes, a value beyond the float range is stored as
+ * +-FLT_MAX, so no pixel is ever inf or NaN. */
 uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same

@@ -160,6 +160,8 @@ expect_usage "warp: --affine junk" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0.5x
 expect_usage "warp: singular --affine" warp in.ppm $O/x.ppm --affine 1 2 0 2 4 0
 expect_usage "warp: --homography with 8 values" warp in.ppm $O/x.ppm --homography 1 0 0 0 1 0 0 1
 expect_usage "warp: --quad with 7 values" warp in.ppm $O/x.ppm --quad 0 0 1 0 1 1 0
+expect_usage "warp: degenerate --quad" warp in.ppm $O/x.ppm --quad 0 0 0 0 0 0 0 0
+expect_usage "warp: --quad on a line" warp in.ppm $O/x.ppm --quad 0 0 1 1 2 2 3 3
 expect_usage "warp: --filter cubic" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter cubic
 expect_usage "warp: --wrap bogus" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --wrap bogus
 expect_usage "warp: --background 2 values" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --background 1 2
@@ -396,7 +398,7 @@ handlers_ready() { # PID: are SIGINT and SIGTERM caught? (SIGTERM, bit 14, is in
 # no telling when uvtrace's own are in place: the interruption tests run in
 # the native and sanitizer builds only.
 waits=200 delay=0.3
-sigs="INT TERM"
+sigs="INT TERM HUP"
 if [ "$slow" = 1 ]; then
     echo "SKIP interruption tests under valgrind (run natively and under ASan)"
     sigs=""
@@ -489,6 +491,235 @@ if [ $oiio -eq 1 ]; then
     if [ $rc -eq 0 ] && cmp -s "$tmp/g_exr.pfm" "$tmp/g.pfm"; then ok; else bad "warp reads .exr: same floats as .pfm"; fi
 else
     skip "OpenImageIO round trips (.png, .exr): this build has no OpenImageIO"
+fi
+
+# ---- inputs that are not regular files (issue 10) -------------------------------------------
+# A FIFO, a socket, a device (/dev/zero, /dev/urandom, /dev/null behind any
+# name) as a scene, a mesh, a texture or a warp input: refused before
+# anything is read (a FIFO would block, /dev/zero never ends), exit 1, the
+# file named. Each run is under `timeout` so that a regression hangs
+# nothing: exit 124 is a failure.
+N=$tmp/nonreg
+mkdir "$N"
+cp "$S/tex.ppm" "$N/tex.ppm"
+mkfifo "$N/fifo.ppm" "$N/fifo.scene" "$N/fifo.obj" "$N/fifo.png"
+ln -s /dev/zero "$N/zero.ppm"
+ln -s /dev/zero "$N/zero.scene"
+ln -s /dev/zero "$N/zero.obj"
+ln -s /dev/zero "$N/zero.png"
+ln -s /dev/urandom "$N/urandom.png"
+ln -s /dev/urandom "$N/urandom.exr"
+ln -s /dev/null "$N/null.ppm"
+have_sock=0
+if command -v python3 >/dev/null 2>&1 &&
+    python3 -c 'import socket, sys; socket.socket(socket.AF_UNIX).bind(sys.argv[1])' "$N/sock.ppm" 2>/dev/null; then
+    have_sock=1
+    ln -s sock.ppm "$N/sock.scene"
+fi
+# expect_refused NAME PREFIX KIND ARGS...: exit 1 within the timeout, first
+# line "uvtrace: PREFIX...", mentions "not a regular file (KIND)", $O empty.
+expect_refused() {
+    name=$1 prefix=$2 kind=$3
+    shift 3
+    timeout 60 "$UVT" "$@" >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    first=$(head -n 1 "$tmp/err")
+    case $first in
+    "uvtrace: $prefix"*"not a regular file ($kind)"*) prefix_ok=1 ;;
+    *) prefix_ok=0 ;;
+    esac
+    if [ $rc -eq 1 ] && [ $prefix_ok -eq 1 ] && o_is_empty; then
+        ok
+    else
+        bad "refused input '$name': exit $rc (want 1; 124 = hung), want 'uvtrace: $prefix... not a regular file ($kind)', output folder: $(ls -A "$O")"
+        rm -rf "$O" && mkdir "$O"
+    fi
+}
+cd "$N" || exit 1
+for k in fifo zero; do
+    kind="a FIFO"
+    [ $k = zero ] && kind="a character device"
+    printf '%s\ntexture t "%s.ppm"\n' "$hdr" $k >"t$k.scene"
+    printf '%s\nmesh "%s.obj" material m\n' "$hdr" $k >"m$k.scene"
+    expect_refused "scene: $k" "$k.scene: " "$kind" render $k.scene -o $O/x.ppm
+    expect_refused "texture: $k" "t$k.scene:3:11: " "$kind" render t$k.scene -o $O/x.ppm
+    expect_refused "mesh: $k" "m$k.scene:3:6: " "$kind" render m$k.scene -o $O/x.ppm
+    expect_refused "warp input: $k.ppm" "$k.ppm: " "$kind" warp $k.ppm $O/x.ppm --affine 1 0 0 0 1 0
+    expect_refused "warp input: $k.png" "$k.png: " "$kind" warp $k.png $O/x.ppm --affine 1 0 0 0 1 0
+done
+expect_refused "warp input: /dev/urandom as .png" "urandom.png: " "a character device" warp urandom.png $O/x.ppm --affine 1 0 0 0 1 0
+expect_refused "warp input: /dev/urandom as .exr" "urandom.exr: " "a character device" warp urandom.exr $O/x.pfm --affine 1 0 0 0 1 0
+expect_refused "warp input: /dev/null as .ppm" "null.ppm: " "a character device" warp null.ppm $O/x.ppm --affine 1 0 0 0 1 0
+if [ $have_sock -eq 1 ]; then
+    expect_refused "warp input: a socket" "sock.ppm: " "a socket" warp sock.ppm $O/x.ppm --affine 1 0 0 0 1 0
+    expect_refused "scene: a socket" "sock.scene: " "a socket" render sock.scene -o $O/x.ppm
+else
+    skip "socket inputs: python3 cannot make a UNIX socket here"
+fi
+
+# ---- damaged images, NaN texels, format limits (issue 10) ------------------------------------
+if [ $oiio -eq 1 ]; then
+    # A JPEG cut in half: libjpeg would finish it in grey ("Premature end").
+    uvt render "$ROOT/$G" -o "$N/whole.jpg" --size 256x192 --quiet
+    size=$(wc -c <"$N/whole.jpg")
+    head -c $((size / 2)) "$N/whole.jpg" >"$N/half.jpg"
+    expect_fail "truncated JPEG" "half.jpg: " warp half.jpg $O/x.ppm --affine 1 0 0 0 1 0
+    if grep -q "damaged or missing data" "$tmp/err"; then ok; else bad "truncated JPEG: message says damaged or missing data"; fi
+    printf '%s\ntexture t "half.jpg"\nsphere center 0 0 0 radius 1 material m\n' "$hdr" >"thalf.scene"
+    expect_fail "truncated JPEG as a texture" "thalf.scene:3:11: " render thalf.scene -o $O/x.ppm
+    # A NaN texel in an EXR (a PFM made by hand, converted by oiiotool): the
+    # PFM rule, rejected with its position.
+    if command -v oiiotool >/dev/null 2>&1; then
+        { printf 'PF\n2 1\n-1.0\n'; printf '\000\000\200\077\000\000\200\077\000\000\200\077'; printf '\000\000\200\077\000\000\300\177\000\000\200\077'; } >"$N/nan.pfm"
+        if oiiotool "$N/nan.pfm" -d float -o "$N/nan.exr" >/dev/null 2>&1; then
+            expect_fail "NaN texel in an EXR" "nan.exr: texel (1, 0) channel 1 is NaN" warp nan.exr $O/x.pfm --affine 1 0 0 0 1 0
+        else
+            skip "NaN in EXR: oiiotool cannot convert the PFM"
+        fi
+    else
+        skip "NaN in EXR: no oiiotool (make deps)"
+    fi
+    # JPEG's 65500 pixels a side: known before the render (which would take
+    # minutes at this size), so the refusal is immediate.
+    timeout 60 "$UVT" render "$ROOT/$G" -o "$O/x.jpg" --size 65501x1000 --quiet >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 1 ] && grep -q "JPEG images are at most 65500 pixels" "$tmp/err" && o_is_empty; then ok; else bad "JPEG size limit before the render: exit $rc (want 1)"; fi
+    uvt warp tex.ppm "$O/x.jpg" --affine 1 0 0 0 1 0 --size 65501x1
+    if [ $rc -eq 1 ] && grep -q "JPEG images are at most 65500 pixels" "$tmp/err" && o_is_empty; then ok; else bad "JPEG size limit before the warp: exit $rc (want 1)"; fi
+    # Without the module: the format and the remedy are named, exit 1; the
+    # built-in formats still work.
+    UVT_OIIO_MODULE=$tmp/no-such-module.so "$UVT" warp tex.ppm "$O/x.png" --affine 1 0 0 0 1 0 >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 1 ] && grep -q "PNG files need OpenImageIO" "$tmp/err" && grep -q "make deps" "$tmp/err" && o_is_empty; then ok; else bad "module missing: exit $rc (want 1), PNG and 'make deps' named"; fi
+    UVT_OIIO_MODULE=$tmp/no-such-module.so "$UVT" warp tex.ppm "$N/nomod.ppm" --affine 1 0 0 0 1 0 >"$tmp/out" 2>"$tmp/err"
+    if [ $? -eq 0 ] && [ -s "$N/nomod.ppm" ]; then ok; else bad "module missing: PPM still works"; fi
+else
+    skip "truncated JPEG, NaN EXR, JPEG size limit, missing module: this build has no OpenImageIO"
+fi
+cd "$ROOT" || exit 1
+
+# ---- outputs (issue 10) ------------------------------------------------------------------------
+# Long names: 255 bytes (NAME_MAX) and 237 bytes work for render and warp.
+L=$tmp/long
+mkdir "$L"
+n255=$(awk 'BEGIN { while (n++ < 251) printf "a"; print ".ppm" }')
+n237=$(awk 'BEGIN { while (n++ < 233) printf "b"; print ".pfm" }')
+for name in "$n255" "$n237"; do
+    uvt render $G -o "$L/$name" --quiet
+    rc1=$rc
+    uvt warp "$L/$name" "$L/w$(echo "$name" | cut -c2-)" --affine 1 0 0 0 1 0
+    if [ $rc1 -eq 0 ] && [ $rc -eq 0 ] && [ -s "$L/$name" ] && [ "$(ls -A "$L" | wc -l)" -eq 2 ]; then ok; else bad "a ${#name}-byte output name: render exit $rc1, warp exit $rc, folder: $(ls -A "$L" | wc -l) files"; fi
+    rm -f "$L"/*
+done
+# -o an existing directory, a FIFO, a device: refused before the render,
+# and left as they were; nothing else written.
+D=$tmp/dst
+mkdir "$D" "$D/out.c" "$D/out.ppm.d"
+mkfifo "$D/fifo.ppm"
+ln -s fifo.ppm "$D/tofifo.ppm"
+ln -s missing.ppm "$D/dangling.ppm"
+for spec in "out.c:a directory" "fifo.ppm:not a regular file (a FIFO)" "tofifo.ppm:not a regular file (a FIFO)" \
+    "dangling.ppm:cannot follow the symbolic link"; do
+    f=${spec%%:*} want=${spec#*:}
+    before=$(ls -l "$D" | sort)
+    timeout 60 "$UVT" render $G -o "$D/$f" --quiet >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    if [ $rc -eq 1 ] && grep -q "^uvtrace: $D/$f: .*$want" "$tmp/err" && [ "$(ls -l "$D" | sort)" = "$before" ] &&
+        ! grep -q 'tmp-\|probe' "$tmp/err"; then ok; else bad "-o $f: exit $rc (want 1), '$want', folder unchanged"; fi
+done
+uvt warp "$ROOT/textures/ppm/checker_8x8.ppm" "$D/out.c" --affine 1 0 0 0 1 0
+if [ $rc -eq 1 ] && grep -q "^uvtrace: $D/out.c: .*a directory" "$tmp/err"; then ok; else bad "warp -o a directory: exit $rc"; fi
+uvt render $G -o /dev/null --quiet
+if [ $rc -eq 1 ] && grep -q "^uvtrace: /dev/null: .*not a regular file (a character device)" "$tmp/err" && [ -c /dev/null ]; then ok; else bad "-o /dev/null: exit $rc (want 1), refused"; fi
+# A symbolic link is followed: the file it leads to is replaced, the link kept.
+echo "old" >"$D/real.ppm"
+ln -s real.ppm "$D/link.ppm"
+uvt render $G -o "$D/link.ppm" --quiet
+if [ $rc -eq 0 ] && [ -L "$D/link.ppm" ] && [ "$(head -c 2 "$D/real.ppm")" = "P6" ]; then ok; else bad "-o a symbolic link: exit $rc, link kept, target replaced"; fi
+# An existing read-only file: the same refusal for every format, before the
+# render, naming the file; the file is kept. As root (which may write
+# anything), the command runs as user 65534.
+as_user() {
+    if [ "$(id -u)" -ne 0 ]; then "$@"; else setpriv --reuid=65534 --regid=65534 --clear-groups "$@"; fi
+}
+R=$(mktemp -d)
+chmod 777 "$R"
+exts="ppm pfm"
+[ $oiio -eq 1 ] && exts="$exts png exr jpg"
+if [ "$(id -u)" -ne 0 ] || { command -v setpriv >/dev/null 2>&1 && as_user test -r "$G" -a -x "$UVT"; }; then
+    for e in $exts; do
+        echo "keep me" >"$R/out.$e"
+        chmod 444 "$R/out.$e"
+        as_user "$UVT" render $G -o "$R/out.$e" --quiet >"$tmp/out" 2>"$tmp/err"
+        rc=$?
+        if [ $rc -eq 1 ] && grep -q "^uvtrace: $R/out.$e: cannot replace: .*read-only" "$tmp/err" &&
+            [ "$(cat "$R/out.$e")" = "keep me" ] && [ "$(ls -A "$R")" = "out.$e" ]; then ok; else bad "read-only out.$e: exit $rc (want 1), kept, named"; fi
+        rm -f "$R/out.$e"
+    done
+else
+    skip "read-only outputs: root without setpriv, or files not readable by user 65534"
+fi
+rm -rf "$R"
+# SIGXFSZ under `ulimit -f`: no kill, "File too large", nothing left.
+(ulimit -f 8 && exec "$UVT" render $G -o "$O/x.ppm" --size 640x480 --quiet) >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "File too large" "$tmp/err" && o_is_empty; then ok; else bad "ulimit -f: exit $rc (want 1), 'File too large', output folder: $(ls -A "$O")"; rm -rf "$O" && mkdir "$O"; fi
+(ulimit -f 8 && exec "$UVT" warp "$tmp/in.ppm" "$O/x.ppm" --affine 1 0 0 0 1 0 --size 640x480) >"$tmp/out" 2>"$tmp/err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "File too large" "$tmp/err" && o_is_empty; then ok; else bad "warp under ulimit -f: exit $rc (want 1), 'File too large', output folder: $(ls -A "$O")"; rm -rf "$O" && mkdir "$O"; fi
+
+# ---- signals during warp and during the final write (issue 10) ---------------------------------
+# caught PID WORD: has the process exec'ed (its command line has WORD) and
+# installed its SIGTERM handler (bit 14 of SigCgt, installed last)?
+caught() {
+    [ -r "/proc/$1/status" ] || return 1
+    tr '\000' ' ' <"/proc/$1/cmdline" | grep -q "$2" || return 1
+    awk '/^SigCgt:/ { d = substr($2, length($2) - 3, 1); v = index("0123456789abcdef", tolower(d)) - 1
+                      exit !(int(v / 4) % 2 == 1) }' "/proc/$1/status"
+}
+if [ "$slow" = 1 ] || [ ! -r /proc/self/status ]; then
+    skip "signals during warp and the final write: under valgrind, or no /proc"
+else
+    for sig in INT TERM HUP; do
+        "$UVT" warp "$tmp/in.ppm" "$O/wbig.ppm" --affine 1 0.3 0 0 1 0 --size 2000x2000 >"$tmp/out" 2>"$tmp/err" &
+        pid=$!
+        n=0
+        while [ $n -lt 200 ] && ! caught $pid wbig; do sleep 0.02; n=$((n + 1)); done
+        kill -$sig $pid 2>/dev/null
+        wait $pid
+        rc=$?
+        if [ $rc -eq 1 ] && grep -q "interrupted" "$tmp/err" && ! ls -A "$O" | grep -q 'tmp-'; then ok; else bad "SIG$sig during warp: exit $rc (want 1), 'interrupted', no temporary file ($(ls -A "$O"))"; fi
+        rm -rf "$O" && mkdir "$O"
+    done
+    # Two SIGINTs once the temporary output file is open: the write
+    # finishes (signals are blocked during it), then the command stops;
+    # no temporary file is left, and OUT is either absent or complete.
+    "$UVT" render $G -o "$O/final.ppm" --size 2000x2000 --quiet >"$tmp/out" 2>"$tmp/err" &
+    pid=$!
+    n=0
+    while [ $n -lt 1500 ] && kill -0 $pid 2>/dev/null && ! ls -l /proc/$pid/fd 2>/dev/null | grep -q 'tmp-'; do sleep 0.01; n=$((n + 1)); done
+    kill -INT $pid 2>/dev/null
+    kill -INT $pid 2>/dev/null
+    wait $pid
+    rc=$?
+    want=$((2000 * 2000 * 3 + 17)) # after "P6\n2000 2000\n255\n"
+    got=$(wc -c <"$O/final.ppm" 2>/dev/null || echo 0)
+    if [ $rc -ne 0 ] && ! ls -A "$O" | grep -q 'tmp-' && { [ ! -e "$O/final.ppm" ] || [ "$got" -eq $want ]; }; then ok; else bad "two SIGINTs during the final write: exit $rc (want 1), folder: $(ls -A "$O"), $got bytes (want 0 or $want)"; fi
+    rm -rf "$O" && mkdir "$O"
+fi
+
+# ---- overflow saturates at the output (issue 10) -----------------------------------------------
+# ambient 1e30 on a colour of 1e308 (1e38 in a float build) overflows to
+# inf: every sphere pixel is FLT_MAX, not black.
+big=1e308
+[ "$prec" = float ] && big=1e38
+printf 'camera eye 0 0 4 look_at 0 0 0 fov 20 size 5 5\nambient 1e30 1e30 1e30\nmaterial m color %s %s %s\nsphere center 0 0 0 radius 1 material m\n' $big $big $big >"$tmp/amb.scene"
+uvt render "$tmp/amb.scene" -o "$tmp/amb.pfm" --quiet
+if [ $rc -eq 0 ]; then
+    res=$(pfm_values "$tmp/amb.pfm" | awk '{ n++; if ($1 + 0 == 3.4028235e+38 || $1 ~ /3\.4028235e\+38/) m++ } END { printf "%d of %d", m, n; exit m != n }') &&
+        ok || bad "ambient overflow saturates to FLT_MAX: $res"
+else
+    bad "ambient overflow render exit $rc"
 fi
 
 echo "cli: $passed passed, $failed failed"
