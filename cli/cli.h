@@ -214,12 +214,14 @@ int cli_warp_main(int argc, char **argv);
  * cli_install_handlers: SIGINT, SIGTERM and SIGHUP set the flag that
  * cli_interrupted() reads and cli_cancel_flag() hands to the renderer (a
  * second one exits 1 at once); SIGXFSZ is ignored. False when sigaction
- * fails. cli_save is uvt_image_save with those three signals blocked, so
- * none can end the process while the temporary output file exists. */
+ * fails. cli_save and cli_save_check are uvt_image_save and
+ * uvt_image_save_check with those three signals blocked, so none can end
+ * the process while a temporary output file exists. */
 bool cli_install_handlers(void);
 bool cli_interrupted(void);
 const volatile int *cli_cancel_flag(void);
 uvt_status cli_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag);
+uvt_status cli_save_check(const char *path, int width, int height, int channels, uvt_diag *diag);
 
 /* "double" or "float" and the image backend, for --version and `info`. */
 const char *cli_backend_name(void);

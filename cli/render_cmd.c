@@ -161,7 +161,7 @@ int cli_render_main(int argc, char **argv)
         camera.height = ra.height;
     }
     memset(&diag, 0, sizeof diag);
-    st = uvt_image_save_check(ra.out, camera.width, camera.height, 3, &diag);
+    st = cli_save_check(ra.out, camera.width, camera.height, 3, &diag);
     if (st != UVT_OK) {
         report(ra.out, &diag, st);
         uvt_renderer_free(renderer);

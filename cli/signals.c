@@ -57,16 +57,29 @@ bool cli_interrupted(void) { return interrupted != 0; }
 
 const volatile int *cli_cancel_flag(void) { return (const volatile int *)&interrupted; }
 
-uvt_status cli_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag)
+/* Runs uvt_image_save (img not NULL) or uvt_image_save_check (img NULL:
+ * it too creates and removes a temporary file) with the stop signals
+ * blocked. Only this thread runs then (the render's workers are joined). */
+static uvt_status blocked(const char *path, const uvt_image *img, unsigned flags, int w, int h,
+                          int c, uvt_diag *diag)
 {
     sigset_t block, old;
     uvt_status st;
     size_t k;
     sigemptyset(&block);
     for (k = 0; k < sizeof stop_signals / sizeof stop_signals[0]; k++) sigaddset(&block, stop_signals[k]);
-    /* Only this thread runs now (the render's workers have been joined). */
     (void)pthread_sigmask(SIG_BLOCK, &block, &old);
-    st = uvt_image_save(path, img, flags, diag);
+    st = img ? uvt_image_save(path, img, flags, diag) : uvt_image_save_check(path, w, h, c, diag);
     (void)pthread_sigmask(SIG_SETMASK, &old, NULL);
     return st;
+}
+
+uvt_status cli_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag)
+{
+    return blocked(path, img, flags, 0, 0, 0, diag);
+}
+
+uvt_status cli_save_check(const char *path, int width, int height, int channels, uvt_diag *diag)
+{
+    return blocked(path, NULL, 0, width, height, channels, diag);
 }

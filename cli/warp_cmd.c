@@ -93,7 +93,7 @@ int cli_warp_main(int argc, char **argv)
     map.clip = wa.have_background;
 
     memset(&diag, 0, sizeof diag);
-    st = uvt_image_save_check(wa.out, out_w, out_h, in.channels, &diag);
+    st = cli_save_check(wa.out, out_w, out_h, in.channels, &diag);
     if (st != UVT_OK) {
         if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
         if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));

@@ -1296,6 +1296,185 @@ static void test_with_oiio(void)
     CHECK_INT(count_temp_files(tmpdir), 0);
 }
 
+/* ---- files that are not regular, output destinations, format limits --- */
+
+/* Non-regular inputs are refused before anything is read: a FIFO (which
+ * would block the open or the read), a device behind an image name
+ * (/dev/zero never ends), whatever the format. */
+static void test_non_regular_inputs(void)
+{
+    static const char *const names[] = {"fifo.ppm", "fifo.png", "zero.ppm", "zero.png", "null.pfm"};
+    uvt_image img = {0, 0, 0, NULL};
+    uvt_diag diag;
+    size_t k;
+    CHECK(mkfifo(tpath("fifo.ppm"), 0666) == 0);
+    CHECK(mkfifo(tpath("fifo.png"), 0666) == 0);
+    CHECK(symlink("/dev/zero", tpath("zero.ppm")) == 0);
+    CHECK(symlink("/dev/zero", tpath("zero.png")) == 0);
+    CHECK(symlink("/dev/null", tpath("null.pfm")) == 0);
+    for (k = 0; k < sizeof names / sizeof names[0]; k++) {
+        const char *want = names[k][0] == 'f' ? "not a regular file (a FIFO)"
+                                              : "not a regular file (a character device)";
+        memset(&diag, 0, sizeof diag);
+        CHECK_INT(uvt_image_load(tpath(names[k]), 0, &img, &diag), UVT_ERR_IO);
+        CHECK(img.data == NULL && img.width == 0);
+        if (!CHECK(strstr(diag.message, want) != NULL))
+            fprintf(stderr, "    %s: got \"%s\", want \"%s\"\n", names[k], diag.message, want);
+        CHECK_STR(diag.file, tpath(names[k]));
+        catalogue_size++;
+    }
+    /* A directory reads as one, with the system's words. */
+    memset(&diag, 0, sizeof diag);
+    CHECK(mkdir(tpath("d.png"), 0777) == 0);
+    CHECK_FAILS(uvt_image_load(tpath("d.png"), 0, &img, &diag), img, diag, UVT_ERR_IO,
+                "a directory, not a file");
+    for (k = 0; k < sizeof names / sizeof names[0]; k++) unlink(tpath(names[k]));
+    rmdir(tpath("d.png"));
+}
+
+/* Where uvt_image_save and uvt_image_save_check may write (OUTPUT FILES in
+ * imageio.h). */
+static void test_output_destinations(void)
+{
+    uvt_image img;
+    uvt_diag diag;
+    struct stat st;
+    char longname[300], path[900];
+    size_t n;
+    make_F(&img, 3);
+
+    /* A FIFO, a device, a directory: refused, left as they were. */
+    CHECK(mkfifo(tpath("out_fifo.ppm"), 0666) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("out_fifo.ppm"), &img, 0, &diag), UVT_ERR_IO);
+    CHECK(strstr(diag.message, "not a regular file (a FIFO)") != NULL);
+    CHECK(lstat(tpath("out_fifo.ppm"), &st) == 0 && S_ISFIFO(st.st_mode));
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save_check(tpath("out_fifo.ppm"), 6, 5, 3, &diag), UVT_ERR_IO);
+    CHECK(symlink("/dev/null", tpath("out_null.ppm")) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("out_null.ppm"), &img, 0, &diag), UVT_ERR_IO);
+    CHECK(strstr(diag.message, "not a regular file (a character device)") != NULL);
+    CHECK(lstat(tpath("out_null.ppm"), &st) == 0 && S_ISLNK(st.st_mode));
+    CHECK(mkdir(tpath("out_dir.c"), 0777) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save_check(tpath("out_dir.c"), 6, 5, 3, &diag), UVT_ERR_IO);
+    if (!CHECK(strstr(diag.message, "a directory") != NULL))
+        fprintf(stderr, "    got \"%s\"\n", diag.message);
+
+    /* A link is followed: the target is replaced, the link stays a link. */
+    write_bytes(tpath("target.ppm"), "old", 3);
+    CHECK(symlink("target.ppm", tpath("link.ppm")) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("link.ppm"), &img, 0, &diag), UVT_OK);
+    CHECK(lstat(tpath("link.ppm"), &st) == 0 && S_ISLNK(st.st_mode));
+    CHECK(stat(tpath("target.ppm"), &st) == 0 && st.st_size == 11 + 6 * 5 * 3); /* "P6\n6 5\n255\n" + RGB */
+    CHECK(symlink("nowhere.ppm", tpath("dangling.ppm")) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("dangling.ppm"), &img, 0, &diag), UVT_ERR_IO);
+    CHECK(strstr(diag.message, "cannot follow the symbolic link") != NULL);
+
+    /* The permission bits of a replaced file are kept (0640 here), set
+     * after the data are written. */
+    CHECK(chmod(tpath("target.ppm"), 0640) == 0);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("target.ppm"), &img, 0, &diag), UVT_OK);
+    CHECK(stat(tpath("target.ppm"), &st) == 0 && (st.st_mode & 07777) == 0640);
+    /* A read-only one is refused (root may write anything: not testable
+     * as root). */
+    if (geteuid() != 0) {
+        CHECK(chmod(tpath("target.ppm"), 0444) == 0);
+        memset(&diag, 0, sizeof diag);
+        CHECK_INT(uvt_image_save_check(tpath("target.ppm"), 6, 5, 3, &diag), UVT_ERR_IO);
+        CHECK(strstr(diag.message, "read-only") != NULL);
+        CHECK_INT(uvt_image_save(tpath("target.ppm"), &img, 0, &diag), UVT_ERR_IO);
+    }
+
+    /* Names of 237 to 255 bytes (NAME_MAX): the temporary name is cut to
+     * fit, and no message names it. */
+    for (n = 237; n <= 255; n += 18) {
+        memset(longname, 'q', n - 4);
+        memcpy(longname + n - 4, ".ppm", 5);
+        snprintf(path, sizeof path, "%s/%s", tmpdir, longname);
+        memset(&diag, 0, sizeof diag);
+        CHECK_INT(uvt_image_save_check(path, 6, 5, 3, &diag), UVT_OK);
+        CHECK_INT(uvt_image_save(path, &img, 0, &diag), UVT_OK);
+        CHECK(stat(path, &st) == 0 && S_ISREG(st.st_mode));
+        unlink(path);
+    }
+    /* A missing folder: the message names the user's path, not a
+     * temporary one. */
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save_check(tpath("nope/x.ppm"), 6, 5, 3, &diag), UVT_ERR_IO);
+    CHECK_STR(diag.file, tpath("nope/x.ppm"));
+    CHECK(strstr(diag.message, ".tmp-") == NULL);
+    /* Format limits, known before any pixel: JPEG is at most 65500 a side
+     * (only with OpenImageIO; without, the format itself is missing). */
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save_check(tpath("wide.jpg"), 65501, 1, 3, &diag),
+              uvt_imageio_has_oiio() ? UVT_ERR_LIMIT : UVT_ERR_UNSUPPORTED);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save_check(tpath("wide.ppm"), 65536, 1, 3, &diag), UVT_OK);
+    CHECK_INT(uvt_image_save_check(tpath("bad.ppm"), 0, 1, 3, &diag), UVT_ERR_ARG);
+
+    unlink(tpath("out_fifo.ppm"));
+    unlink(tpath("out_null.ppm"));
+    rmdir(tpath("out_dir.c"));
+    unlink(tpath("link.ppm"));
+    unlink(tpath("dangling.ppm"));
+    chmod(tpath("target.ppm"), 0644);
+    unlink(tpath("target.ppm"));
+    uvt_image_free(&img);
+    CHECK_INT(count_temp_files(tmpdir), 0);
+}
+
+/* With OpenImageIO: NaN and infinite texels in EXR are rejected with their
+ * position, as in PFM; a truncated JPEG is an error, not a grey tail. */
+static void test_oiio_damaged(void)
+{
+    uvt_image img, back = {0, 0, 0, NULL};
+    uvt_diag diag;
+    unsigned char *bytes;
+    size_t size;
+    int x, y;
+    CHECK_INT(uvt_image_new(&img, 3, 2, 3), UVT_OK);
+    img.data[(1 * 3 + 2) * 3 + 1] = (float)NAN; /* texel (2, 1), channel 1 */
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_save(tpath("nan.exr"), &img, 0, &diag), UVT_OK);
+    memset(&diag, 0, sizeof diag);
+    CHECK_FAILS(uvt_image_load(tpath("nan.exr"), 0, &back, &diag), back, diag, UVT_ERR_FORMAT,
+                "texel (2, 1) channel 1 is NaN");
+    img.data[(1 * 3 + 2) * 3 + 1] = 0.0f;
+    img.data[0] = (float)-INFINITY;
+    CHECK_INT(uvt_image_save(tpath("inf.exr"), &img, 0, &diag), UVT_OK);
+    memset(&diag, 0, sizeof diag);
+    CHECK_FAILS(uvt_image_load(tpath("inf.exr"), 0, &back, &diag), back, diag, UVT_ERR_FORMAT,
+                "texel (0, 0) channel 0 is infinite");
+    uvt_image_free(&img);
+
+    /* A 256 x 256 JPEG of noise-like values, cut in half. */
+    CHECK_INT(uvt_image_new(&img, 256, 256, 3), UVT_OK);
+    for (y = 0; y < 256; y++)
+        for (x = 0; x < 256 * 3; x++)
+            img.data[(size_t)y * 768 + (size_t)x] = (float)((x * 37 + y * 91) % 256) / 255.0f;
+    CHECK_INT(uvt_image_save(tpath("whole.jpg"), &img, 0, &diag), UVT_OK);
+    bytes = slurp(tpath("whole.jpg"), &size);
+    CHECK(bytes != NULL && size > 1000);
+    if (bytes) write_bytes(tpath("half.jpg"), bytes, size / 2);
+    free(bytes);
+    memset(&diag, 0, sizeof diag);
+    CHECK_INT(uvt_image_load(tpath("whole.jpg"), 0, &back, &diag), UVT_OK);
+    uvt_image_free(&back);
+    memset(&diag, 0, sizeof diag);
+    CHECK_FAILS(uvt_image_load(tpath("half.jpg"), 0, &back, &diag), back, diag, UVT_ERR_FORMAT,
+                "damaged or missing data");
+    uvt_image_free(&img);
+    unlink(tpath("nan.exr"));
+    unlink(tpath("inf.exr"));
+    unlink(tpath("whole.jpg"));
+    unlink(tpath("half.jpg"));
+}
+
 int main(void)
 {
     double worst_ppm, worst_raw;
@@ -1322,8 +1501,11 @@ int main(void)
     test_bad_binary_and_files();
     printf("bad-input catalogue: %d cases\n", catalogue_size);
     test_atomic_save();
+    test_non_regular_inputs();
+    test_output_destinations();
     if (uvt_imageio_has_oiio()) {
         test_with_oiio();
+        test_oiio_damaged();
     } else {
         printf("SKIP OpenImageIO tests: this build has no OpenImageIO\n");
         test_without_oiio();
