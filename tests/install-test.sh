@@ -2,6 +2,9 @@
 # install-test.sh - installs uvtrace into a temporary DESTDIR, compiles and
 # runs a program against it with pkg-config (static and shared), uninstalls,
 # and checks that nothing is left. Prints "install: N passed, N failed".
+# With OpenImageIO, also: the module is installed beside the library, the
+# installed command and both programs read a PNG through it, and neither
+# libuvtrace nor the command needs OpenImageIO or libstdc++ at link time.
 set -u
 make=${MAKE:-make}
 tmp=$(mktemp -d) || exit 1
@@ -22,10 +25,23 @@ cat > "$tmp/prog.c" <<'EOC'
 #include <stdio.h>
 #include <string.h>
 #include <uvtrace.h>
-int main(void)
+int main(int argc, char **argv)
 {
     uvt_sphere s = { { 0, 0, 0 }, 1 };
     uvt_vec2 uv = uvt_sphere_uv(s, uvt_v3(1, 0, 0));
+    if (argc > 1) { /* read an image: "W x H x C" or the error */
+        uvt_image img;
+        uvt_diag d;
+        char msg[1024];
+        memset(&d, 0, sizeof d);
+        if (uvt_image_load(argv[1], 0, &img, &d) != UVT_OK) {
+            printf("%s\n", uvt_diag_format(&d, msg, sizeof msg));
+            return 1;
+        }
+        printf("%d x %d x %d\n", img.width, img.height, img.channels);
+        uvt_image_free(&img);
+        return 0;
+    }
     printf("%s %.2f %.2f\n", uvt_version(), (double)uv.x, (double)uv.y);
     return strcmp(uvt_version(), UVT_VERSION_STRING) != 0 || uvt_real_size() != (int)sizeof(uvt_real);
 }
@@ -52,6 +68,37 @@ if cc -std=c99 $cflags "$tmp/prog.c" -o "$tmp/prog_static" "$tmp/root$prefix/lib
 if cc -std=c99 $cflags "$tmp/prog.c" -o "$tmp/prog_shared" $(pc --libs) >"$tmp/log" 2>&1 \
    && LD_LIBRARY_PATH="$tmp/root$prefix/lib" "$tmp/prog_shared" > "$tmp/out2"; then ok; else cat "$tmp/log"; bad "shared link through pkg-config"; fi
 grep -q ' 0.50 0.50$' "$tmp/out" 2>/dev/null && ok || bad "installed program's output ($(cat "$tmp/out" 2>/dev/null))"
+
+# No link-time OpenImageIO or C++ runtime, whatever the build.
+lib="$tmp/root$prefix/lib"
+bin="$tmp/root$prefix/bin/uvtrace"
+needs=$(readelf -d "$lib/libuvtrace.so" "$bin" 2>/dev/null | grep NEEDED | grep -Ei 'OpenImageIO|stdc\+\+')
+if command -v readelf >/dev/null 2>&1; then
+    [ -z "$needs" ] && ok || bad "libuvtrace.so or uvtrace needs at link time: $needs"
+fi
+if grep -v '^#' "$pcdir/uvtrace.pc" | grep -Eq 'OpenImageIO|stdc\+\+'; then
+    bad "uvtrace.pc names OpenImageIO or libstdc++"
+else
+    ok
+fi
+if "$bin" --version | grep -q OpenImageIO; then
+    # The module beside the library; the installed command, a program
+    # linked with the shared library and one linked statically (installed
+    # into bin/, as a program would be) read a PNG through it.
+    mod=$(ls "$lib" | grep '^libuvtrace-oiio\.so\.' | head -n 1)
+    [ -n "$mod" ] && ok || bad "the OpenImageIO module is installed in $lib"
+    top=$(cd "$(dirname "$0")/.." && pwd)
+    if "$bin" warp "$top/textures/ppm/checker_8x8.ppm" "$tmp/c.png" --affine 1 0 0 0 1 0 >"$tmp/log" 2>&1 &&
+        "$bin" warp "$tmp/c.png" "$tmp/c.ppm" --affine 1 0 0 0 1 0 >>"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "installed uvtrace writes and reads a PNG"; fi
+    out=$(LD_LIBRARY_PATH="$lib" "$tmp/prog_shared" "$tmp/c.png" 2>&1)
+    [ "$out" = "8 x 8 x 3" ] && ok || bad "shared-linked program reads a PNG: $out"
+    cp "$tmp/prog_static" "$tmp/root$prefix/bin/prog_static"
+    out=$("$tmp/root$prefix/bin/prog_static" "$tmp/c.png" 2>&1)
+    [ "$out" = "8 x 8 x 3" ] && ok || bad "static-linked program reads a PNG: $out"
+    rm -f "$tmp/root$prefix/bin/prog_static"
+    out=$(UVT_OIIO_MODULE="$tmp/none.so" LD_LIBRARY_PATH="$lib" "$tmp/prog_shared" "$tmp/c.png" 2>&1)
+    case $out in *"PNG files need OpenImageIO"*"make deps"*) ok ;; *) bad "module missing: $out" ;; esac
+fi
 
 if $make --no-print-directory -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall"; fi
 left=$(find "$tmp/root" -type f -o -type l | head -n 5)
