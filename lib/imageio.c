@@ -220,6 +220,7 @@ static uvt_status read_whole_file(const char *path, unsigned char **out, size_t 
     return UVT_OK;
 }
 
+#if UVT__HAVE_OIIO
 /* The same rule for every format as the PFM reader's: a NaN or infinite
  * value is rejected with its position (OpenImageIO passes EXR and HDR
  * values through as stored). */
@@ -237,6 +238,8 @@ static uvt_status check_finite(const char *path, const uvt_image *img, uvt_diag 
         }
     return UVT_OK;
 }
+
+#endif
 
 #if UVT__HAVE_OIIO
 /* OpenImageIO gives k / (2^n - 1) for integer files; decode the sRGB curve
@@ -282,7 +285,16 @@ uvt_status uvt_image_load(const char *path, unsigned flags, uvt_image *img, uvt_
         free(bytes);
         return s;
     }
-#if UVT__HAVE_OIIO
+#if !UVT__HAVE_OIIO
+    if (kind == EXT_OIIO8 || kind == EXT_OIIOFLOAT) {
+        /* The file itself first, as with OpenImageIO: a missing file, a
+         * directory or a FIFO says so; a real one needs OpenImageIO. */
+        int fd;
+        unsigned long long size;
+        if ((s = uvt__open_regular(path, &fd, &size, diag))) return s;
+        close(fd);
+    }
+#else
     if (kind == EXT_OIIO8 || kind == EXT_OIIOFLOAT) {
         char msg[512];
         int fd, int_bits = 0;
