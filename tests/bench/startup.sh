@@ -4,8 +4,11 @@
 # --help, a 64 x 48 render of a scene with one PPM texture to a PPM, and a
 # warp of a PPM to a PPM. Prints, per job, the median wall time of N runs
 # (default 15) in milliseconds and the largest maximum resident set size
-# (GNU time's %M) in MiB. Not a test: it asserts nothing. A PNG row (the
-# first use of OpenImageIO) is added when the command can write PNG.
+# (GNU time's %M) in MiB, and, with valgrind, the instructions of one run
+# (callgrind's Ir: unlike wall time, it does not depend on the machine's
+# load; the wall time of render and warp includes the fsync of the output).
+# Not a test: it asserts nothing. A PNG row (the first use of OpenImageIO)
+# is added when the command can write PNG.
 set -u
 uvt=${1:?usage: tests/bench/startup.sh UVTRACE [N]}
 n=${2:-15}
@@ -42,9 +45,14 @@ run() { # NAME ARGS...: median ms over n runs, max RSS
     done
     ms=$(sort -n "$tmp/t" | awk '{ v[NR] = $1 } END { m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.1f", m / 1000 }')
     rss=$(sort -n "$tmp/m" | tail -n 1 | awk '{ printf "%.1f", $1 / 1024 }')
-    printf '%-22s %8s ms %8s MiB\n' "$name" "$ms" "${rss:-?}"
+    ir=?
+    if command -v valgrind >/dev/null 2>&1; then
+        ir=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null "$uvt" "$@" 2>&1 >/dev/null |
+            awk '/Collected/ { printf "%.2f M", $4 / 1e6 }')
+    fi
+    printf '%-22s %8s ms %8s MiB %14s\n' "$name" "$ms" "${rss:-?}" "$ir"
 }
-printf '%-22s %11s %12s   (median of %d runs, largest max RSS)\n' job "wall" "max RSS" "$n"
+printf '%-22s %11s %12s %14s   (median of %d runs, largest max RSS, instructions)\n' job "wall" "max RSS" "Ir" "$n"
 run "--version" --version
 run "--help" --help
 run "render 64x48 .ppm" render "$tmp/small.scene" -o "$tmp/out.ppm" --quiet
