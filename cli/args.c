@@ -34,6 +34,13 @@ static const char render_help[] =
     "                                      divided by the largest depth)\n"
     "                         barycentric  (s, t, w) on triangles, (alpha, beta, 0)\n"
     "                                      on quads\n"
+    "                         lod          the MIP level of the texture lookup\n"
+    "                                      (8-bit files: one colour per level,\n"
+    "                                      0 dark blue, 1 blue, 2 cyan, 3 green,\n"
+    "                                      4 yellow, 5 orange, 6 red, 7 magenta,\n"
+    "                                      8 and more white)\n"
+    "  -f, --filter NAME    texture filter for every material, overriding the\n"
+    "                       scene: nearest, bilinear, trilinear or ewa\n"
     "      --size WxH       image size, overriding the scene's camera (default:\n"
     "                       the camera's 'size')\n"
     "  -q, --quiet          no progress bar and no summary line\n"
@@ -54,6 +61,7 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
     ra->spp = 1;
     ra->threads = 0;
     ra->aov = UVT_AOV_COLOR;
+    ra->filter = -1;
     cli_args_begin(&a, "render", argc, argv);
     while (cli_args_next(&a)) {
         cli_match_result m;
@@ -80,8 +88,17 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
             if (!uvt_aov_parse(v[0], &ra->aov))
                 return cli_usage("render",
-                                 "--aov: unknown '%s' (color, uv, normal, depth or barycentric)",
+                                 "--aov: unknown '%s' (color, uv, normal, depth, barycentric or lod)",
                                  v[0]);
+            continue;
+        }
+        if ((m = cli_match(&a, "--filter", "-f", 1, v)) != CLI_NO_MATCH) {
+            uvt_filter f;
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            if (!uvt_filter_parse(v[0], &f))
+                return cli_usage("render", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)",
+                                 v[0]);
+            ra->filter = (int)f;
             continue;
         }
         if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {

@@ -119,6 +119,7 @@ typedef struct cli_render_args {
     int threads;        /* 0..4096, 0 = one per core (default) */
     int width, height;  /* --size, or 0 x 0: the scene camera's */
     uvt_aov aov;        /* default UVT_AOV_COLOR */
+    int filter;         /* --filter: a uvt_filter for every material, or -1 (default) */
     bool quiet;
 } cli_render_args;
 

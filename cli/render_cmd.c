@@ -9,7 +9,9 @@
  *                    data AOVs (uv, normal, barycentric) written raw, so an
  *                    8-bit red of k means u = k / 255 (not sRGB-encoded);
  *                    depth divided by the largest finite depth in the image
- *                    (the background, depth 0, stays black), also raw.
+ *                    (the background, depth 0, stays black), also raw; the
+ *                    lod AOV colour-coded, one colour per MIP level
+ *                    (lod_colors below), blended linearly between levels.
  *
  * Nothing is written unless the render finished: a SIGINT or SIGTERM sets
  * the renderer's cancel flag, the render stops at the next tile, and the
@@ -177,6 +179,39 @@ static void normalize_depth(uvt_image *img)
     }
 }
 
+/* For 8-bit output of the lod AOV: the classic picture of coloured MIP
+ * levels. Level k gets lod_colors[k] (raw values), a fractional level the
+ * linear blend of its two neighbours; level 8 and above is white. */
+static const float lod_colors[][3] = {
+    {0.0f, 0.0f, 0.5f}, /* 0 dark blue: the full-resolution texture */
+    {0.0f, 0.3f, 1.0f}, /* 1 blue */
+    {0.0f, 0.8f, 0.8f}, /* 2 cyan */
+    {0.0f, 0.8f, 0.0f}, /* 3 green */
+    {0.9f, 0.9f, 0.0f}, /* 4 yellow */
+    {1.0f, 0.5f, 0.0f}, /* 5 orange */
+    {0.9f, 0.0f, 0.0f}, /* 6 red */
+    {0.8f, 0.0f, 0.8f}, /* 7 magenta */
+    {1.0f, 1.0f, 1.0f}  /* 8 and more: white */
+};
+
+static void colorize_lod(uvt_image *img)
+{
+    size_t k, n = (size_t)img->width * (size_t)img->height, last = sizeof lod_colors / sizeof lod_colors[0] - 1;
+    for (k = 0; k < n; k++) {
+        float *px = img->data + k * (size_t)img->channels, lod = px[0];
+        size_t i;
+        float f;
+        int c;
+        if (!(lod > 0)) lod = 0;
+        if (lod > (float)last) lod = (float)last;
+        i = (size_t)lod;
+        if (i >= last) i = last - 1;
+        f = lod - (float)i;
+        for (c = 0; c < 3 && c < img->channels; c++)
+            px[c] = lod_colors[i][c] + f * (lod_colors[i + 1][c] - lod_colors[i][c]);
+    }
+}
+
 /* ---- The command ----------------------------------------------------------- */
 
 int cli_render_main(int argc, char **argv)
@@ -211,6 +246,10 @@ int cli_render_main(int argc, char **argv)
         if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
         cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
         return CLI_EXIT_FAIL;
+    }
+    if (ra.filter >= 0) {
+        size_t i;
+        for (i = 0; i < scene.n_materials; i++) scene.materials[i].sampler.filter = (uvt_filter)ra.filter;
     }
     st = uvt_renderer_new(&scene, &renderer);
     if (st != UVT_OK) {
@@ -252,6 +291,7 @@ int cli_render_main(int argc, char **argv)
         flags = 0;
         if (ra.aov != UVT_AOV_COLOR) flags = UVT_IO_RAW;
         if (ra.aov == UVT_AOV_DEPTH && !is_float) normalize_depth(&img);
+        if (ra.aov == UVT_AOV_LOD && !is_float) colorize_lod(&img);
         memset(&diag, 0, sizeof diag);
         st = uvt_image_save(ra.out, &img, flags, &diag);
         if (st != UVT_OK) {

@@ -11,7 +11,8 @@
  *
  * plus warp.h (the chapter's inverse-mapping image warp), imageio.h (image
  * files), and for whole scenes scene.h (what a scene holds, and its file
- * format), obj.h (OBJ meshes) and render.h (camera, BVH, shading, AOVs).
+ * format), obj.h (OBJ meshes), render.h (camera, BVH, shading, AOVs) and
+ * footprint.h (how much texture a pixel covers, for filtered lookups).
  *
  * CONVENTIONS - stated here once, and tested in tests/test_conventions.c.
  *
@@ -68,5 +69,6 @@
 #include "uvtrace/scene.h"
 #include "uvtrace/obj.h"
 #include "uvtrace/render.h"
+#include "uvtrace/footprint.h"
 
 #endif

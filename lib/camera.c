@@ -1,41 +1,92 @@
 /* camera.c - the pinhole camera: continuous pixel position -> primary ray,
- * the first step of the pipeline (pixel -> ray). The formulas, worked
- * numbers and the fallbacks for degenerate cameras are documented at the top
- * of uvtrace/render.h. */
+ * the first step of the pipeline (pixel -> ray), and the ray's
+ * differentials (how its direction changes from one pixel to the next). The
+ * formulas, worked numbers and the fallbacks for degenerate cameras are
+ * documented at the top of uvtrace/render.h and above
+ * uvt_camera_ray_differential in uvtrace/scene.h. */
 #include "uvtrace/scene.h"
 
-uvt_ray uvt_camera_ray(const uvt_camera *cam, uvt_real px, uvt_real py)
+/* The camera's orthonormal frame and image-plane half sizes, with the
+ * fallbacks of render.h applied. */
+typedef struct camera_frame {
+    uvt_vec3 w, right, up;
+    uvt_real half_w, half_h;
+    uvt_real width, height;
+} camera_frame;
+
+static camera_frame frame_of(const uvt_camera *cam)
 {
-    uvt_vec3 w, right, up, dir;
-    uvt_real vfov = cam->vfov_deg, half_h, half_w, sx, sy;
+    camera_frame f;
+    uvt_real vfov = cam->vfov_deg;
     int width = cam->width > 0 ? cam->width : 1;
     int height = cam->height > 0 ? cam->height : 1;
 
     /* View direction; eye == look_at has none, so look down -z. */
-    w = uvt_v3_normalize(uvt_v3_sub(cam->look_at, cam->eye));
-    if (uvt_v3_is_zero(w)) w = uvt_v3(0, 0, -1);
+    f.w = uvt_v3_normalize(uvt_v3_sub(cam->look_at, cam->eye));
+    if (uvt_v3_is_zero(f.w)) f.w = uvt_v3(0, 0, -1);
 
     /* right = w x up; when up is zero, non-finite or parallel to w the cross
      * product vanishes (or is NaN, which normalize turns into zero): fall
      * back to +y, or to -z when w is within about 25 degrees of the y axis,
      * which is then far from parallel to w. */
-    right = uvt_v3_normalize(uvt_v3_cross(w, cam->up));
-    if (uvt_v3_is_zero(right)) {
-        uvt_vec3 alt = uvt_abs(w.y) > UVT_R(0.9) ? uvt_v3(0, 0, -1) : uvt_v3(0, 1, 0);
-        right = uvt_v3_normalize(uvt_v3_cross(w, alt));
+    f.right = uvt_v3_normalize(uvt_v3_cross(f.w, cam->up));
+    if (uvt_v3_is_zero(f.right)) {
+        uvt_vec3 alt = uvt_abs(f.w.y) > UVT_R(0.9) ? uvt_v3(0, 0, -1) : uvt_v3(0, 1, 0);
+        f.right = uvt_v3_normalize(uvt_v3_cross(f.w, alt));
     }
-    up = uvt_v3_cross(right, w); /* unit: right and w are orthonormal */
+    f.up = uvt_v3_cross(f.right, f.w); /* unit: right and w are orthonormal */
 
     if (!(vfov > 0 && vfov < 180)) vfov = 45;
-    half_h = uvt_tan(vfov * (UVT_PI / 360));
-    half_w = half_h * ((uvt_real)width / (uvt_real)height);
+    f.half_h = uvt_tan(vfov * (UVT_PI / 360));
+    f.half_w = f.half_h * ((uvt_real)width / (uvt_real)height);
+    f.width = (uvt_real)width;
+    f.height = (uvt_real)height;
+    return f;
+}
 
-    /* Image plane at distance 1: x from -half_w (left) to +half_w, y from
-     * +half_h (top row, py = 0) to -half_h (py = height). */
-    sx = (2 * px / (uvt_real)width - 1) * half_w;
-    sy = (1 - 2 * py / (uvt_real)height) * half_h;
-    dir = uvt_v3_normalize(
-        uvt_v3_add(w, uvt_v3_add(uvt_v3_scale(right, sx), uvt_v3_scale(up, sy))));
-    if (uvt_v3_is_zero(dir)) dir = w;
+/* The unnormalized direction w + sx right + sy up through (px, py): the
+ * image plane at distance 1, x from -half_w (left) to +half_w, y from
+ * +half_h (top row, py = 0) to -half_h (py = height). */
+static uvt_vec3 plane_point(const camera_frame *f, uvt_real px, uvt_real py)
+{
+    uvt_real sx = (2 * px / f->width - 1) * f->half_w;
+    uvt_real sy = (1 - 2 * py / f->height) * f->half_h;
+    return uvt_v3_add(f->w, uvt_v3_add(uvt_v3_scale(f->right, sx), uvt_v3_scale(f->up, sy)));
+}
+
+uvt_ray uvt_camera_ray(const uvt_camera *cam, uvt_real px, uvt_real py)
+{
+    camera_frame f = frame_of(cam);
+    uvt_vec3 dir = uvt_v3_normalize(plane_point(&f, px, py));
+    if (uvt_v3_is_zero(dir)) dir = f.w;
     return uvt_ray_make(cam->eye, dir);
+}
+
+/* D = d / |d| with d = w + sx right + sy up. Differentiating,
+ *     dD = (dd - D (D . dd)) / |d|,
+ * the part of dd perpendicular to D, over |d| (Igehy 1999, eq. 9 for a
+ * normalized direction); dd/dpx = (2 half_w / width) right and
+ * dd/dpy = -(2 half_h / height) up, since sx and sy are linear in px, py. */
+uvt_ray_differential uvt_camera_ray_differential(const uvt_camera *cam, uvt_real px, uvt_real py)
+{
+    camera_frame f = frame_of(cam);
+    uvt_ray_differential rd;
+    uvt_vec3 d = plane_point(&f, px, py), dir = uvt_v3_normalize(d);
+    uvt_vec3 ddx = uvt_v3_scale(f.right, 2 * f.half_w / f.width);
+    uvt_vec3 ddy = uvt_v3_scale(f.up, -2 * f.half_h / f.height);
+    uvt_real len = uvt_v3_length(d);
+
+    rd.dorigin_dx = uvt_v3(0, 0, 0);
+    rd.dorigin_dy = uvt_v3(0, 0, 0);
+    if (uvt_v3_is_zero(dir)) {
+        /* non-finite (px, py): the ray is w, and it has no neighbours */
+        rd.ray = uvt_ray_make(cam->eye, f.w);
+        rd.ddir_dx = uvt_v3(0, 0, 0);
+        rd.ddir_dy = uvt_v3(0, 0, 0);
+        return rd;
+    }
+    rd.ray = uvt_ray_make(cam->eye, dir);
+    rd.ddir_dx = uvt_v3_scale(uvt_v3_sub(ddx, uvt_v3_scale(dir, uvt_v3_dot(dir, ddx))), 1 / len);
+    rd.ddir_dy = uvt_v3_scale(uvt_v3_sub(ddy, uvt_v3_scale(dir, uvt_v3_dot(dir, ddy))), 1 / len);
+    return rd;
 }

@@ -13,6 +13,7 @@
 
 #include "bvh.h"
 #include "internal.h"
+#include "texfilter.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
@@ -24,11 +25,12 @@ struct uvt_renderer {
     uvt_real size;        /* max |coordinate| over all geometry, for epsilons */
     uvt_material default_material;
     uvt_bvh_stats stats;
+    uvt__texfilter tex;   /* MIP pyramids of filtered materials (texfilter.h) */
 };
 
 /* ---- names and options -------------------------------------------------- */
 
-static const char *const aov_names[] = {"color", "uv", "normal", "depth", "barycentric"};
+static const char *const aov_names[] = {"color", "uv", "normal", "depth", "barycentric", "lod"};
 
 const char *uvt_aov_name(uvt_aov aov)
 {
@@ -178,6 +180,8 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
     t0 = now_seconds();
     st = uvt__bvh_build(&r->bvh, scene, r->first_global);
     r->stats.build_seconds = now_seconds() - t0;
+    if (!st) st = uvt__texfilter_init(&r->tex, scene);
+    if (!st) st = uvt__texfilter_update(&r->tex, scene);
     if (st) {
         uvt_renderer_free(r);
         return st;
@@ -196,9 +200,16 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
 void uvt_renderer_free(uvt_renderer *r)
 {
     if (!r) return;
+    uvt__texfilter_free(&r->tex);
     uvt__bvh_free(&r->bvh);
     free(r->first_global);
     free(r);
+}
+
+uvt_status uvt_renderer_update_textures(uvt_renderer *r)
+{
+    if (!r) return UVT_ERR_ARG;
+    return uvt__texfilter_update(&r->tex, r->scene);
 }
 
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats)
@@ -326,18 +337,24 @@ static uvt_real wrap01(uvt_real x)
 #define uvt_pow pow
 #endif
 
+static const uvt_material *material_of(const uvt_renderer *r, const uvt_scene_hit *sh)
+{
+    return sh->material >= 0 ? &r->scene->materials[sh->material] : &r->default_material;
+}
+
 /* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). */
-static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh)
+static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_scene_hit *sh)
 {
     const uvt_scene *scene = r->scene;
-    const uvt_material *mat =
-        sh->material >= 0 ? &scene->materials[sh->material] : &r->default_material;
+    const uvt_material *mat = material_of(r, sh);
+    uvt_ray ray = rd->ray;
     uvt_vec3 albedo = mat->color, col, ng = sh->hit.normal, n = sh->shading_normal, view, p, o;
     uvt_real eps;
     size_t i;
 
     if (mat->texture >= 0) {
-        uvt_color tc = uvt_image_sample(&scene->textures[mat->texture].image, mat->sampler, sh->uv);
+        float lod;
+        uvt_color tc = uvt__texfilter_sample(&r->tex, scene, mat, sh, rd, &lod);
         albedo = uvt_v3_mul(albedo, uvt_v3(tc.r, tc.g, tc.b));
     }
     col = uvt_v3_mul(scene->ambient, albedo);
@@ -402,15 +419,18 @@ static uvt_vec3 finite_or_zero(uvt_vec3 c)
     return c;
 }
 
-uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
+uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+                                     uvt_aov aov)
 {
     uvt_scene_hit sh;
     uvt_vec3 c = uvt_v3(0, 0, 0);
-    if (!r) return c;
+    uvt_ray ray;
+    if (!r || !rd) return c;
+    ray = rd->ray;
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh))
         return aov == UVT_AOV_COLOR ? finite_or_zero(r->scene->background) : c;
     switch (aov) {
-    case UVT_AOV_COLOR: c = shade(r, ray, &sh); break;
+    case UVT_AOV_COLOR: c = shade(r, rd, &sh); break;
     case UVT_AOV_UV: c = uvt_v3(wrap01(sh.uv.x), wrap01(sh.uv.y), 0); break;
     case UVT_AOV_NORMAL:
         c = uvt_v3(UVT_R(0.5) + UVT_R(0.5) * sh.shading_normal.x,
@@ -426,8 +446,23 @@ uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
         if (sh.kind == UVT_KIND_TRIANGLE) c = sh.hit.coords;
         else if (sh.kind == UVT_KIND_QUAD) c = uvt_v3(sh.hit.coords.x, sh.hit.coords.y, 0);
         break;
+    case UVT_AOV_LOD: {
+        const uvt_material *mat = material_of(r, &sh);
+        float lod = 0;
+        if (mat->texture >= 0) (void)uvt__texfilter_sample(&r->tex, r->scene, mat, &sh, rd, &lod);
+        c = uvt_v3(lod, lod, lod);
+        break;
+    }
     }
     return finite_or_zero(c);
+}
+
+uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
+{
+    uvt_ray_differential rd;
+    memset(&rd, 0, sizeof rd);
+    rd.ray = ray;
+    return uvt_render_ray_differential(r, &rd, aov);
 }
 
 /* ---- sampling ----------------------------------------------------------- */
@@ -442,6 +477,21 @@ static uint64_t mix64(uint64_t z)
     return z ^ (z >> 31);
 }
 
+/* The strata of spp samples: gx = ceil(sqrt spp) columns, gy rows. */
+static void strata(int spp, int *gx_out, int *gy_out)
+{
+    int gx;
+    if (spp <= 1) {
+        *gx_out = *gy_out = 1;
+        return;
+    }
+    gx = (int)sqrt((double)spp);
+    while (gx * gx < spp) gx++;
+    while (gx > 1 && (gx - 1) * (gx - 1) >= spp) gx--;
+    *gx_out = gx;
+    *gy_out = (spp + gx - 1) / gx;
+}
+
 /* Sample k of pixel (x, y) in continuous pixel coordinates. */
 static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
 {
@@ -453,10 +503,7 @@ static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real
         *py = (uvt_real)y + UVT_R(0.5);
         return;
     }
-    gx = (int)sqrt((double)spp);
-    while (gx * gx < spp) gx++;
-    while (gx > 1 && (gx - 1) * (gx - 1) >= spp) gx--;
-    gy = (spp + gx - 1) / gx;
+    strata(spp, &gx, &gy);
     h = mix64(mix64(mix64((uint64_t)(uint32_t)x) ^ (uint64_t)(uint32_t)y) ^ (uint64_t)(uint32_t)k);
     /* 24-bit fractions: exact in float, so always < 1. */
     jx = (uvt_real)(h >> 40) * (UVT_R(1) / 16777216);
@@ -482,12 +529,24 @@ static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, u
                         int y, float rgb[3])
 {
     double sum[3] = {0, 0, 0};
-    int k;
+    int k, gx, gy;
+    strata(spp, &gx, &gy);
     for (k = 0; k < spp; k++) {
         uvt_real px, py;
         uvt_vec3 c;
+        uvt_ray_differential rd;
         sample_position(x, y, k, spp, &px, &py);
-        c = uvt_render_ray(r, uvt_camera_ray(cam, px, py), aov);
+        /* Each sample's filter covers its stratum, 1/gx by 1/gy pixels. */
+        rd = uvt_camera_ray_differential(cam, px, py);
+        if (gx > 1) {
+            rd.ddir_dx = uvt_v3_scale(rd.ddir_dx, 1 / (uvt_real)gx);
+            rd.dorigin_dx = uvt_v3_scale(rd.dorigin_dx, 1 / (uvt_real)gx);
+        }
+        if (gy > 1) {
+            rd.ddir_dy = uvt_v3_scale(rd.ddir_dy, 1 / (uvt_real)gy);
+            rd.dorigin_dy = uvt_v3_scale(rd.dorigin_dy, 1 / (uvt_real)gy);
+        }
+        c = uvt_render_ray_differential(r, &rd, aov);
         sum[0] += c.x;
         sum[1] += c.y;
         sum[2] += c.z;
@@ -580,7 +639,8 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     }
     if (camera->width < 1 || camera->height < 1) return UVT_ERR_ARG;
     if (opt->spp < 1 || opt->spp > UVT_RENDER_MAX_SPP || opt->threads < 0) return UVT_ERR_ARG;
-    if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_BARYCENTRIC) return UVT_ERR_ARG;
+    if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_LOD) return UVT_ERR_ARG;
+    if (uvt__texfilter_missing(&r->tex, r->scene)) return UVT_ERR_ARG;
     if (camera->width > UVT_IMAGE_MAX_DIM || camera->height > UVT_IMAGE_MAX_DIM) return UVT_ERR_LIMIT;
     st = uvt_image_new(out, camera->width, camera->height, 3);
     if (st) return st;

@@ -124,7 +124,11 @@ uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
     if (!scene || !sc_color_ok(m.color)) return UVT_ERR_ARG;
     if (m.texture != -1 && (m.texture < 0 || (size_t)m.texture >= scene->n_textures))
         return UVT_ERR_ARG;
-    if (m.sampler.filter != UVT_FILTER_NEAREST && m.sampler.filter != UVT_FILTER_BILINEAR)
+    if (m.sampler.filter != UVT_FILTER_NEAREST && m.sampler.filter != UVT_FILTER_BILINEAR &&
+        m.sampler.filter != UVT_FILTER_TRILINEAR && m.sampler.filter != UVT_FILTER_EWA)
+        return UVT_ERR_ARG;
+    if (!(m.sampler.max_anisotropy == 0 ||
+          (m.sampler.max_anisotropy >= 1 && m.sampler.max_anisotropy <= UVT_MAX_ANISOTROPY)))
         return UVT_ERR_ARG;
     if ((m.sampler.wrap_u != UVT_WRAP_REPEAT && m.sampler.wrap_u != UVT_WRAP_CLAMP &&
          m.sampler.wrap_u != UVT_WRAP_MIRROR) ||
@@ -905,9 +909,10 @@ static bool sc_wrap_word(const sc_token *t, uvt_wrap *w)
 
 static uvt_status sc_material(sc_parser *p, const sc_token *kw)
 {
-    static const char *const keys[] = {"color", "texture", "filter", "wrap", "specular", "shininess"};
+    static const char *const keys[] = {"color",    "texture",   "filter",    "wrap",
+                                       "specular", "shininess", "anisotropy"};
     uvt_material m = uvt_material_default();
-    bool seen[6] = {false, false, false, false, false, false};
+    bool seen[7] = {false, false, false, false, false, false, false};
     const sc_token *name, *t;
     int dup, index;
     uvt_status st = sc_name_token(p, kw, "material", &name);
@@ -918,9 +923,9 @@ static uvt_status sc_material(sc_parser *p, const sc_token *kw)
                        SC_SHOW(name), p->materials.items[dup].line);
     while ((t = sc_next(p)) != NULL) {
         int k, col;
-        for (k = 0; k < 6 && !sc_is(t, keys[k]); k++) {
+        for (k = 0; k < 7 && !sc_is(t, keys[k]); k++) {
         }
-        if (k == 6) return sc_unknown(p, t, "material parameter", keys, 6);
+        if (k == 7) return sc_unknown(p, t, "material parameter", keys, 7);
         if ((st = sc_once(p, t, &seen[k])) != UVT_OK) return st;
         if (k == 0) {
             st = sc_rgb(p, t, &m.color);
@@ -930,9 +935,11 @@ static uvt_status sc_material(sc_parser *p, const sc_token *kw)
             const sc_token *w = sc_next(p);
             if (sc_is(w, "nearest")) m.sampler.filter = UVT_FILTER_NEAREST;
             else if (sc_is(w, "bilinear")) m.sampler.filter = UVT_FILTER_BILINEAR;
+            else if (sc_is(w, "trilinear")) m.sampler.filter = UVT_FILTER_TRILINEAR;
+            else if (sc_is(w, "ewa")) m.sampler.filter = UVT_FILTER_EWA;
             else
                 return sc_fail(p, UVT_ERR_FORMAT, w ? w->col : sc_end_col(p),
-                               "expected 'nearest' or 'bilinear' after 'filter'");
+                               "expected 'nearest', 'bilinear', 'trilinear' or 'ewa' after 'filter'");
         } else if (k == 3) {
             const sc_token *w = sc_next(p);
             if (!sc_wrap_word(w, &m.sampler.wrap_u))
@@ -945,11 +952,18 @@ static uvt_status sc_material(sc_parser *p, const sc_token *kw)
             if (!st && !(m.specular >= 0))
                 return sc_fail(p, UVT_ERR_FORMAT, col, "specular must be >= 0, got %.*s",
                                SC_SHOW(&p->tok[p->pos - 1]));
-        } else {
+        } else if (k == 5) {
             st = sc_numbers(p, t, 1, &m.shininess, &col);
             if (!st && !(m.shininess > 0))
                 return sc_fail(p, UVT_ERR_FORMAT, col, "shininess must be > 0, got %.*s",
                                SC_SHOW(&p->tok[p->pos - 1]));
+        } else {
+            uvt_real a;
+            st = sc_numbers(p, t, 1, &a, &col);
+            if (!st && !(a >= 1 && a <= UVT_MAX_ANISOTROPY))
+                return sc_fail(p, UVT_ERR_FORMAT, col, "anisotropy must be from 1 to %d, got %.*s",
+                               UVT_MAX_ANISOTROPY, SC_SHOW(&p->tok[p->pos - 1]));
+            m.sampler.max_anisotropy = (float)a;
         }
         if (st) return st;
     }

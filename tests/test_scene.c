@@ -307,7 +307,16 @@ static const bad_case bad_cases[] = {
     {CAM "material m colour 1 0 0\n", UVT_ERR_FORMAT, 2, "colour", 0,
      "unknown material parameter 'colour' (did you mean 'color'?)"},
     {CAM "material m filter linear\n", UVT_ERR_FORMAT, 2, "linear", 0,
-     "expected 'nearest' or 'bilinear' after 'filter'"},
+     "expected 'nearest', 'bilinear', 'trilinear' or 'ewa' after 'filter'"},
+    {CAM "material m filter\n", UVT_ERR_FORMAT, 2, NULL, 18, "after 'filter'"},
+    {CAM "material m filter ewa anisotropy 0.5\n", UVT_ERR_FORMAT, 2, "0.5", 0,
+     "anisotropy must be from 1 to 64, got 0.5"},
+    {CAM "material m anisotropy 65\n", UVT_ERR_FORMAT, 2, "65", 0, "anisotropy must be from 1 to 64, got 65"},
+    {CAM "material m anisotropy\n", UVT_ERR_FORMAT, 2, "anisotropy", 0,
+     "expected 1 number after 'anisotropy', got 0"},
+    {CAM "material m anisotropy 4 anisotropy 4\n", UVT_ERR_FORMAT, 2, "anisotropy 4\n", 0, "second"},
+    {CAM "material m anisotropi 4\n", UVT_ERR_FORMAT, 2, "anisotropi", 0,
+     "unknown material parameter 'anisotropi' (did you mean 'anisotropy'?)"},
     {CAM "material m wrap clamp tile\n", UVT_ERR_FORMAT, 2, "tile", 0,
      "unknown material parameter 'tile'"},
     {CAM "material m wrap\n", UVT_ERR_FORMAT, 2, NULL, 16, "expected 'repeat', 'clamp' or 'mirror'"},
@@ -463,6 +472,17 @@ static void test_build(void)
     CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
     bad = m;
     bad.sampler.wrap_v = (uvt_wrap)9;
+    CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
+    bad = m;
+    bad.sampler.filter = (uvt_filter)4;
+    CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
+    bad = m;
+    bad.sampler.filter = UVT_FILTER_EWA;
+    bad.sampler.max_anisotropy = 0.5f;
+    CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
+    bad.sampler.max_anisotropy = (float)(z / z);
+    CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
+    bad.sampler.max_anisotropy = UVT_MAX_ANISOTROPY + 1;
     CHECK_INT(uvt_scene_add_material(&s, bad, NULL), UVT_ERR_ARG);
     CHECK_INT(uvt_scene_add_material(&s, m, &index), UVT_OK);
     CHECK_INT(index, 0);
@@ -789,10 +809,40 @@ static void test_mutations(void)
     CHECK(ok > 0 && failed > 0);
 }
 
+/* The filtered modes and anisotropy of issue 9. */
+static void test_filters(void)
+{
+    static const char text[] = CAM
+        "texture t \"a.png\"\n"
+        "material a texture t filter trilinear\n"
+        "material b texture t filter ewa anisotropy 8 wrap clamp\n"
+        "material c filter ewa\n"
+        "material d anisotropy 1 filter nearest\n";
+    uvt_scene s;
+    uvt_diag d;
+    uvt_status st = parse(text, &s, &d);
+    CHECK_INT(st, UVT_OK);
+    if (st) fprintf(stderr, "    %d:%d: %s\n", d.line, d.column, d.message);
+    CHECK_INT(s.n_materials, 4);
+    if (s.n_materials == 4) {
+        CHECK_INT(s.materials[0].sampler.filter, UVT_FILTER_TRILINEAR);
+        CHECK(s.materials[0].sampler.max_anisotropy == 0); /* the default */
+        CHECK_INT(s.materials[1].sampler.filter, UVT_FILTER_EWA);
+        CHECK(s.materials[1].sampler.max_anisotropy == 8);
+        CHECK_INT(s.materials[1].sampler.wrap_v, UVT_WRAP_CLAMP);
+        CHECK_INT(s.materials[2].sampler.filter, UVT_FILTER_EWA);
+        CHECK_INT(s.materials[3].sampler.filter, UVT_FILTER_NEAREST);
+        CHECK(s.materials[3].sampler.max_anisotropy == 1);
+    }
+    uvt_scene_free(&s);
+    CHECK(uvt_material_default().sampler.max_anisotropy == 0);
+}
+
 int main(void)
 {
     printf("test_scene (uvt_real = %s)\n", UVT_REAL_NAME);
     test_valid();
+    test_filters();
     test_errors();
     test_build();
     test_files();

@@ -10,7 +10,9 @@
  * must not change while the renderer exists, with one exception: the
  * materials' colours and samplers are read at render time, so they may be
  * changed between two renders (never during one); the preview window's
- * filter and wrap keys do exactly that.
+ * filter and wrap keys do exactly that (a change to a trilinear or EWA
+ * filter, or to the wrap modes of one, needs uvt_renderer_update_textures
+ * before the next render: see FILTERED TEXTURES).
  *
  * THE CAMERA (uvt_camera_ray, declared in scene.h). A pinhole at `eye`
  * looking at `look_at`; w = normalize(look_at - eye) is the view direction,
@@ -44,6 +46,23 @@
  * hit a brute-force loop over all primitives with this rule would return
  * (tests/test_bvh.c checks it on ~10^5 rays, many through shared
  * edges and vertices).
+ *
+ * FILTERED TEXTURES. A material whose sampler's filter is
+ * UVT_FILTER_TRILINEAR or UVT_FILTER_EWA is sampled through a MIP pyramid
+ * (mip.h) over the footprint of the sample (footprint.h): each camera ray
+ * carries its differentials (uvt_camera_ray_differential, scene.h), scaled
+ * by the size of the sample's stratum, 1 / gx across and 1 / gy down (see
+ * uvt_render_options: 1 at 1 spp, 1/2 at 4 spp, 1/8 at 64 spp), so the
+ * filter shrinks as the sample count grows and a filtered render converges
+ * to the supersampled bilinear one. The pyramids are built by
+ * uvt_renderer_new, one for each texture and pair of wrap modes that some
+ * filtered material uses, and by uvt_renderer_update_textures for materials
+ * changed later; never during a render, so renders stay read-only and
+ * bit-identical for any thread count. A filtered material whose pyramid is
+ * missing samples bilinearly in uvt_render_ray and uvt_render_pixel, and
+ * makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
+ * per pyramid. Nearest and bilinear materials ignore the differentials and
+ * render exactly as before.
  */
 #ifndef UVTRACE_RENDER_H
 #define UVTRACE_RENDER_H
@@ -67,6 +86,14 @@ extern "C" {
  *                        units, in all three channels; background 0.
  *   UVT_AOV_BARYCENTRIC  (s, t, w) on triangles, (alpha, beta, 0) on quads,
  *                        0 on spheres and the background.
+ *   UVT_AOV_LOD          the MIP level the texture lookup used, in all three
+ *                        channels, as a continuous value: 0 is the full
+ *                        resolution texture, 1 half of it, 2.5 halfway
+ *                        between the quarter and the eighth; 0 for nearest
+ *                        and bilinear materials, untextured surfaces and the
+ *                        background. (uvtrace render writes it colour-coded
+ *                        into 8-bit files, one colour per level: see
+ *                        cli/render_cmd.c.)
  * With several samples per pixel every AOV is the mean over the samples
  * (a miss counts as the background colour for COLOR, as 0 otherwise), so an
  * edge pixel of the depth AOV is the mean depth, not any one surface's. */
@@ -75,10 +102,11 @@ typedef enum uvt_aov {
     UVT_AOV_UV,
     UVT_AOV_NORMAL,
     UVT_AOV_DEPTH,
-    UVT_AOV_BARYCENTRIC
+    UVT_AOV_BARYCENTRIC,
+    UVT_AOV_LOD
 } uvt_aov;
 
-/* "color", "uv", "normal", "depth", "barycentric"; "unknown" for any other
+/* "color", "uv", "normal", "depth", "barycentric", "lod"; "unknown" for any other
  * value. Static storage. */
 const char *uvt_aov_name(uvt_aov aov);
 
@@ -160,6 +188,15 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out);
 /* Frees the renderer (not the scene); NULL is a no-op. */
 void uvt_renderer_free(uvt_renderer *r);
 
+/* Builds the MIP pyramids that the scene's materials now ask for and the
+ * renderer does not have yet (a material switched to trilinear or EWA, or
+ * to other wrap modes, after uvt_renderer_new); pyramids already built are
+ * kept, so switching back and forth costs nothing more. Call it between
+ * renders, never while a render (or any query) runs on r in another
+ * thread. UVT_OK, UVT_ERR_ARG (r NULL) or UVT_ERR_NOMEM (then r is still
+ * valid, with the pyramids built so far). */
+uvt_status uvt_renderer_update_textures(uvt_renderer *r);
+
 /* Fills *stats; a NULL renderer gives all zeros. */
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats);
 
@@ -231,6 +268,13 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
  * inf or NaN. */
 uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
+/* The same for a ray with differentials (scene.h): trilinear and EWA
+ * materials filter over its footprint (footprint.h). uvt_render_ray(r, ray,
+ * aov) is this with zero differentials, i.e. a footprint of zero, which
+ * every filter reads as the base level. NULL rd gives 0. */
+uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+                                     uvt_aov aov);
+
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same
  * float values): the mean of opt->spp samples placed as described in
  * uvt_render_options. opt NULL means the defaults; spp is clamped to
@@ -245,7 +289,9 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
  * opt NULL means the defaults. Returns
  *   UVT_OK             *out holds the image;
  *   UVT_ERR_ARG        r, camera or out NULL; width or height < 1; spp not in
- *                      1 .. UVT_RENDER_MAX_SPP; threads < 0; unknown aov;
+ *                      1 .. UVT_RENDER_MAX_SPP; threads < 0; unknown aov; a
+ *                      trilinear or EWA material whose pyramid is not built
+ *                      (call uvt_renderer_update_textures first);
  *   UVT_ERR_LIMIT      the image exceeds the limits of image.h;
  *   UVT_ERR_NOMEM      allocation failed;
  *   UVT_ERR_CANCELLED  *opt->cancel became non-zero.

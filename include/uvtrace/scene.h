@@ -30,6 +30,37 @@ typedef struct uvt_camera {
  * size) are in render.h. */
 uvt_ray uvt_camera_ray(const uvt_camera *cam, uvt_real px, uvt_real py);
 
+/* A ray with its differentials (Igehy, "Tracing Ray Differentials",
+ * SIGGRAPH 1999): how its origin and direction change when the pixel
+ * position moves, per pixel in x (right) and in y (down). A texture filter
+ * needs them to know how much of the texture one pixel covers
+ * (uvtrace/footprint.h). For several samples per pixel the renderer scales
+ * them by the size of a sample's stratum (1 / gx, 1 / gy; render.h), so the
+ * filter shrinks as the sample count grows. */
+typedef struct uvt_ray_differential {
+    uvt_ray ray;                     /* the ray itself */
+    uvt_vec3 dorigin_dx, dorigin_dy; /* d origin / d px, d py (scene units per pixel) */
+    uvt_vec3 ddir_dx, ddir_dy;       /* d dir / d px, d py (per pixel) */
+} uvt_ray_differential;
+
+/* The primary ray through (px, py), exactly uvt_camera_ray(cam, px, py),
+ * and its derivatives. The pinhole's origin does not move (dorigin = 0).
+ * With d = w + sx r + sy s the unnormalized direction of render.h (sx, sy
+ * linear in px, py), dir = d / |d| and
+ *     dd/dpx = (2 half_w / width) r,     dd/dpy = -(2 half_h / height) s,
+ *     ddir/dpx = (dd/dpx - dir (dir . dd/dpx)) / |d|     (the same for py),
+ * the part of dd perpendicular to dir, shrunk by |d|: a pixel subtends
+ * less angle towards the corners of a wide image.
+ * Worked numbers, the camera of render.h (eye <0 0 0>, look_at <0 0 -1>,
+ * up <0 1 0>, 90 degrees, 200 x 100, so half_w = 2, half_h = 1):
+ *     (100, 50), the centre: dir <0 0 -1>, ddir_dx = <0.02 0 0>,
+ *                            ddir_dy = <0 -0.02 0>;
+ *     (0, 0), the corner:    d = <-2 1 -1>, |d| = sqrt 6,
+ *         ddir_dx = (<0.02 0 0> - dir (-0.04 / sqrt 6)) / sqrt 6
+ *                 = <1 1 -1> / (150 sqrt 6) = <0.002722 0.002722 -0.002722>.
+ * A non-finite px or py gives the ray <eye, w> and zero differentials. */
+uvt_ray_differential uvt_camera_ray_differential(const uvt_camera *cam, uvt_real px, uvt_real py);
+
 typedef enum uvt_light_kind { UVT_LIGHT_POINT, UVT_LIGHT_DIRECTIONAL } uvt_light_kind;
 
 typedef struct uvt_light {
