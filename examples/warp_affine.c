@@ -36,7 +36,7 @@ int main(int argc, char **argv)
 {
     const int W = 48, H = 32;
     uvt_image in, out;
-    uvt_sampler bilinear = { UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP };
+    uvt_sampler bilinear = { UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP, 0 };
     uvt_color grey = uvt_rgba(0.2f, 0.2f, 0.2f, 1.0f);
     uvt_vec2 centre = uvt_v2((uvt_real)W / 2, (uvt_real)H / 2);
     uvt_affine forward;

@@ -9,7 +9,8 @@
  *                   triangle.h      (sampling)
  *                   quad.h
  *
- * plus warp.h (the chapter's inverse-mapping image warp), imageio.h (image
+ * plus mip.h (MIP pyramids, trilinear and EWA lookups over a footprint),
+ * warp.h (the chapter's inverse-mapping image warp), imageio.h (image
  * files), and for whole scenes scene.h (what a scene holds, and its file
  * format), obj.h (OBJ meshes) and render.h (camera, BVH, shading, AOVs).
  *
@@ -63,6 +64,7 @@
 #include "uvtrace/triangle.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/image.h"
+#include "uvtrace/mip.h"
 #include "uvtrace/warp.h"
 #include "uvtrace/imageio.h"
 #include "uvtrace/scene.h"

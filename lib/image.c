@@ -5,24 +5,10 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "internal.h"
-#include "uvtrace/image.h"
-
-#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-#define uvt__fmod fmodf
-#define uvt__trunc truncf
-#else
-#define uvt__fmod fmod
-#define uvt__trunc trunc
-#endif
-
-static inline bool image_ok(const uvt_image *img)
-{
-    return img && img->data && img->width >= 1 && img->height >= 1 &&
-           img->width <= UVT_IMAGE_MAX_DIM && img->height <= UVT_IMAGE_MAX_DIM &&
-           img->channels >= 1 && img->channels <= 4;
-}
+#include "image_internal.h"
 
 uvt_status uvt_image_new(uvt_image *img, int width, int height, int channels)
 {
@@ -51,28 +37,17 @@ void uvt_image_free(uvt_image *img)
     img->width = img->height = img->channels = 0;
 }
 
-/* One stored texel, expanded to RGBA (gray -> (g, g, g), no alpha -> 1). */
-static inline uvt_color expand(const float *t, int channels)
-{
-    switch (channels) {
-    case 1: return uvt_rgba(t[0], t[0], t[0], 1.0f);
-    case 2: return uvt_rgba(t[0], t[0], t[0], t[1]);
-    case 3: return uvt_rgba(t[0], t[1], t[2], 1.0f);
-    default: return uvt_rgba(t[0], t[1], t[2], t[3]);
-    }
-}
-
 uvt_color uvt_image_get(const uvt_image *img, int x, int y)
 {
-    if (!image_ok(img) || x < 0 || y < 0 || x >= img->width || y >= img->height)
+    if (!uvt__image_ok(img) || x < 0 || y < 0 || x >= img->width || y >= img->height)
         return UVT_COLOR_MISSING;
-    return expand(uvt_image_texel(img, x, y), img->channels);
+    return uvt__expand(uvt_image_texel(img, x, y), img->channels);
 }
 
 void uvt_image_set(uvt_image *img, int x, int y, uvt_color c)
 {
     float *t;
-    if (!image_ok(img) || x < 0 || y < 0 || x >= img->width || y >= img->height) return;
+    if (!uvt__image_ok(img) || x < 0 || y < 0 || x >= img->width || y >= img->height) return;
     t = uvt_image_texel(img, x, y);
     t[0] = c.r;
     switch (img->channels) {
@@ -84,99 +59,34 @@ void uvt_image_set(uvt_image *img, int x, int y, uvt_color c)
 }
 
 /* ------------------------------------------------------------------------
- * Sampling. Each axis is handled alone: a coordinate is reduced by whole
- * wrap periods (exactly), scaled to texels, floored to an integer index,
- * and the index is wrapped last as an integer, which is what keeps every
- * read inside the image whatever the input.
+ * Sampling. The per-axis addressing (period reduction, flooring, index
+ * wrapping) is in image_internal.h, shared with the MIP levels of mip.c.
  */
 
-/* Non-finite -> 0 (the documented rule); inf - inf and NaN - NaN are NaN. */
-static uvt_real finite_or_zero(uvt_real s) { return s - s == 0 ? s : 0; }
+static const char *const filter_names[4] = { "nearest", "bilinear", "trilinear", "ewa" };
 
-/* s minus a whole number of wrap periods, in pixels (period = N): fmod is
- * exact in IEEE arithmetic, so nothing is lost however far s is from the
- * origin. repeat: |result| < N; mirror: |result| < 2N (the mirror's true
- * period); clamp: s clamped to [-N, 2N], which changes no clamped index. */
-static uvt_real reduce(uvt_real s, uvt_wrap wrap, uvt_real period)
+const char *uvt_filter_name(uvt_filter f)
 {
-    switch (wrap) {
-    case UVT_WRAP_REPEAT: return uvt__fmod(s, period);
-    case UVT_WRAP_MIRROR: return uvt__fmod(s, 2 * period);
-    default:
-        if (s < -period) return -period;
-        if (s > 2 * period) return 2 * period;
-        return s;
-    }
+    return (int)f >= 0 && (int)f < 4 ? filter_names[f] : "unknown";
 }
 
-/* The same in texture space, where the periods are 1 and 2 and a cheaper
- * exact reduction exists: s - trunc(s) is exact (for |s| >= 1, trunc(s)
- * lies in [s/2, s], so Sterbenz's lemma applies; below 1 it is 0), and so
- * is s - 2 trunc(s/2) by the same argument. Values already inside one
- * period (the usual case) are returned as they are. */
-static inline uvt_real reduce_uv(uvt_real s, uvt_wrap wrap)
+bool uvt_filter_parse(const char *name, uvt_filter *out)
 {
-    switch (wrap) {
-    case UVT_WRAP_REPEAT:
-        if (s >= 0 && s < 1) return s;
-        return s - uvt__trunc(s);
-    case UVT_WRAP_MIRROR:
-        if (s >= 0 && s < 2) return s;
-        return s - 2 * uvt__trunc(s / 2);
-    default:
-        if (s < -1) return -1;
-        if (s > 2) return 2;
-        return s;
-    }
+    int k;
+    if (!name || !out) return false;
+    for (k = 0; k < 4; k++)
+        if (strcmp(name, filter_names[k]) == 0) {
+            *out = (uvt_filter)k;
+            return true;
+        }
+    return false;
 }
 
-/* The integer index k wrapped onto [0, n-1]. |k| is at most about 3n here,
- * so nothing overflows; the mod is made mathematical (C's -1 % 4 is -1).
- * Speed: for repeat, an index within one period of the image (the usual
- * case: -1 and n are the neighbours of the edge texels) is wrapped by one
- * compare and add, the same value as the mod without an integer division
- * (tens of cycles). */
-static inline int wrap_index(int k, int n, uvt_wrap wrap)
+/* Whether a sampler blends four texels: BILINEAR, and the filtered modes,
+ * which without a footprint are bilinear (image.h). */
+static inline bool blends(uvt_filter f)
 {
-    int m;
-    switch (wrap) {
-    case UVT_WRAP_REPEAT:
-        if (k >= 0 && k < n) return k;
-        if (k >= -n && k < 0) return k + n;
-        if (k >= n && k < 2 * n) return k - n;
-        m = k % n;
-        return m < 0 ? m + n : m;
-    case UVT_WRAP_MIRROR:
-        /* Within one image of the edges: k itself, or its reflection
-         * (k in [-n, -1] -> -1 - k; k in [n, 2n - 1] -> 2n - 1 - k). */
-        if (k >= 0 && k < n) return k;
-        if (k >= -n && k < 0) return -1 - k;
-        if (k >= n && k < 2 * n) return 2 * n - 1 - k;
-        m = k % (2 * n);
-        if (m < 0) m += 2 * n;
-        return m < n ? m : 2 * n - 1 - m;
-    default:
-        return k < 0 ? 0 : k >= n ? n - 1 : k;
-    }
-}
-
-/* floor(x) and ceil(x) as integers for |x| < 2^31 (every caller's x is
- * bounded by a few image sizes, UVT_IMAGE_MAX_DIM at most): truncate, then
- * step once toward -inf (+inf) when the truncation went the other way. The
- * same integer as floor() / ceil(), but without SSE4.1's roundsd (not in
- * the x86-64 baseline) GCC expands those into about 17 instructions with
- * branches. The sign of a zero is lost, which no caller can see: they keep
- * the integer and compare the value with ==. */
-static inline int floor_int(uvt_real x)
-{
-    int i = (int)x;
-    return (uvt_real)i > x ? i - 1 : i;
-}
-
-static inline int ceil_int(uvt_real x)
-{
-    int i = (int)x;
-    return (uvt_real)i < x ? i + 1 : i;
+    return f == UVT_FILTER_BILINEAR || f == UVT_FILTER_TRILINEAR || f == UVT_FILTER_EWA;
 }
 
 /* floor(s n) for the exact product. The rounded product p can only cross an
@@ -188,7 +98,7 @@ static inline int ceil_int(uvt_real x)
 static int floor_product(uvt_real s, uvt_real n)
 {
     uvt_real p = s * n;
-    int i = floor_int(p);
+    int i = uvt__floor_int(p);
     if (p == (uvt_real)i && uvt_fma(s, n, -p) < 0) i--;
     return i;
 }
@@ -197,7 +107,7 @@ static int floor_product(uvt_real s, uvt_real n)
 static int ceil_product(uvt_real s, uvt_real n)
 {
     uvt_real p = s * n;
-    int i = ceil_int(p);
+    int i = uvt__ceil_int(p);
     if (p == (uvt_real)i && uvt_fma(s, n, -p) > 0) i++;
     return i;
 }
@@ -215,7 +125,7 @@ typedef struct axis_pos {
 static axis_pos axis_from(uvt_real t, int n)
 {
     axis_pos a;
-    int i = floor_int(t);
+    int i = uvt__floor_int(t);
     uvt_real tau = 4 * (uvt_real)n * UVT_REAL_EPSILON;
     a.i0 = i;
     a.f = t - (uvt_real)i;
@@ -264,36 +174,36 @@ static inline void blend_channels(float *v, const uvt_image *img, int i0, int i1
  * j0, j0 + 1 (unwrapped), first along the rows, then between them.
  * Speed: the blend runs on the stored channels and expands to RGBA once at
  * the end, instead of expanding four texels and blending four channels.
- * It is the same value: expand() only copies a channel (gray into r, g, b)
+ * It is the same value: uvt__expand() only copies a channel (gray into r, g, b)
  * or adds a constant alpha of 1, and blending copies of one value gives
  * copies of one result, while blending 1 with 1 gives 1 (a == b). Row
  * j0 + 1 is not read when fy = 0, column i0 + 1 not when fx = 0. */
 static uvt_color blend4(const uvt_image *img, uvt_sampler s, axis_pos ax, axis_pos ay)
 {
     int W = img->width, H = img->height, C = img->channels;
-    int i0 = wrap_index(ax.i0, W, s.wrap_u), i1 = wrap_index(ax.i0 + 1, W, s.wrap_u);
-    int j0 = wrap_index(ay.i0, H, s.wrap_v), j1 = j0;
+    int i0 = uvt__wrap_index(ax.i0, W, s.wrap_u), i1 = uvt__wrap_index(ax.i0 + 1, W, s.wrap_u);
+    int j0 = uvt__wrap_index(ay.i0, H, s.wrap_v), j1 = j0;
     float fx = (float)ax.f, fy = (float)ay.f, v[4];
-    if (fy != 0) j1 = wrap_index(ay.i0 + 1, H, s.wrap_v);
+    if (fy != 0) j1 = uvt__wrap_index(ay.i0 + 1, H, s.wrap_v);
     if (C == 3) blend_channels(v, img, i0, i1, j0, j1, fx, fy, 3);
     else if (C == 4) blend_channels(v, img, i0, i1, j0, j1, fx, fy, 4);
     else blend_channels(v, img, i0, i1, j0, j1, fx, fy, C);
-    return expand(v, C);
+    return uvt__expand(v, C);
 }
 
 uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv)
 {
     uvt_real su, sv, W, H;
-    if (!image_ok(img)) return UVT_COLOR_MISSING;
+    if (!uvt__image_ok(img)) return UVT_COLOR_MISSING;
     W = (uvt_real)img->width;
     H = (uvt_real)img->height;
-    su = reduce_uv(finite_or_zero(uv.x), sampler.wrap_u);
-    sv = reduce_uv(finite_or_zero(uv.y), sampler.wrap_v);
-    if (sampler.filter != UVT_FILTER_BILINEAR) {
+    su = uvt__reduce_uv(uvt__finite_or_zero(uv.x), sampler.wrap_u);
+    sv = uvt__reduce_uv(uvt__finite_or_zero(uv.y), sampler.wrap_v);
+    if (!blends(sampler.filter)) {
         /* x = u W -> floor; y = (1 - v) H = H - v H -> floor(y) = H - ceil(v H). */
-        int i = wrap_index(floor_product(su, W), img->width, sampler.wrap_u);
-        int j = wrap_index(img->height - ceil_product(sv, H), img->height, sampler.wrap_v);
-        return expand(uvt_image_texel(img, i, j), img->channels);
+        int i = uvt__wrap_index(floor_product(su, W), img->width, sampler.wrap_u);
+        int j = uvt__wrap_index(img->height - ceil_product(sv, H), img->height, sampler.wrap_v);
+        return uvt__expand(uvt_image_texel(img, i, j), img->channels);
     } else {
         /* x - 0.5 = u W - 0.5 and y - 0.5 = (H - v H) - 0.5; reducing u or
          * v by whole periods moved x and y by whole multiples of W, H. */
@@ -306,13 +216,13 @@ uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 u
 uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec2 xy)
 {
     uvt_real sx, sy;
-    if (!image_ok(img)) return UVT_COLOR_MISSING;
-    sx = reduce(finite_or_zero(xy.x), sampler.wrap_u, (uvt_real)img->width);
-    sy = reduce(finite_or_zero(xy.y), sampler.wrap_v, (uvt_real)img->height);
-    if (sampler.filter != UVT_FILTER_BILINEAR) {
-        int i = wrap_index((int)uvt_floor(sx), img->width, sampler.wrap_u);
-        int j = wrap_index((int)uvt_floor(sy), img->height, sampler.wrap_v);
-        return expand(uvt_image_texel(img, i, j), img->channels);
+    if (!uvt__image_ok(img)) return UVT_COLOR_MISSING;
+    sx = uvt__reduce(uvt__finite_or_zero(xy.x), sampler.wrap_u, (uvt_real)img->width);
+    sy = uvt__reduce(uvt__finite_or_zero(xy.y), sampler.wrap_v, (uvt_real)img->height);
+    if (!blends(sampler.filter)) {
+        int i = uvt__wrap_index((int)uvt_floor(sx), img->width, sampler.wrap_u);
+        int j = uvt__wrap_index((int)uvt_floor(sy), img->height, sampler.wrap_v);
+        return uvt__expand(uvt_image_texel(img, i, j), img->channels);
     } else {
         axis_pos ax = axis_from(sx - UVT_R(0.5), img->width);
         axis_pos ay = axis_from(sy - UVT_R(0.5), img->height);

@@ -164,8 +164,8 @@ static void texture_space(void)
     /* 6. (0,0) bottom-left, rows stored top to bottom: a 2x2 image whose
      * stored first texel (row 0, column 0) is the TOP-left one. */
     uvt_image img;
-    uvt_sampler near = { UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP };
-    uvt_sampler bil = { UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP };
+    uvt_sampler near = { UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP, 0 };
+    uvt_sampler bil = { UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP, 0 };
     uvt_color c;
     int i;
     CHECK_INT(uvt_image_new(&img, 2, 2, 1), UVT_OK);

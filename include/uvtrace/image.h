@@ -51,8 +51,11 @@
  *   UVT_WRAP_MIRROR  m = k mod 2N, then m if m < N, else 2N - 1 - m: the
  *                    texture alternates with its mirror image, period 2 in
  *                    u; columns ..., 1, 0 | 0, 1, ..., N-1 | N-1, ..., 0 | 0.
- *   Any other value of uvt_wrap behaves as UVT_WRAP_CLAMP, and any filter
- *   other than UVT_FILTER_BILINEAR as UVT_FILTER_NEAREST.
+ *   Any other value of uvt_wrap behaves as UVT_WRAP_CLAMP. The filtered
+ *   modes UVT_FILTER_TRILINEAR and UVT_FILTER_EWA need a footprint and a
+ *   MIP pyramid (mip.h); uvt_image_sample knows neither, so here they
+ *   sample as UVT_FILTER_BILINEAR, bit for bit. Any other value of
+ *   uvt_filter behaves as UVT_FILTER_NEAREST.
  * Worked numbers, W = 4, nearest: u = -0.25 gives x = -1, column -1, which
  * is 3 (repeat), 0 (clamp), 0 (mirror); u = 1 gives x = 4, column 4: 0, 3, 3;
  * u = 1024.3 gives column 4097: 1, 3, 1.
@@ -142,14 +145,47 @@ static inline float *uvt_image_texel(const uvt_image *img, int x, int y)
 }
 
 typedef enum uvt_wrap { UVT_WRAP_REPEAT, UVT_WRAP_CLAMP, UVT_WRAP_MIRROR } uvt_wrap;
-typedef enum uvt_filter { UVT_FILTER_NEAREST, UVT_FILTER_BILINEAR } uvt_filter;
 
-/* How to sample: the filter, and a wrap mode for each axis (wrap_u along
- * rows, wrap_v up the image). */
+/* The texture filters. NEAREST and BILINEAR are the chapter's and are
+ * described above; TRILINEAR and EWA filter over a footprint on a MIP
+ * pyramid and are described in mip.h. */
+typedef enum uvt_filter {
+    UVT_FILTER_NEAREST,
+    UVT_FILTER_BILINEAR,
+    UVT_FILTER_TRILINEAR,
+    UVT_FILTER_EWA
+} uvt_filter;
+
+/* The largest ratio of the major to the minor axis of an EWA footprint
+ * ellipse when a sampler leaves max_anisotropy at 0. 16 is the largest
+ * anisotropy GPU samplers offer, so it is what users compare against, and
+ * it bounds the work of one lookup: the minor axis then spans one to two
+ * texels of the level read and the major at most 32 (mip.h). */
+#define UVT_DEFAULT_ANISOTROPY 16
+
+/* The largest max_anisotropy honoured; larger values are clamped to it. */
+#define UVT_MAX_ANISOTROPY 64
+
+/* How to sample: the filter, a wrap mode for each axis (wrap_u along rows,
+ * wrap_v up the image), and for UVT_FILTER_EWA the largest ratio of the
+ * footprint ellipse's axes (mip.h). max_anisotropy = 0, what a 3-field
+ * initializer { filter, wrap_u, wrap_v } gives, and NaN or a negative value
+ * mean UVT_DEFAULT_ANISOTROPY; values in (0, 1] mean 1 (every footprint made
+ * round); values above UVT_MAX_ANISOTROPY mean UVT_MAX_ANISOTROPY. */
 typedef struct uvt_sampler {
     uvt_filter filter;
     uvt_wrap wrap_u, wrap_v;
+    float max_anisotropy;
 } uvt_sampler;
+
+/* The filter's name as scene files and the CLI spell it: "nearest",
+ * "bilinear", "trilinear", "ewa"; "unknown" for any other value. Never
+ * NULL, never free it. */
+const char *uvt_filter_name(uvt_filter f);
+
+/* The filter called name (one of the four names above, lower case, exactly)
+ * into *out. False, and *out untouched, for any other string or NULL. */
+bool uvt_filter_parse(const char *name, uvt_filter *out);
 
 /* The colour of img at (u, v), channels expanded as in uvt_image_get. v = 0
  * is the bottom row. See the top of this header for the filters, the wrap
