@@ -314,7 +314,7 @@ static const bad_case bad_cases[] = {
     {CAM "material m anisotropy 65\n", UVT_ERR_FORMAT, 2, "65", 0, "anisotropy must be from 1 to 64, got 65"},
     {CAM "material m anisotropy\n", UVT_ERR_FORMAT, 2, "anisotropy", 0,
      "expected 1 number after 'anisotropy', got 0"},
-    {CAM "material m anisotropy 4 anisotropy 4\n", UVT_ERR_FORMAT, 2, "anisotropy 4\n", 0, "second"},
+    {CAM "material m anisotropy 4 anisotropy 4\n", UVT_ERR_FORMAT, 2, NULL, 25, "'anisotropy' given twice"},
     {CAM "material m anisotropi 4\n", UVT_ERR_FORMAT, 2, "anisotropi", 0,
      "unknown material parameter 'anisotropi' (did you mean 'anisotropy'?)"},
     {CAM "material m wrap clamp tile\n", UVT_ERR_FORMAT, 2, "tile", 0,
