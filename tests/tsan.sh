@@ -6,7 +6,8 @@
 # Builds lib/*.c (without OpenImageIO) and a small threaded test program
 # with -fsanitize=thread into build/tsan/, and runs it. The program renders
 # one scene (spheres, triangles, bilinear quads, point and directional
-# lights, 4 samples per pixel) with 1, 2, 3, 4 and 7 worker threads and in
+# lights, EWA and trilinear textures, 4 samples per pixel) with 1, 2, 3, 4
+# and 7 worker threads and in
 # every AOV, and checks that each image is the same bytes as the one-thread
 # image; it also renders from two application threads at once on one shared
 # renderer, and decodes PPM/PFM files in memory from two threads, as
@@ -135,13 +136,33 @@ int main(void)
 
     CHECK_INT(uvt_scene_parse(scene_text, sizeof scene_text - 1, "tsan.scene", "", 0, &scene, &d),
               UVT_OK);
+    /* Filtered textures (issue 9): a checker texture through EWA on the
+     * floor quad and trilinear on the red sphere, so the MIP lookups and
+     * footprints run in the workers too. */
+    {
+        uvt_image tex;
+        uvt_material m = uvt_material_default();
+        int x, y, ti, mi;
+        CHECK_INT(uvt_image_new(&tex, 64, 64, 3), UVT_OK);
+        for (y = 0; y < 64; y++)
+            for (x = 0; x < 64; x++)
+                uvt_image_set(&tex, x, y, ((x ^ y) & 4) ? uvt_rgba(1, 1, 1, 1) : uvt_rgba(0.1f, 0.2f, 0.3f, 1));
+        CHECK_INT(uvt_scene_add_texture(&scene, tex, &ti), UVT_OK);
+        m.texture = ti;
+        m.sampler.filter = UVT_FILTER_EWA;
+        CHECK_INT(uvt_scene_add_material(&scene, m, &mi), UVT_OK);
+        scene.meshes[0].material = mi;
+        m.sampler.filter = UVT_FILTER_TRILINEAR;
+        CHECK_INT(uvt_scene_add_material(&scene, m, &mi), UVT_OK);
+        scene.spheres[0].material = mi;
+    }
     CHECK_INT(uvt_renderer_new(&scene, &r), UVT_OK);
     if (!r) return check_done();
     cam = scene.camera;
     cam.width = 80; /* 3 x 2 tiles of 32, the last ones partial */
     cam.height = 40;
 
-    for (aov = UVT_AOV_COLOR; aov <= UVT_AOV_BARYCENTRIC; aov++) {
+    for (aov = UVT_AOV_COLOR; aov <= UVT_AOV_LOD; aov++) {
         uvt_image one = {0, 0, 0, NULL};
         progress_count pc;
         CHECK_INT(render(r, &cam, 1, (uvt_aov)aov, &pc, &one), UVT_OK);
