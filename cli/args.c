@@ -290,9 +290,10 @@ static const char preview_help[] =
     "  wheel                      zoom (move towards the look-at point)\n"
     "keys (also shown in the window title):\n"
     "  N / B                      nearest / bilinear texture filtering\n"
+    "  F                          next filter (nearest, bilinear, trilinear, ewa)\n"
     "  W                          next wrap mode (repeat, clamp, mirror, as in the scene)\n"
     "  A / shift+A                next / previous AOV (color, uv, normal, depth,\n"
-    "                             barycentric)\n"
+    "                             barycentric, lod)\n"
     "  + / -                      double / halve the target spp\n"
     "  arrows, Page Up/Down       orbit by 10 degrees, zoom in / out\n"
     "  R                          reset the view to the scene's camera\n"
@@ -312,7 +313,7 @@ static const char preview_help[] =
     "      --until-done     quit when the refinement has finished\n"
     "      --keys LIST      press these keys, comma separated, each once the\n"
     "                       refinement has finished (a '!' before a key: as soon\n"
-    "                       as the next frame is shown); keys are N B W A a + -\n"
+    "                       as the next frame is shown); keys are N B F W A a + -\n"
     "                       R S Q and LEFT RIGHT UP DOWN PAGEUP PAGEDOWN ESC,\n"
     "                       e.g. --keys 'N,A,!A,S'\n"
     "      --resize WxH     resize the window once it is open (the image keeps its\n"
@@ -331,6 +332,7 @@ cli_preview_cmd cli_preview_char_command(unsigned int ch)
     switch (ch) {
     case 'n': case 'N': return CLI_PREVIEW_NEAREST;
     case 'b': case 'B': return CLI_PREVIEW_BILINEAR;
+    case 'f': case 'F': return CLI_PREVIEW_FILTER_NEXT;
     case 'w': case 'W': return CLI_PREVIEW_WRAP_NEXT;
     case 'a': return CLI_PREVIEW_AOV_NEXT;
     case 'A': return CLI_PREVIEW_AOV_PREV;
@@ -384,7 +386,7 @@ static bool args_parse_keys(const char *s, cli_preview_args *pa)
             if (strlen(named[j].name) == tl && strncmp(named[j].name, p, tl) == 0)
                 k.cmd = named[j].cmd;
         if (k.cmd == CLI_PREVIEW_NONE) {
-            cli_usage("preview", "--keys: unknown key '%.*s' (N B W A a + - R S Q LEFT RIGHT UP "
+            cli_usage("preview", "--keys: unknown key '%.*s' (N B F W A a + - R S Q LEFT RIGHT UP "
                       "DOWN PAGEUP PAGEDOWN ESC)", (int)tl, p);
             return false;
         }

@@ -97,6 +97,12 @@ bool cli_parse_real(const char *cmd, const char *what, const char *s, double *ou
  * "800x600x3" and "800 x 600" are errors. */
 bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, int *h);
 
+/* The colour of MIP level lod in 8-bit pictures of the lod AOV (raw,
+ * linear values; cli/render_cmd.c): 0 dark blue, 1 blue, 2 cyan, 3 green,
+ * 4 yellow, 5 orange, 6 red, 7 magenta, 8 and above white, fractional
+ * levels blended linearly; NaN and negative read as 0. */
+void cli_lod_color(float lod, float rgb[3]);
+
 /* Is the extension of path (case-insensitive) one whose file holds linear
  * floats (.pfm, .exr, .hdr)? Everything else is taken as 8-bit sRGB. */
 bool cli_path_is_float(const char *path);
@@ -172,7 +178,8 @@ typedef enum cli_preview_cmd {
     CLI_PREVIEW_ORBIT_UP,
     CLI_PREVIEW_ORBIT_DOWN,
     CLI_PREVIEW_ZOOM_IN,
-    CLI_PREVIEW_ZOOM_OUT
+    CLI_PREVIEW_ZOOM_OUT,
+    CLI_PREVIEW_FILTER_NEXT
 } cli_preview_cmd;
 
 typedef struct cli_preview_key {

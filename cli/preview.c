@@ -28,8 +28,11 @@
  *
  * FILTER AND WRAP. Each material owns a uvt_sampler. The render thread,
  * between two renders (never during one), sets every material's sampler to
- * the scene's own with the overrides applied (N/B: filter, W: wrap); the
- * scene's samplers are kept to go back to.
+ * the scene's own with the overrides applied (N/B/F: filter, W: wrap); the
+ * scene's samplers are kept to go back to. A trilinear or EWA sampler needs
+ * the texture's MIP pyramid for its wrap modes: the same thread then calls
+ * uvt_renderer_update_textures (render.h), which builds the pyramids not
+ * built yet (once each, kept for later switches), before the render.
  *
  * EXACT PIXELS ON SCREEN. The window's framebuffer is made the size of the
  * image when it fits on the monitor; the image is uploaded as an RGB8
@@ -92,7 +95,7 @@ typedef struct pv_view {
     int spp;    /* target */
 } pv_view;
 
-static const char *const pv_filter_names[] = {"nearest", "bilinear"};
+static const char *const pv_filter_names[] = {"nearest", "bilinear", "trilinear", "ewa"};
 static const char *const pv_wrap_names[] = {"repeat", "clamp", "mirror"};
 
 static double pv_now(void)
@@ -149,9 +152,12 @@ static void pv_encode(const uvt_image *img, uvt_aov aov, unsigned char *rgb)
     bool raw = aov != UVT_AOV_COLOR;
     float max = aov == UVT_AOV_DEPTH ? pv_max_finite(img) : 0.0f;
     for (p = 0; p < n; p++) {
+        float lod[3];
+        if (aov == UVT_AOV_LOD) cli_lod_color(img->data[p * (size_t)ch], lod);
         for (c = 0; c < 3; c++) {
             float v = img->data[p * (size_t)ch + (size_t)(c < ch ? c : ch - 1)];
             if (aov == UVT_AOV_DEPTH) v = pv_depth_scaled(v, max);
+            if (aov == UVT_AOV_LOD) v = lod[c];
             rgb[p * 3 + (size_t)c] = uvt_quantize8(v, raw ? UVT_IO_RAW : 0u);
         }
     }
@@ -176,7 +182,7 @@ typedef struct pv_shared {
 typedef struct pv_worker {
     pv_shared *sh;
     uvt_scene *scene;            /* its materials' samplers are set here */
-    const uvt_renderer *renderer;
+    uvt_renderer *renderer;      /* its pyramids are updated between renders */
     uvt_sampler *scene_samplers; /* the samplers as loaded, one per material */
     int threads;
     int quick_div;               /* step 0 renders width / quick_div */
@@ -251,6 +257,7 @@ static void *pv_render_thread(void *arg)
         pthread_mutex_unlock(&sh->mutex);
 
         pv_apply_samplers(w, job.filter, job.wrap);
+        st = uvt_renderer_update_textures(w->renderer);
         pv_plan(&job, step, w->quick_div, &cam, &spp, &last);
         uvt_render_options_init(&opt);
         opt.spp = spp;
@@ -258,7 +265,7 @@ static void *pv_render_thread(void *arg)
         opt.aov = job.aov;
         opt.cancel = quick ? NULL : &sh->cancel;
         t0 = pv_now();
-        st = uvt_render(w->renderer, &cam, &opt, &img);
+        if (st == UVT_OK) st = uvt_render(w->renderer, &cam, &opt, &img);
         secs = pv_now() - t0;
         if (st == UVT_OK) {
             f = (pv_frame *)calloc(1, sizeof *f);
@@ -397,7 +404,7 @@ static void pv_update_title(pv_ui *ui)
                  ui->shown->final ? " done" : "");
     snprintf(title, sizeof title,
              "uvtrace preview %s | filter %s | wrap %s | aov %s | %s%s%s | "
-             "N/B filter, W wrap, A aov, +/- spp, R reset, S save, Q quit",
+             "N/B/F filter, W wrap, A aov, +/- spp, R reset, S save, Q quit",
              name, filt, wrap, uvt_aov_name(ui->view.aov), spp, ui->note[0] ? " | " : "", ui->note);
     glfwSetWindowTitle(ui->win, title);
 }
@@ -453,6 +460,16 @@ static void pv_save(pv_ui *ui)
             return;
         }
         for (k = 0; k < n; k++) copy.data[k] = pv_depth_scaled(img->data[k], max);
+        img = &copy;
+    }
+    if (f->view.aov == UVT_AOV_LOD && !cli_path_is_float(path)) {
+        size_t k, n = (size_t)img->width * (size_t)img->height;
+        if (uvt_image_new(&copy, img->width, img->height, 3) != UVT_OK) {
+            cli_error("preview: out of memory");
+            ui->status = CLI_EXIT_FAIL;
+            return;
+        }
+        for (k = 0; k < n; k++) cli_lod_color(img->data[k * (size_t)img->channels], copy.data + 3 * k);
         img = &copy;
     }
     memset(&diag, 0, sizeof diag);
@@ -531,6 +548,13 @@ static void pv_command(pv_ui *ui, cli_preview_cmd cmd)
     case CLI_PREVIEW_NONE: return;
     case CLI_PREVIEW_NEAREST: v->filter = UVT_FILTER_NEAREST; break;
     case CLI_PREVIEW_BILINEAR: v->filter = UVT_FILTER_BILINEAR; break;
+    case CLI_PREVIEW_FILTER_NEXT: {
+        /* nearest -> bilinear -> trilinear -> ewa -> nearest, from the
+         * filter now shown (the scene's, when not overridden and uniform) */
+        int cur = v->filter != PV_KEEP ? v->filter : ui->scene_filter;
+        v->filter = cur == PV_KEEP ? UVT_FILTER_NEAREST : (cur + 1) % 4;
+        break;
+    }
     case CLI_PREVIEW_WRAP_NEXT: {
         /* repeat -> clamp -> mirror, then back to the scene's own; when the
          * scene uses one mode X everywhere the cycle is X+1, X+2, scene (X). */
@@ -543,8 +567,8 @@ static void pv_command(pv_ui *ui, cli_preview_cmd cmd)
             v->wrap = next;
         break;
     }
-    case CLI_PREVIEW_AOV_NEXT: v->aov = (uvt_aov)(((int)v->aov + 1) % 5); break;
-    case CLI_PREVIEW_AOV_PREV: v->aov = (uvt_aov)(((int)v->aov + 4) % 5); break;
+    case CLI_PREVIEW_AOV_NEXT: v->aov = (uvt_aov)(((int)v->aov + 1) % 6); break;
+    case CLI_PREVIEW_AOV_PREV: v->aov = (uvt_aov)(((int)v->aov + 5) % 6); break;
     case CLI_PREVIEW_SPP_UP:
         if (v->spp >= UVT_RENDER_MAX_SPP) return;
         v->spp = v->spp * 2 < UVT_RENDER_MAX_SPP ? v->spp * 2 : UVT_RENDER_MAX_SPP;

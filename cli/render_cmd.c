@@ -194,21 +194,27 @@ static const float lod_colors[][3] = {
     {1.0f, 1.0f, 1.0f}  /* 8 and more: white */
 };
 
+void cli_lod_color(float lod, float rgb[3])
+{
+    size_t i, last = sizeof lod_colors / sizeof lod_colors[0] - 1;
+    float f;
+    int c;
+    if (!(lod > 0)) lod = 0;
+    if (lod > (float)last) lod = (float)last;
+    i = (size_t)lod;
+    if (i >= last) i = last - 1;
+    f = lod - (float)i;
+    for (c = 0; c < 3; c++) rgb[c] = lod_colors[i][c] + f * (lod_colors[i + 1][c] - lod_colors[i][c]);
+}
+
 static void colorize_lod(uvt_image *img)
 {
-    size_t k, n = (size_t)img->width * (size_t)img->height, last = sizeof lod_colors / sizeof lod_colors[0] - 1;
+    size_t k, n = (size_t)img->width * (size_t)img->height;
     for (k = 0; k < n; k++) {
-        float *px = img->data + k * (size_t)img->channels, lod = px[0];
-        size_t i;
-        float f;
+        float *px = img->data + k * (size_t)img->channels, rgb[3];
         int c;
-        if (!(lod > 0)) lod = 0;
-        if (lod > (float)last) lod = (float)last;
-        i = (size_t)lod;
-        if (i >= last) i = last - 1;
-        f = lod - (float)i;
-        for (c = 0; c < 3 && c < img->channels; c++)
-            px[c] = lod_colors[i][c] + f * (lod_colors[i + 1][c] - lod_colors[i][c]);
+        cli_lod_color(px[0], rgb);
+        for (c = 0; c < 3 && c < img->channels; c++) px[c] = rgb[c];
     }
 }
 

@@ -200,6 +200,19 @@ if differs "$tmp/p_nearest.ppm" "$tmp/p_color.ppm"; then ok; else bad "N changes
 preview p_back --spp 4 --keys N,B
 if [ $rc -eq 0 ] && same "$tmp/p_back.ppm" "$tmp/r_color.ppm"; then ok; else bad "N then B: back to bilinear: $(cat "$tmp/cmp")"; fi
 
+# 2b. F cycles the filters from the scene's bilinear: trilinear, ewa, then
+# nearest; each exactly render --filter of the same name (the left quad's
+# grid is minified, so the filtered ones differ from bilinear).
+render r_trilinear $S --spp 4 --filter trilinear
+render r_ewa $S --spp 4 --filter ewa
+preview p_trilinear --spp 4 --keys F
+if [ $rc -eq 0 ] && same "$tmp/p_trilinear.ppm" "$tmp/r_trilinear.ppm"; then ok; else bad "F: preview = render --filter trilinear: $(cat "$tmp/cmp")"; fi
+if differs "$tmp/p_trilinear.ppm" "$tmp/p_color.ppm"; then ok; else bad "F changes the picture: $(cat "$tmp/cmp")"; fi
+preview p_ewa --spp 4 --keys F,F
+if [ $rc -eq 0 ] && same "$tmp/p_ewa.ppm" "$tmp/r_ewa.ppm"; then ok; else bad "F F: preview = render --filter ewa: $(cat "$tmp/cmp")"; fi
+preview p_fnearest --spp 4 --keys F,F,F
+if [ $rc -eq 0 ] && same "$tmp/p_fnearest.ppm" "$tmp/r_nearest.ppm"; then ok; else bad "F F F: nearest: $(cat "$tmp/cmp")"; fi
+
 # 3. Wrap: W goes from the scene's repeat to clamp, then to mirror.
 render r_clamp "$tmp/clamp.scene" --spp 4
 render r_mirror "$tmp/mirror.scene" --spp 4
@@ -209,7 +222,7 @@ if differs "$tmp/p_clamp.ppm" "$tmp/p_color.ppm"; then ok; else bad "W changes t
 preview p_mirror --spp 4 --keys W,W
 if [ $rc -eq 0 ] && same "$tmp/p_mirror.ppm" "$tmp/r_mirror.ppm"; then ok; else bad "W W: wrap mirror: $(cat "$tmp/cmp")"; fi
 
-# 4. AOVs: a steps forward (uv, normal, depth), A back (barycentric), each
+# 4. AOVs: a steps forward (uv, normal, depth), A back (lod, barycentric), each
 # as render --aov writes it in 8 bits (depth divided by its maximum).
 keys=""
 for aov in uv normal depth; do
@@ -219,9 +232,14 @@ for aov in uv normal depth; do
     if [ $rc -eq 0 ] && same "$tmp/p_$aov.ppm" "$tmp/r_$aov.ppm"; then ok; else bad "keys $keys: aov $aov: $(cat "$tmp/cmp")"; fi
 done
 if differs "$tmp/p_uv.ppm" "$tmp/p_color.ppm"; then ok; else bad "a changes the picture: $(cat "$tmp/cmp")"; fi
+# The lod AOV (after barycentric), colour-coded as render writes it, with
+# the EWA filter so that the levels are not all 0.
+render r_lod $S --spp 4 --aov lod --filter ewa
+preview p_lod --spp 4 --keys F,F,a,a,a,a,a
+if [ $rc -eq 0 ] && same "$tmp/p_lod.ppm" "$tmp/r_lod.ppm"; then ok; else bad "F F and five a: aov lod: $(cat "$tmp/cmp")"; fi
 render r_barycentric $S --spp 4 --aov barycentric
-preview p_barycentric --spp 4 --keys A
-if [ $rc -eq 0 ] && same "$tmp/p_barycentric.ppm" "$tmp/r_barycentric.ppm"; then ok; else bad "A: aov barycentric: $(cat "$tmp/cmp")"; fi
+preview p_barycentric --spp 4 --keys A,A
+if [ $rc -eq 0 ] && same "$tmp/p_barycentric.ppm" "$tmp/r_barycentric.ppm"; then ok; else bad "A A: aov barycentric: $(cat "$tmp/cmp")"; fi
 
 # 5. spp: '-' halves the target (4 -> 2); the result is render --spp 2.
 render r_spp2 $S --spp 2
@@ -248,10 +266,10 @@ else
 fi
 
 # 8. Keys pressed while a refinement is in flight cancel it; the last view
-# still ends exactly as render's (color again after five AOV steps).
+# still ends exactly as render's (color again after six AOV steps).
 render r_spp16 $S --spp 16
-preview p_cancel --spp 16 --keys '!a,!a,!a,!a,!a'
-if [ $rc -eq 0 ] && same "$tmp/p_cancel.ppm" "$tmp/r_spp16.ppm"; then ok; else bad "five quick AOV switches end on color = render --spp 16: $(cat "$tmp/cmp")"; fi
+preview p_cancel --spp 16 --keys '!a,!a,!a,!a,!a,!a'
+if [ $rc -eq 0 ] && same "$tmp/p_cancel.ppm" "$tmp/r_spp16.ppm"; then ok; else bad "six quick AOV switches end on color = render --spp 16: $(cat "$tmp/cmp")"; fi
 if grep -q "cancelled the" "$tmp/p_cancel.err"; then ok; else bad "a key press cancels the render in flight"; fi
 
 # 9. --frames 1 stops after the first frame; --size sets the window and
