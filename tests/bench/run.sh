@@ -49,6 +49,8 @@ if [ "$QUICK" != 1 ]; then
 else
   rm -f "$OUT/render_float.csv"
 fi
+echo "== texture filters: image error against time (tests/bench/bench_filter.c)"
+"$OUT/double/bench_filter" $Q --dir "$OUT" --spot "$SPOT" --textures textures/ppm || rc=1
 step $((N - 1)) $N "peers (Embree, OpenImageIO), double"
 "$OUT/double/bench_peers" $Q --dir "$OUT" --spot "$SPOT" || rc=1
 if [ "$QUICK" != 1 ]; then

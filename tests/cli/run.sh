@@ -106,7 +106,7 @@ uvt info
 if [ $rc -eq 0 ] && grep -q "precision" "$tmp/out"; then ok; else bad "info"; fi
 uvt render --help
 missing=
-for opt in --output --spp --threads --aov --size --quiet --help color uv normal depth barycentric default; do
+for opt in --output --spp --threads --aov --filter --size --quiet --help color uv normal depth barycentric lod trilinear ewa default; do
     grep -qe "$opt" "$tmp/out" || missing="$missing $opt"
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "render --help (exit $rc, missing:$missing)"; fi
@@ -149,6 +149,8 @@ expect_usage "--size 8x6x2" render $G -o $O/x.ppm --size 8x6x2
 expect_usage "--size -8x6" render $G -o $O/x.ppm --size -8x6
 expect_usage "--size 100000x100000" render $G -o $O/x.ppm --size 100000x100000
 expect_usage "--aov bogus" render $G -o $O/x.ppm --aov bogus
+expect_usage "--filter bogus" render $G -o $O/x.ppm --filter bogus
+expect_usage "--filter without value" render $G -o $O/x.ppm --filter
 expect_usage "--quiet=1" render $G -o $O/x.ppm --quiet=1
 expect_usage "warp: no transform" warp $G $O/x.ppm
 expect_usage "warp: missing OUT" warp $G --affine 1 0 0 0 1 0
@@ -336,6 +338,27 @@ if [ $rc -eq 0 ]; then
 else
     bad "depth AOV exit $rc"
 fi
+
+# ---- --filter and the lod AOV (issue 9) ------------------------------------------------------
+# Bilinear everywhere: level 0 everywhere. Trilinear: the minified textures
+# of the golden scene read levels above 0, never below, never NaN; the
+# filtered colour differs from the scene's own.
+uvt render $G -o "$tmp/lod_bil.pfm" --aov lod --filter bilinear --quiet
+rc1=$rc
+uvt render $G -o "$tmp/lod_tri.pfm" --aov lod --filter trilinear --quiet
+if [ $rc1 -eq 0 ] && [ $rc -eq 0 ]; then
+    res=$(pfm_values "$tmp/lod_bil.pfm" | awk '{ if ($1 != 0) nz++ } END { printf "%d non-zero", nz; exit (nz != 0) }') &&
+        ok || bad "lod AOV with --filter bilinear is 0: $res"
+    res=$(pfm_values "$tmp/lod_tri.pfm" | awk '{ if (!($1 >= 0 && $1 < 12)) badv++; if ($1 > 1) up++; n++ }
+        END { printf "%d above level 1, %d out of range, of %d", up, badv, n; exit (badv > 0 || up < 100) }') &&
+        ok || bad "lod AOV with --filter trilinear: $res"
+else
+    bad "lod AOV renders exit $rc1 $rc"
+fi
+uvt render $G -o "$tmp/ewa.pfm" --spp 4 --filter ewa --quiet
+if [ $rc -eq 0 ] && ! cmp -s "$tmp/ewa.pfm" tests/cli/golden/golden.pfm; then ok; else bad "--filter ewa renders (exit $rc) and changes the picture"; fi
+uvt render $G -o "$tmp/lod.ppm" --aov lod --filter ewa --quiet
+if [ $rc -eq 0 ] && [ -s "$tmp/lod.ppm" ]; then ok; else bad "lod AOV to an 8-bit file (exit $rc)"; fi
 
 # ---- threads -------------------------------------------------------------------------------
 uvt render $G -o "$tmp/t1.pfm" --spp 4 --threads 1 --quiet
