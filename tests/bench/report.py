@@ -273,6 +273,97 @@ panel(body, 0, 0, 640, 400, "Grazing floor + distant sphere: RMSE against render
       "render time, seconds (all cores)", "RMSE against the filter's own reference", 1e-5, lines=True)
 write_svg(os.path.join(chart_dir, "image_rmse_vs_time.svg"), 640, 400, body)
 
+# chart 3 and section 4b: the texture filters (tests/bench/bench_filter.c)
+def filter_section(w, rows, chart_dir, chart_link):
+    """Image error against time for nearest, bilinear, trilinear and EWA
+    against one bilinear reference per scene; the issue 9 targets."""
+    if not rows:
+        return
+
+    def interp(x, y, at):
+        if at <= x[0]:
+            return y[0]
+        for i in range(1, len(x)):
+            if at <= x[i]:
+                t = (math.log(at) - math.log(x[i - 1])) / (math.log(x[i]) - math.log(x[i - 1]))
+                return math.exp(math.log(y[i - 1]) + t * (math.log(y[i]) - math.log(y[i - 1])))
+        return y[-1]
+
+    def time_to(t, e, target):
+        if e[0] <= target:
+            return t[0]
+        for i in range(1, len(t)):
+            if e[i] <= target:
+                a = (math.log(target) - math.log(e[i - 1])) / (math.log(e[i]) - math.log(e[i - 1]))
+                return math.exp(math.log(t[i - 1]) + a * (math.log(t[i]) - math.log(t[i - 1])))
+        return None
+
+    scenes = []
+    for r in rows:
+        if r["scene"] not in scenes:
+            scenes.append(r["scene"])
+    filters = ["nearest", "bilinear", "trilinear", "ewa"]
+    body = []
+    for i, sc in enumerate(scenes):
+        series = []
+        for j, flt in enumerate(filters):
+            pts = [(float(r["seconds"]), float(r["rmse_tex"]), r["spp"]) for r in rows
+                   if r["scene"] == sc and r["filter"] == flt and float(r["rmse_tex"]) > 0]
+            series.append((flt, COLORS[j], pts))
+        panel(body, i * 400, 0, 400, 340, "%s: RMSE (textured pixels) against time" % sc, series,
+              "render time, s (all cores)", "RMSE vs bilinear reference", 1e-5, lines=True)
+    write_svg(os.path.join(chart_dir, "filter_rmse_vs_time.svg"), 400 * max(1, len(scenes)), 340, body)
+
+    any_row = rows[0]
+    w("## 4b. Texture filters: image error against time")
+    w("")
+    w("tests/bench/bench_filter.c. Scenes of %s x %s pixels: a checker floor to the horizon, a distant "
+      "earth-mapped globe, Spot seen small. ONE reference per scene for every filter: a bilinear render at %s "
+      "spp (the pixel-box average). RMSE of linear RGB over the whole image, and over the pixels wholly on one "
+      "textured object (`tex`: a silhouette against the background aliases alike in every filter). Renders on "
+      "all cores; the minifying warp is not in this table (the warp's filters are benchmarked on the texture "
+      "side)." % (any_row["width"], any_row["height"], any_row["ref_spp"]))
+    w("")
+    w("| scene | filter | spp | RMSE | RMSE tex | render s |")
+    w("|---|---|--:|--:|--:|--:|")
+    for r in rows:
+        if r["filter"] == "reference":
+            continue
+        w("| %s | %s | %s | %s | %s | %s |" % (r["scene"], r["filter"], r["spp"], f(r["rmse"], 4),
+                                               f(r["rmse_tex"], 4), f(r["seconds"])))
+    w("")
+    w("Targets (bilinear against EWA; \"equal time\": bilinear's RMSE interpolated log-log at EWA's 1-spp "
+      "render time):")
+    w("")
+    for sc in scenes:
+        for col in ("rmse", "rmse_tex"):
+            b = [r for r in rows if r["scene"] == sc and r["filter"] == "bilinear"]
+            e = [r for r in rows if r["scene"] == sc and r["filter"] == "ewa"]
+            if not b or not e:
+                continue
+            bt, be = [float(r["seconds"]) for r in b], [float(r[col]) for r in b]
+            et, ee = [float(r["seconds"]) for r in e], [float(r[col]) for r in e]
+            ratio = interp(bt, be, et[0]) / ee[0] if ee[0] > 0 else float("inf")
+            tb, te = time_to(bt, be, 0.01), time_to(et, ee, 0.01)
+            if tb and te:
+                tt = "%.1fx shorter (%s s against %s s)" % (tb / te, f(tb), f(te))
+                met = tb / te >= 10
+            elif te:
+                tt = "more than %.1fx shorter (bilinear does not reach 0.01 by 64 spp)" % (bt[-1] / te)
+                met = bt[-1] / te >= 10
+            else:
+                tt = "EWA does not reach 0.01 by 64 spp"
+                met = False
+            w("- %s, %s: at equal time EWA's RMSE is %.1fx lower (target >= 4: %s); time to RMSE 0.01: %s "
+              "(target >= 10: %s)." % (sc, col.replace("rmse_tex", "RMSE tex").replace("rmse", "RMSE"), ratio,
+                                        "met" if ratio >= 4 else "NOT met", tt, "met" if met else "NOT met"))
+    w("")
+    w("![filters: RMSE against time](%s/filter_rmse_vs_time.svg)" % chart_link)
+    w("")
+
+
+filters_rows = read_csv("filter_double.csv")
+
 # ---- BENCHMARKS.md ---------------------------------------------------------
 md = []
 w = md.append
@@ -471,6 +562,8 @@ if image:
     w("")
     w("![image RMSE against time](%s/image_rmse_vs_time.svg)" % chart_link)
     w("")
+
+filter_section(w, filters_rows, chart_dir, chart_link)
 
 # ---- peers
 w("## 5. Peers, in the same run")
