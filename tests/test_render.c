@@ -160,8 +160,10 @@ static void test_names_options(void)
     CHECK_STR(uvt_aov_name(UVT_AOV_NORMAL), "normal");
     CHECK_STR(uvt_aov_name(UVT_AOV_DEPTH), "depth");
     CHECK_STR(uvt_aov_name(UVT_AOV_BARYCENTRIC), "barycentric");
+    CHECK_STR(uvt_aov_name(UVT_AOV_LOD), "lod");
     CHECK_STR(uvt_aov_name((uvt_aov)99), "unknown");
-    for (i = 0; i <= (int)UVT_AOV_BARYCENTRIC; i++) {
+    CHECK_STR(uvt_aov_name((uvt_aov)6), "unknown");
+    for (i = 0; i <= (int)UVT_AOV_LOD; i++) {
         CHECK(uvt_aov_parse(uvt_aov_name((uvt_aov)i), &a));
         CHECK_INT(a, i);
     }
@@ -855,7 +857,7 @@ static void test_threads_and_nan(void)
 
     make_big(&b);
     CHECK_INT(uvt_renderer_new(&b.s, &r), UVT_OK);
-    for (a = 0; a <= (int)UVT_AOV_BARYCENTRIC; a++) {
+    for (a = 0; a <= (int)UVT_AOV_LOD; a++) {
         int spp = a == 0 ? 4 : 2;
         CHECK_INT(render(r, &b.s.camera, (uvt_aov)a, spp, 1, &ref), UVT_OK);
         CHECK(image_finite(&ref));
@@ -885,7 +887,7 @@ static void test_threads_and_nan(void)
         cams[1] = make_camera(uvt_v3(0, 5, -3), uvt_v3(0, 0, -3), 45, 1, 1);
         cams[2] = make_camera(uvt_v3(0, 0, 1), uvt_v3(0, 0, 0), 179, 40, 3);
         for (i = 0; i < 3; i++)
-            for (a = 0; a <= (int)UVT_AOV_BARYCENTRIC; a++) {
+            for (a = 0; a <= (int)UVT_AOV_LOD; a++) {
                 CHECK_INT(render(r, &cams[i], (uvt_aov)a, 5, 2, &img), UVT_OK);
                 CHECK(image_finite(&img));
                 uvt_image_free(&img);
@@ -1032,6 +1034,8 @@ static void test_cancel_and_errors(void)
     CHECK_INT(uvt_render(r, &cam, &opt, &img), UVT_ERR_ARG);
     opt.threads = 1;
     opt.aov = (uvt_aov)17;
+    CHECK_INT(uvt_render(r, &cam, &opt, &img), UVT_ERR_ARG);
+    opt.aov = (uvt_aov)((int)UVT_AOV_LOD + 1);
     CHECK_INT(uvt_render(r, &cam, &opt, &img), UVT_ERR_ARG);
     opt.aov = UVT_AOV_COLOR;
     cam.width = 0;
