@@ -25,9 +25,15 @@
  *   - the time to reach RMSE 0.01 (log-log interpolation along the spp
  *     series), bilinear's over EWA's; "> t" when a filter never gets there
  *     within 64 spp.
- * The fourth scene of the issue, a minifying warp, is not here: the warp's
- * filtered modes are the texture side's (tests/bench/bench_peers.cpp and
- * the warp's own tests).
+ *   warp   a minifying warp (warp.h): a 1024 x 1024 checker of 3-pixel
+ *          squares, scaled by 0.2 and turned by 0.3 radians, into W x H.
+ *          The warp has no samples per pixel of its own, so "N spp" is an
+ *          output rendered n x n times larger (n = sqrt N, the footprint
+ *          scaled by 1 / n) and box-averaged down; the reference is the
+ *          bilinear warp at 64 x 64 = 4096 samples per pixel (32 x 32 with
+ *          --quick), done a row at a time. One thread (uvt_warp is
+ *          single-threaded); times include the pyramid build of each
+ *          filtered warp.
  *
  * Usage: bench_filter [--quick] [--dir DIR] [--spot SPOTDIR] [--textures DIR]
  */
@@ -152,6 +158,142 @@ static double time_to(const double *t, const double *e, int n, double target)
             return exp(log(t[i - 1]) + a * (log(t[i]) - log(t[i - 1])));
         }
     return -1;
+}
+
+/* ---- the warp ----------------------------------------------------------- */
+
+/* Output supersample (i + 0.5, k + 0.5) of an n-times larger output whose
+ * row 0 is output row `row`: output position (x / n, row + y / n). */
+typedef struct super_map {
+    uvt_affine inv; /* output -> input */
+    int n, row;
+} super_map;
+
+static bool super_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
+{
+    const super_map *m = (const super_map *)user;
+    uvt_real k = 1 / (uvt_real)m->n;
+    uvt_vec2 p = uvt_v2(out_xy.x * k, (uvt_real)m->row + out_xy.y * k);
+    *in_xy = uvt_affine_apply(m->inv, p);
+    jac->duv_dx = uvt_v2(m->inv.m[0][0] * k, m->inv.m[1][0] * k);
+    jac->duv_dy = uvt_v2(m->inv.m[0][1] * k, m->inv.m[1][1] * k);
+    return true;
+}
+
+/* Box average of n x n blocks of big (W n x rows n) into rows of out,
+ * starting at output row row0. */
+static void box_down(const uvt_image *big, int n, uvt_image *out, int row0)
+{
+    int x, y, i, j, c;
+    for (y = 0; y < big->height / n; y++)
+        for (x = 0; x < out->width; x++) {
+            double acc[3] = {0, 0, 0};
+            for (j = 0; j < n; j++)
+                for (i = 0; i < n; i++) {
+                    const float *t = uvt_image_texel(big, x * n + i, y * n + j);
+                    for (c = 0; c < 3; c++) acc[c] += t[c];
+                }
+            for (c = 0; c < 3; c++) uvt_image_texel(out, x, row0 + y)[c] = (float)(acc[c] / ((double)n * n));
+        }
+}
+
+/* The warp of in into out (W x H) with n x n samples per pixel. */
+static uvt_status warp_n(const uvt_image *in, uvt_sampler smp, uvt_affine inv, int n, uvt_image *out)
+{
+    super_map m;
+    uvt_image big;
+    uvt_status st;
+    m.inv = inv;
+    m.n = n;
+    m.row = 0;
+    if (n == 1) return uvt_warp_jacobian(in, out, smp, super_jacobian, &m, uvt_rgba(0, 0, 0, 1));
+    if ((st = uvt_image_new(&big, out->width * n, out->height * n, 3))) return st;
+    st = uvt_warp_jacobian(in, &big, smp, super_jacobian, &m, uvt_rgba(0, 0, 0, 1));
+    if (!st) box_down(&big, n, out, 0);
+    uvt_image_free(&big);
+    return st;
+}
+
+/* The bilinear reference, n x n per pixel, one output row at a time. */
+static uvt_status warp_reference(const uvt_image *in, uvt_affine inv, int n, uvt_image *out)
+{
+    uvt_sampler smp = {UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT, 0};
+    super_map m;
+    uvt_image strip;
+    uvt_status st;
+    int row;
+    m.inv = inv;
+    m.n = n;
+    if ((st = uvt_image_new(&strip, out->width * n, n, 3))) return st;
+    for (row = 0; row < out->height && !st; row++) {
+        m.row = row;
+        st = uvt_warp_jacobian(in, &strip, smp, super_jacobian, &m, uvt_rgba(0, 0, 0, 1));
+        if (!st) box_down(&strip, n, out, row);
+    }
+    uvt_image_free(&strip);
+    return st;
+}
+
+static int bench_warp(FILE *csv, int width, int height)
+{
+    static const int ns[N_SPP] = {1, 2, 4, 8};
+    uvt_image in, ref, img;
+    uvt_affine fwd, inv;
+    double t[N_FILTERS][N_SPP], e[N_FILTERS][N_SPP], t0;
+    int x, y, f, s, ref_n = bench_quick ? 32 : 64;
+    uvt_status st;
+    if (uvt_image_new(&in, 1024, 1024, 3)) return 1;
+    for (y = 0; y < 1024; y++)
+        for (x = 0; x < 1024; x++) {
+            float v = ((x / 3 + y / 3) & 1) ? 0.9f : 0.05f;
+            uvt_image_set(&in, x, y, uvt_rgba(v, v, v, 1));
+        }
+    fwd = uvt_affine_mul(uvt_affine_rotate((uvt_real)0.3, uvt_v2(0, 0)), uvt_affine_scale((uvt_real)0.2, (uvt_real)0.2));
+    if (!uvt_affine_invert(fwd, &inv)) return 1;
+    if (uvt_image_new(&ref, width, height, 3) || uvt_image_new(&img, width, height, 3)) return 1;
+    bench_progress("filters: warp, the bilinear %d x %d reference", ref_n, ref_n);
+    t0 = bench_now();
+    if ((st = warp_reference(&in, inv, ref_n, &ref))) {
+        printf("warp: reference failed: %s\n", uvt_strerror(st));
+        return 1;
+    }
+    printf("warp: reference (%d spp) in %.1f s\n", ref_n * ref_n, bench_now() - t0);
+    fprintf(csv, "warp,reference,%d,0,0,%.6f,%d,%d,%d,0\n", ref_n * ref_n, bench_now() - t0, width, height,
+            ref_n * ref_n);
+    for (f = 0; f < N_FILTERS; f++) {
+        uvt_sampler smp = {UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT, 0};
+        smp.filter = filters[f];
+        for (s = 0; s < N_SPP; s++) {
+            double v[3];
+            int reps = ns[s] >= 8 ? 1 : 3, j;
+            bench_stats bs;
+            bench_progress("filters: warp, %s, %d spp", uvt_filter_name(filters[f]), ns[s] * ns[s]);
+            for (j = 0; j < reps; j++) {
+                double t1 = bench_now();
+                if ((st = warp_n(&in, smp, inv, ns[s], &img))) {
+                    printf("warp failed: %s\n", uvt_strerror(st));
+                    return 1;
+                }
+                v[j] = bench_now() - t1;
+            }
+            bs = bench_stats_of(v, reps);
+            t[f][s] = bs.median;
+            e[f][s] = rmse(&img, &ref, NULL);
+            printf("%-6s %-9s %5d %10.5f %10.5f %10.4f\n", "warp", uvt_filter_name(filters[f]), ns[s] * ns[s], e[f][s],
+                   e[f][s], t[f][s]);
+            fprintf(csv, "warp,%s,%d,%.6g,%.6g,%.6f,%d,%d,%d,%d\n", uvt_filter_name(filters[f]), ns[s] * ns[s],
+                    e[f][s], e[f][s], t[f][s], width, height, ref_n * ref_n, width * height);
+        }
+    }
+    {
+        double bil_at = interp_loglog(t[1], e[1], N_SPP, t[3][0]);
+        printf("warp: at EWA's 1-spp time (%.4f s) bilinear's RMSE is %.5f, EWA's %.5f: %.1fx lower\n", t[3][0],
+               bil_at, e[3][0], bil_at / e[3][0]);
+    }
+    uvt_image_free(&in);
+    uvt_image_free(&ref);
+    uvt_image_free(&img);
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -294,6 +436,7 @@ int main(int argc, char **argv)
         uvt_renderer_free(r);
         uvt_scene_free(&sc);
     }
+    if (bench_warp(csv, bench_quick ? 128 : 256, bench_quick ? 96 : 192)) rc = 1;
     fclose(csv);
     return rc;
 }

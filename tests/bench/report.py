@@ -321,8 +321,9 @@ def filter_section(w, rows, chart_dir, chart_link):
       "earth-mapped globe, Spot seen small. ONE reference per scene for every filter: a bilinear render at %s "
       "spp (the pixel-box average). RMSE of linear RGB over the whole image, and over the pixels wholly on one "
       "textured object (`tex`: a silhouette against the background aliases alike in every filter). Renders on "
-      "all cores; the minifying warp is not in this table (the warp's filters are benchmarked on the texture "
-      "side)." % (any_row["width"], any_row["height"], any_row["ref_spp"]))
+      "all cores. The `warp` rows: a 1024 x 1024 checker of 3-pixel squares scaled by 0.2 and turned 0.3 "
+      "radians (uvt_warp, one thread); N spp there is an n x n times larger output box-averaged down, the "
+      "reference a bilinear warp at 64 x 64 per pixel." % (any_row["width"], any_row["height"], any_row["ref_spp"]))
     w("")
     w("| scene | filter | spp | RMSE | RMSE tex | render s |")
     w("|---|---|--:|--:|--:|--:|")
