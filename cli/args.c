@@ -125,7 +125,13 @@ static const char warp_help[] =
     "                                bottom-left (a bilinear patch, section 15.2)\n"
     "options:\n"
     "      --size WxH                output size (default: the input's size)\n"
-    "      --filter nearest|bilinear how to sample the input (default bilinear)\n"
+    "      --filter nearest|bilinear|trilinear|ewa\n"
+    "                                how to sample the input (default bilinear);\n"
+    "                                trilinear and ewa filter each output pixel's\n"
+    "                                footprint on a MIP pyramid: use them when the\n"
+    "                                warp shrinks the input\n"
+    "      --anisotropy K            ewa: the largest ratio of the footprint's axes,\n"
+    "                                1 to 64 (default 16)\n"
     "      --wrap repeat|clamp|mirror\n"
     "                                how the input extends past its borders\n"
     "                                (default clamp)\n"
@@ -138,6 +144,7 @@ static const char warp_help[] =
     "\n"
     "examples:\n"
     "  uvtrace warp in.png out.png --affine 1 0.3 0 0 1 0          (shear)\n"
+    "  uvtrace warp in.png small.png --affine 0.25 0 0 0 0.25 0 --size 256x256 --filter ewa\n"
     "  uvtrace warp in.png out.png --affine -1 0 640 0 1 0         (mirror a 640-wide image)\n"
     "  uvtrace warp photo.jpg page.png --quad 120 80 900 60 940 700 100 720 --size 800x600\n"
     "exit status: 0 written, 1 failed (unreadable IN, unwritable OUT), 2 usage error\n";
@@ -190,12 +197,16 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
         }
         if ((m = cli_match(&a, "--filter", NULL, 1, v)) != CLI_NO_MATCH) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (strcmp(v[0], "nearest") == 0)
-                wa->sampler.filter = UVT_FILTER_NEAREST;
-            else if (strcmp(v[0], "bilinear") == 0)
-                wa->sampler.filter = UVT_FILTER_BILINEAR;
-            else
-                return cli_usage("warp", "--filter: unknown '%s' (nearest or bilinear)", v[0]);
+            if (!uvt_filter_parse(v[0], &wa->sampler.filter))
+                return cli_usage("warp", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)", v[0]);
+            continue;
+        }
+        if ((m = cli_match(&a, "--anisotropy", NULL, 1, v)) != CLI_NO_MATCH) {
+            double aniso;
+            if (m == CLI_MATCH_ERROR || !cli_parse_real("warp", "--anisotropy", v[0], &aniso)) return CLI_EXIT_USAGE;
+            if (!(aniso >= 1 && aniso <= UVT_MAX_ANISOTROPY))
+                return cli_usage("warp", "--anisotropy: %s is not in 1..%d", v[0], UVT_MAX_ANISOTROPY);
+            wa->sampler.max_anisotropy = (float)aniso;
             continue;
         }
         if ((m = cli_match(&a, "--wrap", NULL, 1, v)) != CLI_NO_MATCH) {

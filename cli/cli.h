@@ -144,7 +144,7 @@ typedef struct cli_warp_args {
     uvt_quad_warp quad;        /* QUAD: the input corners; width and height are 0,
                                   the output size being known only with the input */
     int width, height;         /* --size, or 0 x 0: the input's */
-    uvt_sampler sampler;       /* default bilinear, clamp */
+    uvt_sampler sampler;       /* default bilinear, clamp; --filter, --anisotropy */
     double background[3];      /* linear RGB, with have_background */
     bool have_background;      /* preimages outside the input get background */
     bool raw;                  /* 8-bit files hold data, not sRGB */

@@ -31,17 +31,18 @@ typedef struct warp_map {
     bool clip;                 /* preimages outside the input get the background */
 } warp_map;
 
-/* Output pixel position -> input pixel position. */
-static bool warp_inverse(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
+/* Output pixel position -> input pixel position, with the map's Jacobian
+ * (the footprint of the output pixel, for --filter trilinear and ewa). */
+static bool warp_inverse(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
 {
     warp_map *w = (warp_map *)user;
     uvt_vec2 p;
     bool hit;
 
     switch (w->kind) {
-    case CLI_WARP_AFFINE: hit = uvt_affine_map(&w->affine, out_xy, &p); break;
-    case CLI_WARP_HOMOGRAPHY: hit = uvt_homography_map(&w->homography, out_xy, &p); break;
-    case CLI_WARP_QUAD: hit = uvt_quad_to_rect_map(&w->quad, out_xy, &p); break;
+    case CLI_WARP_AFFINE: hit = uvt_affine_map_jacobian(&w->affine, out_xy, &p, jac); break;
+    case CLI_WARP_HOMOGRAPHY: hit = uvt_homography_map_jacobian(&w->homography, out_xy, &p, jac); break;
+    case CLI_WARP_QUAD: hit = uvt_quad_to_rect_map_jacobian(&w->quad, out_xy, &p, jac); break;
     default: hit = false; break;
     }
     if (!hit) return false;
@@ -90,9 +91,9 @@ int cli_warp_main(int argc, char **argv)
     rc = CLI_EXIT_FAIL;
     st = uvt_image_new(&out, out_w, out_h, in.channels);
     if (st == UVT_OK)
-        st = uvt_warp(&in, &out, wa.sampler, warp_inverse, &map,
-                      uvt_rgba((float)wa.background[0], (float)wa.background[1],
-                               (float)wa.background[2], 1.0f));
+        st = uvt_warp_jacobian(&in, &out, wa.sampler, warp_inverse, &map,
+                               uvt_rgba((float)wa.background[0], (float)wa.background[1],
+                                        (float)wa.background[2], 1.0f));
     if (st != UVT_OK) {
         cli_error("%s: warp failed: %s", wa.in, uvt_strerror(st));
     } else {

@@ -3,6 +3,7 @@
  * projective, quad-to-rectangle and rectangle-to-quad. Conventions and
  * worked numbers are in include/uvtrace/warp.h. */
 #include <stdint.h>
+#include <string.h>
 
 #include "internal.h"
 #include "uvtrace/quad.h"
@@ -27,20 +28,73 @@ static bool storage_overlaps(const uvt_image *a, const uvt_image *b)
     return a0 < b1 && b0 < a1;
 }
 
-/* The chapter's loop: one visit, one colour per output pixel. */
-uvt_status uvt_warp(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
-                    uvt_inverse_map map, void *user, uvt_color background)
+static bool filtered(uvt_filter f) { return f == UVT_FILTER_TRILINEAR || f == UVT_FILTER_EWA; }
+
+/* map's derivative along one axis by a central difference over one output
+ * pixel, (map(p + d/2) - map(p - d/2)), one-sided where one side has no
+ * preimage, 0 where neither has (warp.h). */
+static uvt_vec2 central_difference(uvt_inverse_map map, void *user, uvt_vec2 p, uvt_vec2 at, uvt_vec2 half)
+{
+    uvt_vec2 a, b;
+    bool ha = map(user, uvt_v2_add(p, half), &a) && v2_finite(a);
+    bool hb = map(user, uvt_v2_sub(p, half), &b) && v2_finite(b);
+    if (ha && hb) return uvt_v2_sub(a, b);
+    if (ha) return uvt_v2_scale(uvt_v2_sub(a, at), 2);
+    if (hb) return uvt_v2_scale(uvt_v2_sub(at, b), 2);
+    return uvt_v2(0, 0);
+}
+
+/* The chapter's loop: one visit, one colour per output pixel; with a
+ * filtered sampler, over the pixel's footprint in a pyramid of in. */
+static uvt_status warp_core(const uvt_image *in, uvt_image *out, uvt_sampler sampler, uvt_inverse_map map,
+                            uvt_inverse_jacobian jacobian, void *user, uvt_color background)
 {
     int i, j;
-    if (!image_ok(in) || !image_ok(out) || !map || storage_overlaps(in, out)) return UVT_ERR_ARG;
+    bool filt = filtered(sampler.filter);
+    uvt_mipmap mip;
+    if (!image_ok(in) || !image_ok(out) || (!map && !jacobian) || storage_overlaps(in, out)) return UVT_ERR_ARG;
+    memset(&mip, 0, sizeof mip);
+    if (filt) {
+        uvt_status st = uvt_mipmap_build(&mip, in, sampler.wrap_u, sampler.wrap_v);
+        if (st != UVT_OK) return st;
+    }
     for (j = 0; j < out->height; j++)
         for (i = 0; i < out->width; i++) {
             uvt_vec2 centre = uvt_v2((uvt_real)i + UVT_R(0.5), (uvt_real)j + UVT_R(0.5)), src;
             uvt_color c = background;
-            if (map(user, centre, &src) && v2_finite(src)) c = uvt_image_sample_px(in, sampler, src);
+            uvt_footprint fp;
+            bool hit;
+            fp.duv_dx = fp.duv_dy = uvt_v2(0, 0);
+            if (jacobian) {
+                hit = jacobian(user, centre, &src, &fp) && v2_finite(src);
+            } else {
+                hit = map(user, centre, &src) && v2_finite(src);
+                if (hit && filt) {
+                    fp.duv_dx = central_difference(map, user, centre, src, uvt_v2(UVT_R(0.5), 0));
+                    fp.duv_dy = central_difference(map, user, centre, src, uvt_v2(0, UVT_R(0.5)));
+                }
+            }
+            if (hit)
+                c = filt ? uvt_mipmap_sample_px(&mip, sampler, src, fp, NULL)
+                         : uvt_image_sample_px(in, sampler, src);
             uvt_image_set(out, i, j, c);
         }
+    uvt_mipmap_free(&mip);
     return UVT_OK;
+}
+
+uvt_status uvt_warp(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
+                    uvt_inverse_map map, void *user, uvt_color background)
+{
+    if (!map) return UVT_ERR_ARG;
+    return warp_core(in, out, sampler, map, NULL, user, background);
+}
+
+uvt_status uvt_warp_jacobian(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
+                             uvt_inverse_jacobian jacobian, void *user, uvt_color background)
+{
+    if (!jacobian) return UVT_ERR_ARG;
+    return warp_core(in, out, sampler, NULL, jacobian, user, background);
 }
 
 /* ------------------------------------------------------------------------
@@ -124,12 +178,21 @@ bool uvt_affine_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     return true;
 }
 
+bool uvt_affine_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
+{
+    const uvt_affine *a = (const uvt_affine *)user;
+    if (!uvt_affine_map(user, out_xy, in_xy)) return false;
+    jac->duv_dx = uvt_v2(a->m[0][0], a->m[1][0]);
+    jac->duv_dy = uvt_v2(a->m[0][1], a->m[1][1]);
+    return true;
+}
+
 uvt_status uvt_warp_affine(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                            uvt_affine forward, uvt_color background)
 {
     uvt_affine inverse;
     if (!uvt_affine_invert(forward, &inverse)) return UVT_ERR_ARG;
-    return uvt_warp(in, out, sampler, uvt_affine_map, &inverse, background);
+    return uvt_warp_jacobian(in, out, sampler, uvt_affine_map_jacobian, &inverse, background);
 }
 
 /* ------------------------------------------------------------------------
@@ -321,12 +384,25 @@ bool uvt_homography_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     return uvt_homography_apply(*(const uvt_homography *)user, out_xy, in_xy);
 }
 
+bool uvt_homography_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
+{
+    const uvt_homography *h = (const uvt_homography *)user;
+    uvt_vec2 p;
+    uvt_real w;
+    if (!uvt_homography_map(user, out_xy, &p)) return false;
+    w = h->m[2][0] * out_xy.x + h->m[2][1] * out_xy.y + h->m[2][2]; /* > 0: the map succeeded */
+    jac->duv_dx = uvt_v2((h->m[0][0] - p.x * h->m[2][0]) / w, (h->m[1][0] - p.y * h->m[2][0]) / w);
+    jac->duv_dy = uvt_v2((h->m[0][1] - p.x * h->m[2][1]) / w, (h->m[1][1] - p.y * h->m[2][1]) / w);
+    *in_xy = p;
+    return true;
+}
+
 uvt_status uvt_warp_homography(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                                uvt_homography forward, uvt_color background)
 {
     uvt_homography inverse;
     if (!uvt_homography_invert(forward, &inverse)) return UVT_ERR_ARG;
-    return uvt_warp(in, out, sampler, uvt_homography_map, &inverse, background);
+    return uvt_warp_jacobian(in, out, sampler, uvt_homography_map_jacobian, &inverse, background);
 }
 
 /* ------------------------------------------------------------------------
@@ -366,6 +442,41 @@ bool uvt_rect_to_quad_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     return true;
 }
 
+bool uvt_quad_to_rect_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
+{
+    const uvt_quad_warp *q = (const uvt_quad_warp *)user;
+    const uvt_vec2 *c;
+    uvt_real a, b;
+    if (!uvt_quad_to_rect_map(user, out_xy, in_xy)) return false;
+    c = q->corner;
+    a = out_xy.x / q->width;
+    b = out_xy.y / q->height;
+    jac->duv_dx = uvt_v2_scale(uvt_v2_add(uvt_v2_scale(uvt_v2_sub(c[1], c[0]), 1 - b),
+                                          uvt_v2_scale(uvt_v2_sub(c[2], c[3]), b)), 1 / q->width);
+    jac->duv_dy = uvt_v2_scale(uvt_v2_add(uvt_v2_scale(uvt_v2_sub(c[3], c[0]), 1 - a),
+                                          uvt_v2_scale(uvt_v2_sub(c[2], c[1]), a)), 1 / q->height);
+    return true;
+}
+
+bool uvt_rect_to_quad_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac)
+{
+    const uvt_quad_warp *q = (const uvt_quad_warp *)user;
+    const uvt_vec2 *c;
+    uvt_vec2 pa, pb;
+    uvt_real a, b, det;
+    if (!uvt_rect_to_quad_map(user, out_xy, in_xy)) return false;
+    c = q->corner;
+    a = in_xy->x / q->width;
+    b = in_xy->y / q->height;
+    /* [pa pb] = dP / d(a, b); its inverse is [pb.y -pb.x; -pa.y pa.x] / det */
+    pa = uvt_v2_add(uvt_v2_scale(uvt_v2_sub(c[1], c[0]), 1 - b), uvt_v2_scale(uvt_v2_sub(c[2], c[3]), b));
+    pb = uvt_v2_add(uvt_v2_scale(uvt_v2_sub(c[3], c[0]), 1 - a), uvt_v2_scale(uvt_v2_sub(c[2], c[1]), a));
+    det = pa.x * pb.y - pa.y * pb.x;
+    jac->duv_dx = uvt_v2(q->width * pb.y / det, -q->height * pa.y / det);
+    jac->duv_dy = uvt_v2(-q->width * pb.x / det, q->height * pa.x / det);
+    return true;
+}
+
 static uvt_status warp_quad(const uvt_image *in, uvt_image *out, uvt_sampler sampler, const uvt_vec2 quad[4],
                             uvt_color background, bool to_rect)
 {
@@ -375,7 +486,8 @@ static uvt_status warp_quad(const uvt_image *in, uvt_image *out, uvt_sampler sam
     for (k = 0; k < 4; k++) q.corner[k] = quad[k];
     q.width = (uvt_real)(to_rect ? out->width : in->width);
     q.height = (uvt_real)(to_rect ? out->height : in->height);
-    return uvt_warp(in, out, sampler, to_rect ? uvt_quad_to_rect_map : uvt_rect_to_quad_map, &q, background);
+    return uvt_warp_jacobian(in, out, sampler, to_rect ? uvt_quad_to_rect_map_jacobian : uvt_rect_to_quad_map_jacobian,
+                             &q, background);
 }
 
 uvt_status uvt_warp_quad_to_rect(const uvt_image *in, uvt_image *out, uvt_sampler sampler,

@@ -1,7 +1,9 @@
 /* test_warp.c - the inverse-mapping warp: identity, whole-pixel shifts and
  * quarter turns against plain index arithmetic, affine and projective
  * inversion, homographies from four points, the two quad warps, the
- * background, and one write per output pixel. */
+ * background, and one write per output pixel; filtered warps: the
+ * Jacobians of the built-in maps against differences in binary128, the
+ * shrunk checker, constants, central differences for user maps. */
 #include <float.h>
 #include <math.h>
 #include <quadmath.h>
@@ -34,6 +36,7 @@ static uvt_sampler sampler(uvt_filter f, uvt_wrap wu, uvt_wrap wv)
     s.filter = f;
     s.wrap_u = wu;
     s.wrap_v = wv;
+    s.max_anisotropy = 0;
     return s;
 }
 
@@ -737,6 +740,280 @@ static void test_scale(void)
     uvt_image_free(&out);
 }
 
+/* ---------------------------------------------------------------------
+ * Filtered warps. */
+
+static void fill_checker(uvt_image *img, int sq)
+{
+    int i, j, c;
+    for (j = 0; j < img->height; j++)
+        for (i = 0; i < img->width; i++)
+            for (c = 0; c < img->channels; c++)
+                uvt_image_texel(img, i, j)[c] = (float)(((i / sq) + (j / sq)) & 1);
+}
+
+/* The Jacobians of the built-in maps against central differences of the
+ * same maps evaluated in binary128 from their definitions (warp.h), with a
+ * step of 1e-6 pixel (truncation error ~1e-12 relative, far below the
+ * tolerance, which is the jacobian's own rounding). */
+typedef struct qmap {
+    int kind; /* 0 affine, 1 homography, 2 quad-to-rect, 3 rect-to-quad */
+    quad m[3][3];
+    quad c[4][2], w, h;
+} qmap;
+
+static void qmap_apply(const qmap *q, quad x, quad y, quad *ox, quad *oy)
+{
+    if (q->kind == 0 || q->kind == 1) {
+        quad X = q->m[0][0] * x + q->m[0][1] * y + q->m[0][2], Y = q->m[1][0] * x + q->m[1][1] * y + q->m[1][2];
+        quad W = q->kind == 0 ? 1 : q->m[2][0] * x + q->m[2][1] * y + q->m[2][2];
+        *ox = X / W;
+        *oy = Y / W;
+    } else if (q->kind == 2) {
+        quad a = x / q->w, b = y / q->h;
+        *ox = (1 - a) * (1 - b) * q->c[0][0] + a * (1 - b) * q->c[1][0] + a * b * q->c[2][0] + (1 - a) * b * q->c[3][0];
+        *oy = (1 - a) * (1 - b) * q->c[0][1] + a * (1 - b) * q->c[1][1] + a * b * q->c[2][1] + (1 - a) * b * q->c[3][1];
+    } else {
+        /* invert P(a, b) = (x, y) by Newton from the centre, in binary128 */
+        quad a = (quad)0.5, b = (quad)0.5;
+        int it;
+        for (it = 0; it < 60; it++) {
+            quad px = (1 - a) * (1 - b) * q->c[0][0] + a * (1 - b) * q->c[1][0] + a * b * q->c[2][0] + (1 - a) * b * q->c[3][0] - x;
+            quad py = (1 - a) * (1 - b) * q->c[0][1] + a * (1 - b) * q->c[1][1] + a * b * q->c[2][1] + (1 - a) * b * q->c[3][1] - y;
+            quad dax = (1 - b) * (q->c[1][0] - q->c[0][0]) + b * (q->c[2][0] - q->c[3][0]);
+            quad day = (1 - b) * (q->c[1][1] - q->c[0][1]) + b * (q->c[2][1] - q->c[3][1]);
+            quad dbx = (1 - a) * (q->c[3][0] - q->c[0][0]) + a * (q->c[2][0] - q->c[1][0]);
+            quad dby = (1 - a) * (q->c[3][1] - q->c[0][1]) + a * (q->c[2][1] - q->c[1][1]);
+            quad det = dax * dby - day * dbx;
+            a -= (dby * px - dbx * py) / det;
+            b -= (-day * px + dax * py) / det;
+        }
+        *ox = a * q->w;
+        *oy = b * q->h;
+    }
+}
+
+static void test_jacobians(void)
+{
+    int kind, k;
+    double worst[4] = { 0, 0, 0, 0 };
+    for (kind = 0; kind < 4; kind++)
+        for (k = 0; k < 200; k++) {
+            qmap q;
+            uvt_affine af;
+            uvt_homography ho;
+            uvt_quad_warp qw;
+            void *user;
+            uvt_inverse_jacobian jf;
+            uvt_vec2 p = uvt_v2(rng_real(5, 60), rng_real(5, 40)), got;
+            uvt_footprint J;
+            quad hstep = (quad)1e-6, x0, y0, x1, y1, ref[4], scale = 0;
+            int a, b, e;
+            memset(&q, 0, sizeof q);
+            q.kind = kind;
+            if (kind <= 1) {
+                for (a = 0; a < 3; a++)
+                    for (b = 0; b < 3; b++) {
+                        uvt_real v = rng_real(-2, 2);
+                        if (a == 2) v = kind == 0 ? (b == 2 ? 1 : 0) : (b == 2 ? rng_real(0.5, 1.5) : rng_real(-0.004, 0.004));
+                        if (a < 2) af.m[a][b] = v;
+                        ho.m[a][b] = v;
+                        q.m[a][b] = v;
+                    }
+                user = kind == 0 ? (void *)&af : (void *)&ho;
+                jf = kind == 0 ? uvt_affine_map_jacobian : uvt_homography_map_jacobian;
+            } else {
+                /* a convex quad around (10..60, 5..45) */
+                const double base[4][2] = { { 8, 4 }, { 62, 2 }, { 66, 47 }, { 4, 44 } };
+                for (a = 0; a < 4; a++) {
+                    qw.corner[a] = uvt_v2(rng_real(base[a][0] - 3, base[a][0] + 3), rng_real(base[a][1] - 3, base[a][1] + 3));
+                    q.c[a][0] = qw.corner[a].x;
+                    q.c[a][1] = qw.corner[a].y;
+                }
+                qw.width = 40;
+                qw.height = 30;
+                q.w = 40;
+                q.h = 30;
+                user = &qw;
+                jf = kind == 2 ? uvt_quad_to_rect_map_jacobian : uvt_rect_to_quad_map_jacobian;
+                if (kind == 2) p = uvt_v2(rng_real(1, 39), rng_real(1, 29));
+            }
+            if (!jf(user, p, &got, &J)) continue;
+            qmap_apply(&q, (quad)p.x + hstep, p.y, &x1, &y1);
+            qmap_apply(&q, (quad)p.x - hstep, p.y, &x0, &y0);
+            ref[0] = (x1 - x0) / (2 * hstep);
+            ref[1] = (y1 - y0) / (2 * hstep);
+            qmap_apply(&q, p.x, (quad)p.y + hstep, &x1, &y1);
+            qmap_apply(&q, p.x, (quad)p.y - hstep, &x0, &y0);
+            ref[2] = (x1 - x0) / (2 * hstep);
+            ref[3] = (y1 - y0) / (2 * hstep);
+            for (e = 0; e < 4; e++) scale = fabsq(ref[e]) > scale ? fabsq(ref[e]) : scale;
+            {
+                double d[4] = { (double)fabsq((quad)J.duv_dx.x - ref[0]), (double)fabsq((quad)J.duv_dx.y - ref[1]),
+                                (double)fabsq((quad)J.duv_dy.x - ref[2]), (double)fabsq((quad)J.duv_dy.y - ref[3]) };
+                for (e = 0; e < 4; e++) {
+                    double rel = d[e] / (double)(scale > 1 ? scale : 1);
+                    if (rel > worst[kind]) worst[kind] = rel;
+                }
+            }
+        }
+    /* a few dozen roundings of uvt_real, and the Newton inverse's rounding
+     * for rect-to-quad */
+    for (kind = 0; kind < 4; kind++) CHECK_NEAR(worst[kind], 0, 2000 * (double)eps);
+    /* the worked numbers of warp.h */
+    {
+        uvt_quad_warp qw;
+        uvt_vec2 in;
+        uvt_footprint J;
+        uvt_affine inv;
+        qw.corner[0] = uvt_v2(10, 10);
+        qw.corner[1] = uvt_v2(30, 10);
+        qw.corner[2] = uvt_v2(30, 20);
+        qw.corner[3] = uvt_v2(10, 20);
+        qw.width = 4;
+        qw.height = 2;
+        CHECK(uvt_quad_to_rect_map_jacobian(&qw, uvt_v2(0.5, 0.5), &in, &J));
+        CHECK(J.duv_dx.x == 5 && J.duv_dx.y == 0 && J.duv_dy.x == 0 && J.duv_dy.y == 5);
+        CHECK(uvt_affine_invert(uvt_affine_scale(0.25, 0.25), &inv));
+        CHECK(uvt_affine_map_jacobian(&inv, uvt_v2(3, 7), &in, &J));
+        CHECK(J.duv_dx.x == 4 && J.duv_dx.y == 0 && J.duv_dy.x == 0 && J.duv_dy.y == 4);
+        CHECK(!uvt_affine_map_jacobian(NULL, uvt_v2(3, 7), &in, &J));
+    }
+}
+
+/* A 0.25x shrink of a checker of 2-pixel squares, turned by 7 degrees so
+ * that point samples do not fall on a lucky phase: trilinear and EWA give
+ * the mean grey, nearest and bilinear give moire. Level 1 of this checker
+ * is a checker of 1-texel squares 0.25 and 0.75 (kernel 1/8 3/8 3/8 1/8:
+ * (1 + 0 + 0 + 1) / 8 and (0 + 3 + 3 + 0) / 8), level 2 is exactly 0.5, and
+ * the footprint is 4 pixels: level 2. The tolerance 1e-4 allows the
+ * rounding of the rotation, which puts lod a hair below 2 (a blend with
+ * level 1 of weight ~1e-7); reading level 1 would be off by 0.25. */
+static void test_shrunk_checker(void)
+{
+    uvt_image in, out;
+    int f, k;
+    uvt_affine fwd = uvt_affine_mul(uvt_affine_rotate(UVT_R(0.12217304763960307), uvt_v2(32, 32)),
+                                    uvt_affine_scale(UVT_R(0.25), UVT_R(0.25)));
+    CHECK_INT(uvt_image_new(&in, 256, 256, 1), UVT_OK);
+    fill_checker(&in, 2);
+    CHECK_INT(uvt_image_new(&out, 64, 64, 1), UVT_OK);
+    for (f = 0; f < 4; f++) {
+        double worst = 0;
+        CHECK_INT(uvt_warp_affine(&in, &out, sampler((uvt_filter)f, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT), fwd, bg),
+                  UVT_OK);
+        for (k = 0; k < 64 * 64; k++)
+            if (fabs(out.data[k] - 0.5) > worst) worst = fabs(out.data[k] - 0.5);
+        printf("# 0.25x shrink of a 2-pixel checker, %s: worst |grey - 0.5| = %.4g\n", uvt_filter_name((uvt_filter)f),
+               worst);
+        if (f >= UVT_FILTER_TRILINEAR) {
+            CHECK_NEAR(worst, 0, 1e-4);
+        } else {
+            CHECK(worst > 0.3); /* the aliasing the filter removes */
+        }
+    }
+    /* and the same through a user map (central differences) */
+    {
+        uvt_affine inv;
+        double worst = 0;
+        CHECK(uvt_affine_invert(fwd, &inv));
+        CHECK_INT(uvt_warp(&in, &out, sampler(UVT_FILTER_EWA, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT), uvt_affine_map,
+                           &inv, bg),
+                  UVT_OK);
+        for (k = 0; k < 64 * 64; k++)
+            if (fabs(out.data[k] - 0.5) > worst) worst = fabs(out.data[k] - 0.5);
+        CHECK_NEAR(worst, 0, 1e-4);
+    }
+    uvt_image_free(&in);
+    uvt_image_free(&out);
+}
+
+/* Central differences of an affine map are exact up to rounding: the user
+ * map gives what the analytic Jacobian gives; and a constant input stays
+ * exactly constant through any filtered warp. */
+static uvt_affine diff_affine;
+static int diff_calls;
+static bool plain_affine(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
+{
+    (void)user;
+    diff_calls++;
+    return uvt_affine_map(&diff_affine, out_xy, in_xy);
+}
+
+static void test_filtered_user_map(void)
+{
+    uvt_image in, a, b;
+    uvt_affine fwd = uvt_affine_mul(uvt_affine_rotate(UVT_R(0.5), uvt_v2(10, 10)), uvt_affine_scale(UVT_R(0.3), UVT_R(0.2)));
+    int f, k;
+    CHECK_INT(uvt_image_new(&in, 96, 80, 3), UVT_OK);
+    fill_random(&in);
+    CHECK_INT(uvt_image_new(&a, 40, 30, 3), UVT_OK);
+    CHECK_INT(uvt_image_new(&b, 40, 30, 3), UVT_OK);
+    CHECK(uvt_affine_invert(fwd, &diff_affine));
+    for (f = UVT_FILTER_TRILINEAR; f <= UVT_FILTER_EWA; f++) {
+        double worst = 0;
+        uvt_sampler s = sampler((uvt_filter)f, UVT_WRAP_MIRROR, UVT_WRAP_REPEAT);
+        CHECK_INT(uvt_warp_affine(&in, &a, s, fwd, bg), UVT_OK);
+        diff_calls = 0;
+        CHECK_INT(uvt_warp(&in, &b, s, plain_affine, NULL, bg), UVT_OK);
+        CHECK_INT(diff_calls, 5 * 40 * 30); /* warp.h: five calls per pixel */
+        for (k = 0; k < 40 * 30 * 3; k++)
+            if (fabs(a.data[k] - b.data[k]) > worst) worst = fabs(a.data[k] - b.data[k]);
+        CHECK_NEAR(worst, 0, 1e-3);
+    }
+    /* bilinear: the map once per pixel, and uvt_warp_jacobian ignores the
+     * Jacobian (the same image as uvt_warp) */
+    diff_calls = 0;
+    CHECK_INT(uvt_warp(&in, &b, sampler(UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP), plain_affine, NULL, bg),
+              UVT_OK);
+    CHECK_INT(diff_calls, 40 * 30);
+    CHECK_INT(uvt_warp_jacobian(&in, &a, sampler(UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                uvt_affine_map_jacobian, &diff_affine, bg),
+              UVT_OK);
+    CHECK(images_equal(&a, &b));
+    CHECK_INT(uvt_warp_jacobian(&in, &a, sampler(UVT_FILTER_EWA, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP), NULL, NULL, bg),
+              UVT_ERR_ARG);
+    CHECK_INT(uvt_warp(&in, &in, sampler(UVT_FILTER_EWA, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP), plain_affine, NULL, bg),
+              UVT_ERR_ARG);
+    /* a constant stays exact, whatever the footprint (a homography to the
+     * horizon: huge footprints near it) */
+    {
+        uvt_homography h;
+        int bad = 0;
+        for (k = 0; k < 96 * 80 * 3; k++) in.data[k] = 0.3f;
+        h.m[0][0] = 1; h.m[0][1] = 0.2; h.m[0][2] = 0;
+        h.m[1][0] = 0; h.m[1][1] = 1; h.m[1][2] = 0;
+        h.m[2][0] = 0; h.m[2][1] = 0.03; h.m[2][2] = 1;
+        for (f = UVT_FILTER_TRILINEAR; f <= UVT_FILTER_EWA; f++) {
+            CHECK_INT(uvt_warp_homography(&in, &a, sampler((uvt_filter)f, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT), h, bg),
+                      UVT_OK);
+            for (k = 0; k < 40 * 30 * 3; k++)
+                if (a.data[k] != 0.3f) bad++;
+        }
+        CHECK_INT(bad, 0);
+    }
+    /* the identity through a filtered warp is the bilinear one, bit for
+     * bit: a footprint of one pixel is not a minification */
+    {
+        uvt_image c, d;
+        fill_random(&in);
+        CHECK_INT(uvt_image_new(&c, 96, 80, 3), UVT_OK);
+        CHECK_INT(uvt_image_new(&d, 96, 80, 3), UVT_OK);
+        CHECK_INT(uvt_warp_affine(&in, &c, sampler(UVT_FILTER_EWA, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                  uvt_affine_translate(UVT_R(0.3), UVT_R(-0.7)), bg),
+                  UVT_OK);
+        CHECK_INT(uvt_warp_affine(&in, &d, sampler(UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                  uvt_affine_translate(UVT_R(0.3), UVT_R(-0.7)), bg),
+                  UVT_OK);
+        CHECK(images_equal(&c, &d));
+        uvt_image_free(&c);
+        uvt_image_free(&d);
+    }
+    uvt_image_free(&in);
+    uvt_image_free(&a);
+    uvt_image_free(&b);
+}
+
 int main(void)
 {
     test_identity();
@@ -748,5 +1025,8 @@ int main(void)
     test_horizon();
     test_quads();
     test_once_and_background();
+    test_jacobians();
+    test_shrunk_checker();
+    test_filtered_user_map();
     return check_done();
 }

@@ -25,6 +25,23 @@
  * edge pixels extend, with UVT_WRAP_REPEAT it tiles. A map that returns
  * false, or a non-finite in_xy, gives the background colour instead.
  *
+ * FILTERED WARPS. A warp that shrinks its input has the aliasing of any
+ * minified texture: an output pixel stands for many input pixels, but one
+ * point sample picks one of them (a fine checker shrunk 4 times comes out
+ * as moire, or as a solid colour with nearest). With a sampler filter of
+ * UVT_FILTER_TRILINEAR or UVT_FILTER_EWA the warp builds a MIP pyramid of
+ * the input (mip.h; with the sampler's wrap modes) and samples it over each
+ * output pixel's footprint: the Jacobian of the inverse map,
+ *     J = [d in / d x, d in / d y]   (input pixels per output pixel),
+ * handed to uvt_mipmap_sample_px. The built-in maps give J analytically
+ * (the *_jacobian maps below); for a plain user map, uvt_warp takes
+ * central differences over one output pixel,
+ *     d in / d x = map(x + 1/2, y) - map(x - 1/2, y),  likewise for y,
+ * one-sided (2 (map(x + 1/2) - map(x))) where one side has no preimage, and
+ * 0 on an axis where neither has one. Worked numbers: scale(0.25, 0.25) has
+ * the inverse map 4 x, J = [4 0; 0 4]: 4 input pixels per output pixel,
+ * MIP level 2, where the checker of 1-pixel squares is its mean grey.
+ *
  * Worked numbers: translating by (+2, +1) (forward) shows input pixel (0, 0)
  * at output pixel (2, 1): output centre (2.5, 1.5) maps back to (0.5, 0.5).
  * Scaling by 2 about the origin: output centre (0.5, 0.5) maps back to
@@ -35,6 +52,7 @@
 #define UVTRACE_WARP_H
 
 #include "image.h"
+#include "mip.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,17 +64,36 @@ extern "C" {
  * left to right), with out_xy the pixel's centre, from the calling thread. */
 typedef bool (*uvt_inverse_map)(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy);
 
+/* An inverse map that also gives its Jacobian: *in_xy as for
+ * uvt_inverse_map, and jac->duv_dx = d in_xy / d x, jac->duv_dy =
+ * d in_xy / d y at out_xy, in input pixels per output pixel (y down in
+ * both images). Same return rule; *jac is read only when it returns true. */
+typedef bool (*uvt_inverse_jacobian)(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac);
+
 /* Fills every pixel of out (allocated by the caller, any size and channel
  * count) from in through map: out(i, j) = sample(in, map(i + 0.5, j + 0.5)),
  * or background where map returns false or a non-finite position. Colours
  * are stored with uvt_image_set, as many channels as out has (a 1-channel
  * out keeps the red value). Each output pixel is written exactly once.
+ * With a TRILINEAR or EWA sampler, the footprint comes from central
+ * differences of map (see FILTERED WARPS above): map is then called five
+ * times per output pixel, at the centre and at +-1/2 pixel along x and y,
+ * still from the calling thread and row by row.
  * Returns UVT_ERR_ARG, and writes nothing, when in or out is NULL or not a
  * valid image (NULL data, size < 1 or above UVT_IMAGE_MAX_DIM, channels not
  * in 1..4), when map is NULL, or when in and out share storage (the warp
- * cannot run in place). */
+ * cannot run in place); UVT_ERR_NOMEM, writing nothing, when a filtered
+ * sampler's pyramid (4/3 of the input) cannot be allocated. */
 uvt_status uvt_warp(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                     uvt_inverse_map map, void *user, uvt_color background);
+
+/* uvt_warp with a map that supplies its own Jacobian: jacobian is called
+ * once per output pixel (at its centre, row by row) and gives both the
+ * position and the footprint. With a NEAREST or BILINEAR sampler the
+ * Jacobian is ignored and the result equals uvt_warp's with the same
+ * positions. Same failures as uvt_warp (jacobian NULL is UVT_ERR_ARG). */
+uvt_status uvt_warp_jacobian(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
+                             uvt_inverse_jacobian jacobian, void *user, uvt_color background);
 
 /* ------------------------------------------------------------------------
  * Affine maps: p' = A p + t, stored as the 2 x 3 matrix
@@ -106,7 +143,13 @@ bool uvt_affine_invert(uvt_affine a, uvt_affine *inv);
  * the map from OUTPUT to INPUT positions (the result of uvt_affine_invert). */
 bool uvt_affine_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy);
 
-/* uvt_warp through the inverse of forward (input -> output positions).
+/* uvt_affine_map with its Jacobian, the constant linear part of the map:
+ * jac = ((m00, m10), (m01, m11)), the images of the output's x and y steps.
+ * The inverse of scale(0.25, 0.25) gives ((4, 0), (0, 4)). */
+bool uvt_affine_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac);
+
+/* uvt_warp through the inverse of forward (input -> output positions), with
+ * the analytic Jacobian for filtered samplers (uvt_affine_map_jacobian).
  * UVT_ERR_ARG when forward is singular, or for uvt_warp's reasons. */
 uvt_status uvt_warp_affine(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                            uvt_affine forward, uvt_color background);
@@ -160,7 +203,17 @@ bool uvt_homography_from_points(const uvt_vec2 src[4], const uvt_vec2 dst[4], uv
  * False where w <= 0 or the result is not finite. */
 bool uvt_homography_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy);
 
-/* uvt_warp through the inverse of forward (input -> output positions).
+/* uvt_homography_map with its Jacobian. For (X, Y, w) = m (x, y, 1) and
+ * p = (X / w, Y / w), the quotient rule gives
+ *     d p / d x = ((m00 - p.x m20) / w, (m10 - p.y m20) / w),
+ *     d p / d y = ((m01 - p.x m21) / w, (m11 - p.y m21) / w):
+ * the footprint grows as 1 / w towards the horizon (w -> 0). For an affine
+ * m (last row 0 0 1) it is the affine Jacobian. Same return rule as
+ * uvt_homography_map. */
+bool uvt_homography_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac);
+
+/* uvt_warp through the inverse of forward (input -> output positions), with
+ * the analytic Jacobian for filtered samplers.
  * UVT_ERR_ARG when forward is singular, or for uvt_warp's reasons. */
 uvt_status uvt_warp_homography(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                                uvt_homography forward, uvt_color background);
@@ -207,6 +260,20 @@ bool uvt_quad_to_rect_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy);
  * allowed, so an edge through a pixel centre keeps its pixels whatever the
  * rounding), or a degenerate quad. */
 bool uvt_rect_to_quad_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy);
+
+/* The two quad maps with their Jacobians (same user, same results).
+ * Quad-to-rectangle differentiates P(a, b) with a = x / width,
+ * b = y / height:
+ *     d P / d x = ((1 - b)(p1 - p0) + b (p2 - p3)) / width,
+ *     d P / d y = ((1 - a)(p3 - p0) + a (p2 - p1)) / height.
+ * Rectangle-to-quad inverts the patch's 2 x 2 derivative [dP/da dP/db] at
+ * the (a, b) found and scales by the input size: d in / d out =
+ * diag(width, height) [dP/da dP/db]^-1; where that matrix is singular (a
+ * collapsed edge) the Jacobian is non-finite, and the lookup falls back to
+ * bilinear (mip.h). Worked numbers: quad-to-rect of the corners (10,10)
+ * (30,10) (30,20) (10,20) onto 4 x 2 pixels: J = ((5, 0), (0, 5)). */
+bool uvt_quad_to_rect_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac);
+bool uvt_rect_to_quad_map_jacobian(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy, uvt_footprint *jac);
 
 /* uvt_warp with the quad maps: quad[] in input pixels (quad-to-rect, the
  * whole out shows the region) or in output pixels (rect-to-quad, the rest

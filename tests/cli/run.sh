@@ -112,7 +112,7 @@ done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "render --help (exit $rc, missing:$missing)"; fi
 uvt warp --help
 missing=
-for opt in --affine --homography --quad --size --filter --wrap --background --help nearest bilinear repeat clamp mirror default; do
+for opt in --affine --homography --quad --size --filter --wrap --background --help --anisotropy nearest bilinear trilinear ewa repeat clamp mirror default; do
     grep -qe "$opt" "$tmp/out" || missing="$missing $opt"
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "warp --help (exit $rc, missing:$missing)"; fi
@@ -161,6 +161,9 @@ expect_usage "warp: singular --affine" warp in.ppm $O/x.ppm --affine 1 2 0 2 4 0
 expect_usage "warp: --homography with 8 values" warp in.ppm $O/x.ppm --homography 1 0 0 0 1 0 0 1
 expect_usage "warp: --quad with 7 values" warp in.ppm $O/x.ppm --quad 0 0 1 0 1 1 0
 expect_usage "warp: --filter cubic" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter cubic
+expect_usage "warp: --anisotropy 0.5" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy 0.5
+expect_usage "warp: --anisotropy 65" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy 65
+expect_usage "warp: --anisotropy nan" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy nan
 expect_usage "warp: --wrap bogus" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --wrap bogus
 expect_usage "warp: --background 2 values" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --background 1 2
 expect_usage "warp: --size 0x5" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --size 0x5
@@ -377,6 +380,27 @@ if [ $rc -eq 0 ]; then
 else
     bad "warp: translation exit $rc"
 fi
+# A filtered shrink: a 64 x 64 checker of 2-pixel squares (8-bit data,
+# --raw), shrunk 4 times with --filter ewa and trilinear, is its mean grey,
+# 0.5 -> byte 127 or 128 everywhere; nearest keeps only one colour of it.
+{
+    printf 'P5\n64 64\n255\n'
+    for y in $(seq 0 63); do
+        for x in $(seq 0 15); do
+            if [ $(((y / 2) % 2)) -eq 0 ]; then printf '\000\000\377\377'; else printf '\377\377\000\000'; fi
+        done
+    done
+} >"$tmp/chk.pgm"
+for f in ewa trilinear; do
+    uvt warp "$tmp/chk.pgm" "$tmp/chk_$f.pgm" --affine 0.25 0 0 0 0.25 0 --size 16x16 --filter $f --wrap repeat --raw
+    if [ $rc -eq 0 ] && [ "$(ppm_bytes "$tmp/chk_$f.pgm" | awk '$1 < 127 || $1 > 128' | wc -l)" -eq 0 ] &&
+        [ "$(ppm_bytes "$tmp/chk_$f.pgm" | wc -l)" -eq 256 ]; then ok; else bad "warp: --filter $f shrinks a checker to grey (exit $rc)"; fi
+done
+uvt warp "$tmp/chk.pgm" "$tmp/chk_n.pgm" --affine 0.25 0 0 0 0.25 0 --size 16x16 --filter nearest --wrap repeat --raw
+if [ $rc -eq 0 ] && [ "$(ppm_bytes "$tmp/chk_n.pgm" | awk '$1 > 0 && $1 < 255' | wc -l)" -eq 0 ]; then ok; else bad "warp: nearest shrink aliases"; fi
+# The identity through a filtered warp is the bilinear identity, bit for bit.
+uvt warp "$tmp/in.ppm" "$tmp/ide.ppm" --affine 1 0 0 0 1 0 --filter ewa --anisotropy 4
+if [ $rc -eq 0 ] && cmp -s "$tmp/in.ppm" "$tmp/ide.ppm"; then ok; else bad "warp: identity affine, ewa"; fi
 
 # ---- interruption ----------------------------------------------------------------------------
 # A render of some 10 s is started in the background; once its signal

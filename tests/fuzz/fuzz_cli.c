@@ -103,7 +103,10 @@ static void fuzz_warp(const fuzz_argv *fa, int argc, char **argv)
     fuzz_need(fuzz_in_argv(fa, wa.in) && fuzz_in_argv(fa, wa.out));
     fuzz_need(wa.kind == CLI_WARP_AFFINE || wa.kind == CLI_WARP_HOMOGRAPHY || wa.kind == CLI_WARP_QUAD);
     fuzz_need(fuzz_valid_size(wa.width, wa.height));
-    fuzz_need(wa.sampler.filter == UVT_FILTER_NEAREST || wa.sampler.filter == UVT_FILTER_BILINEAR);
+    fuzz_need(wa.sampler.filter == UVT_FILTER_NEAREST || wa.sampler.filter == UVT_FILTER_BILINEAR ||
+              wa.sampler.filter == UVT_FILTER_TRILINEAR || wa.sampler.filter == UVT_FILTER_EWA);
+    fuzz_need(wa.sampler.max_anisotropy == 0 ||
+              (wa.sampler.max_anisotropy >= 1 && wa.sampler.max_anisotropy <= UVT_MAX_ANISOTROPY));
     fuzz_need(wa.sampler.wrap_u == wa.sampler.wrap_v &&
          (wa.sampler.wrap_u == UVT_WRAP_REPEAT || wa.sampler.wrap_u == UVT_WRAP_CLAMP ||
           wa.sampler.wrap_u == UVT_WRAP_MIRROR));
