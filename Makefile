@@ -301,6 +301,7 @@ ifeq ($(HAVE_OIIO),1)
   BENCH_PEER_LIBS += $(shell pkg-config --libs OpenImageIO)
 endif
 BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers
+BENCH_BIN += $(BENCH_B)/bench_mip
 
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
@@ -316,6 +317,10 @@ $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak: $(BENCH_B)/%: tes
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+
+# Filtered lookups (issue 9), beside OpenImageIO's TextureSystem when installed.
+$(BENCH_B)/bench_mip: tests/bench/bench_mip.cpp $(BENCH_B)/common.o $(STATIC)
 	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 $(BENCH_B):

@@ -3,12 +3,22 @@
  * include/uvtrace/mip.h. Texels are addressed by image_internal.h, the same
  * code as uvt_image_sample, so a level obeys CONVENTIONS 6 exactly. */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "image_internal.h"
 #include "internal.h"
 #include "uvtrace/mip.h"
+
+/* Inlining forced where it matters with GCC and Clang, which otherwise
+ * keep one generic copy of the EWA row loop and its channel loop (40% more
+ * instructions per texel, measured with callgrind). */
+#if defined(__GNUC__)
+#define EWA_INLINE static inline __attribute__((always_inline))
+#else
+#define EWA_INLINE static inline
+#endif
 
 /* ------------------------------------------------------------------------
  * The reduction filter, one axis at a time.
@@ -253,50 +263,138 @@ static uvt_color blend_levels(uvt_color a, uvt_color b, float f)
 
 /* The EWA weight of a texel at squared elliptical radius r2 < 1: a Gaussian
  * exp(-alpha r2) shifted down to reach 0 on the ellipse (Heckbert 1989,
- * section 3.5.8; alpha = 2 as in pbrt-v4's MIPMap::EWA). */
-#define EWA_ALPHA 2.0f
+ * section 3.5.8; alpha = 2 as in pbrt-v4's MIPMap::EWA). It is read from a
+ * table of EWA_TABLE + 1 values at r2 = k / EWA_TABLE, computed in double
+ * once (pthread_once), and interpolated linearly: the interpolation error
+ * is at most h^2 / 8 max |w''| = alpha^2 / (8 EWA_TABLE^2) = 4.8e-7 (h =
+ * 1 / 1024), and the lookup costs a few instructions instead of expf's
+ * thirty, half of the EWA loop (callgrind). */
+#define EWA_ALPHA 2.0
+#define EWA_TABLE 1024
 
-static float ewa_weight(float r2) { return expf(-EWA_ALPHA * r2) - expf(-EWA_ALPHA); }
+static float ewa_table[EWA_TABLE + 2];
+static pthread_once_t ewa_once = PTHREAD_ONCE_INIT;
+
+static void ewa_table_build(void)
+{
+    int k;
+    for (k = 0; k <= EWA_TABLE; k++)
+        ewa_table[k] = (float)(exp(-EWA_ALPHA * (double)k / EWA_TABLE) - exp(-EWA_ALPHA));
+    ewa_table[EWA_TABLE + 1] = 0; /* r2 just below 1 may index EWA_TABLE */
+}
+
+EWA_INLINE float ewa_weight(float r2)
+{
+    float f = r2 * (float)EWA_TABLE, t;
+    int k;
+    if (!(f > 0)) return ewa_table[0]; /* r2 <= 0: rounding, the centre */
+    k = (int)f;
+    t = f - (float)k;
+    return ewa_table[k] + t * (ewa_table[k + 1] - ewa_table[k]);
+}
+
+/* floor and ceil of a bounded double as int (see image_internal.h's
+ * uvt__floor_int: floor() and ceil() are calls or long sequences without
+ * SSE4.1). */
+static inline int floor_i(double x)
+{
+    int i = (int)x;
+    return (double)i > x ? i - 1 : i;
+}
+
+static inline int ceil_i(double x)
+{
+    int i = (int)x;
+    return (double)i < x ? i + 1 : i;
+}
+
+/* The EWA accumulation over row jj of img, columns base + x0 .. base + x1
+ * (unwrapped; dx = x - cxf with cxf the centre's offset from base), on C
+ * channels: acc += w (t - ref), wsum += w. With a finite reference every
+ * difference of a constant texture is exactly 0, so nothing is tested per
+ * channel; a non-finite reference (an infinite texel: careful = true)
+ * skips equal values instead, so inf - inf never appears. Inline, and
+ * called with constant C and careful, so each case compiles to its own
+ * loop (EWA_INLINE). */
+EWA_INLINE void ewa_row(const uvt_image *img, uvt_wrap wrap_u, int jj, int base, int x0, int x1, float dy,
+                        float cxf, float ia, float ib, float ic, const float *ref, float *acc, float *wsum, int C,
+                        bool careful)
+{
+    int W = img->width, i;
+    const float *row = uvt_image_texel(img, 0, jj);
+    float yy = ic * dy * dy, by = ib * dy, ws = *wsum;
+    float a0 = acc[0], a1 = acc[1], a2 = acc[2], a3 = acc[3];
+    bool inside = base + x0 >= 0 && base + x1 < W; /* no column needs wrapping */
+    for (i = x0; i <= x1; i++) {
+        float dx = (float)i - cxf;
+        float r2 = (ia * dx + by) * dx + yy;
+        if (r2 < 1) {
+            float w = ewa_weight(r2);
+            int col = inside ? i + base : uvt__wrap_index(i + base, W, wrap_u);
+            const float *t = row + (size_t)col * (size_t)C;
+            /* one statement per channel (C is a constant here) */
+            if (!careful || t[0] != ref[0]) a0 += w * (t[0] - ref[0]);
+            if (C > 1 && (!careful || t[1] != ref[1])) a1 += w * (t[1] - ref[1]);
+            if (C > 2 && (!careful || t[2] != ref[2])) a2 += w * (t[2] - ref[2]);
+            if (C > 3 && (!careful || t[3] != ref[3])) a3 += w * (t[3] - ref[3]);
+            ws += w;
+        }
+    }
+    acc[0] = a0, acc[1] = a1, acc[2] = a2, acc[3] = a3;
+    *wsum = ws;
+}
 
 /* One EWA sum on level l. (cx, cy) is the lookup's continuous texel position
  * on that level minus 0.5 (texel centres at integers, as for bilinear), and
  * the ellipse is p^T Q^-1 p <= 1 with Q = [qa qb; qb qc] in that level's
- * texels: the footprint's plus the unit circle of the reconstruction. */
+ * texels: the footprint's plus the unit circle of the reconstruction.
+ * Row by row: the texels of row dy = j - cy inside the ellipse are the dx
+ * with qc dx^2 - 2 qb dy dx + qa dy^2 - det Q < 0, the chord
+ *     dx = (qb dy +- sqrt(det Q (qc - dy^2))) / qc,
+ * so only texels inside the ellipse are visited (a thin diagonal ellipse
+ * fills a small part of its bounding box). Rows span dy^2 < qc. */
 static uvt_color ewa_level(const uvt_image *img, uvt_sampler s, double cx, double cy, double qa, double qb,
                            double qc)
 {
-    int W = img->width, H = img->height, C = img->channels, i, j, c;
-    int ir = uvt__wrap_index((int)floor(cx + 0.5), W, s.wrap_u);
-    int jr = uvt__wrap_index((int)floor(cy + 0.5), H, s.wrap_v);
+    int W = img->width, H = img->height, C = img->channels, j, c, y0, y1;
+    int ir = uvt__wrap_index(floor_i(cx + 0.5), W, s.wrap_u);
+    int jr = uvt__wrap_index(floor_i(cy + 0.5), H, s.wrap_v);
     const float *ref = uvt_image_texel(img, ir, jr);
-    double det = qa * qc - qb * qb, hx = sqrt(qa), hy = sqrt(qc);
-    float ia, ib, ic, acc[4] = { 0, 0, 0, 0 }, wsum = 0, v[4];
-    int x0, x1, y0, y1;
-    /* The ellipse's bounding box is +-sqrt(qa) by +-sqrt(qc); more than one
-     * period on an axis would add nothing new (mip.h). */
-    if (hx > W) hx = W;
+    double det = qa * qc - qb * qb, hy = sqrt(qc);
+    float ia = (float)(qc / det), ib = (float)(-2 * qb / det), ic = (float)(qa / det);
+    float acc[4] = { 0, 0, 0, 0 }, wsum = 0, v[4], cxf;
+    bool ref_finite = true;
+    double xbase = (double)floor_i(cx);
+    for (c = 0; c < C; c++) ref_finite = ref_finite && ref[c] - ref[c] == 0;
+    /* More than one period on an axis would add nothing new (mip.h). */
     if (hy > H) hy = H;
-    x0 = (int)ceil(cx - hx);
-    x1 = (int)floor(cx + hx);
-    y0 = (int)ceil(cy - hy);
-    y1 = (int)floor(cy + hy);
-    ia = (float)(qc / det);
-    ib = (float)(-2 * qb / det);
-    ic = (float)(qa / det);
+    y0 = ceil_i(cy - hy);
+    y1 = floor_i(cy + hy);
+    /* dx is formed in float relative to floor(cx), exactly representable */
+    cxf = (float)(cx - xbase);
     for (j = y0; j <= y1; j++) {
-        float dy = (float)((double)j - cy);
-        int jj = uvt__wrap_index(j, H, s.wrap_v);
-        for (i = x0; i <= x1; i++) {
-            float dx = (float)((double)i - cx);
-            float r2 = ia * dx * dx + ib * dx * dy + ic * dy * dy;
-            if (r2 < 1) {
-                float w = ewa_weight(r2);
-                const float *t = uvt_image_texel(img, uvt__wrap_index(i, W, s.wrap_u), jj);
-                for (c = 0; c < C; c++)
-                    if (t[c] != ref[c]) acc[c] += w * (t[c] - ref[c]);
-                wsum += w;
-            }
-        }
+        double dy = (double)j - cy, q = qc - dy * dy, mid, half;
+        int x0, x1, jj;
+        if (!(q > 0)) continue;
+        mid = cx + qb * dy / qc;
+        half = sqrt(det * q) / qc;
+        if (half > W) half = W;
+        x0 = ceil_i(mid - half);
+        x1 = floor_i(mid + half);
+        jj = uvt__wrap_index(j, H, s.wrap_v);
+        /* columns relative to xbase, so (float)i - cxf is the true dx */
+        x0 -= (int)xbase;
+        x1 -= (int)xbase;
+        if (!ref_finite)
+            ewa_row(img, s.wrap_u, jj, (int)xbase, x0, x1, (float)dy, cxf, ia, ib, ic, ref, acc, &wsum, C, true);
+        else if (C == 3)
+            ewa_row(img, s.wrap_u, jj, (int)xbase, x0, x1, (float)dy, cxf, ia, ib, ic, ref, acc, &wsum, 3, false);
+        else if (C == 4)
+            ewa_row(img, s.wrap_u, jj, (int)xbase, x0, x1, (float)dy, cxf, ia, ib, ic, ref, acc, &wsum, 4, false);
+        else if (C == 1)
+            ewa_row(img, s.wrap_u, jj, (int)xbase, x0, x1, (float)dy, cxf, ia, ib, ic, ref, acc, &wsum, 1, false);
+        else
+            ewa_row(img, s.wrap_u, jj, (int)xbase, x0, x1, (float)dy, cxf, ia, ib, ic, ref, acc, &wsum, 2, false);
     }
     for (c = 0; c < C; c++) v[c] = acc[c] == 0 ? ref[c] : ref[c] + acc[c] / wsum;
     return uvt__expand(v, C);
@@ -388,6 +486,7 @@ static uvt_color mip_filtered(const uvt_mipmap *m, uvt_sampler s, const mip_at *
         }
         *lod_out = (float)lod;
         l = (int)lod;
+        pthread_once(&ewa_once, ewa_table_build);
         sx = (double)m->levels[l].width / m->levels[0].width;
         sy = (double)m->levels[l].height / m->levels[0].height;
         level_pos(m, at, l, &cx, &cy);

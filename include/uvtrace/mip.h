@@ -104,22 +104,27 @@
  *      Q = S M S + I (Heckbert: the variances of the prefilter and of the
  *      reconstruction filter add). Every texel centre inside Q's ellipse
  *      (r^2 = p^T Q^-1 p < 1) is weighted by the Gaussian
- *      exp(-2 r^2) - exp(-2) (0 on the ellipse; alpha = 2 as in pbrt), the
- *      weights are normalised, and the sum is formed in the difference form
- *      above, so a constant texture comes back exactly. The texels are
+ *      exp(-2 r^2) - exp(-2) (0 on the ellipse; alpha = 2 as in pbrt; read
+ *      from a table of 1025 values, linearly interpolated, within 4.8e-7),
+ *      the weights are normalised, and the sum is formed in the difference
+ *      form above, so a constant texture comes back exactly. Only texels
+ *      inside are visited: row dy holds the chord
+ *      dx = (q_b dy +- sqrt(det Q (q_c - dy^2))) / q_c. The texels are
  *      addressed through the sampler's wrap modes like any lookup. The
- *      loops are bounded: the ellipse's bounding box is cut to one period
- *      of the level on each axis (only reached when a level is smaller than
- *      the footprint, near the top of a thin strip's pyramid).
+ *      loops are bounded: each chord and the rows are cut to one period of
+ *      the level (only reached when a level is smaller than the footprint,
+ *      near the top of a thin strip's pyramid).
  * Worked numbers on a 1024 x 1024 texture: du/dx = 16/1024, dv/dy = 1/1024:
  * a = (16, 0), b = (0, -1), major 16, minor 1, within k = 16, lod = 0;
- * Q = diag(257, 2) on level 0: the box +-16.03 by +-1.41 texels, 99 texels
- * read, 93 inside the ellipse. du/dx = 64/1024 (major 64): the clamp widens
- * the minor axis to 64 / 16 = 4, lod = 2, and on level 2 the ellipse is
- * again 16 by 1 texels: the same 99 reads. A footprint with major <= 1
- * texel (magnification) gives exactly the bilinear lookup of level 0, so
- * EWA, like trilinear, steps from bilinear at major = 1 (by at most the
- * difference between a bilinear read and a 2-texel-wide Gaussian).
+ * Q = diag(257, 2) on level 0: rows dy = -1, 0, 1 and chords of
+ * +-sqrt(257 (1 - dy^2 / 2)) = +-11.3 and +-16.03 texels: 79 texels read
+ * when the lookup falls on a texel centre. du/dx = 64/1024 (major 64): the
+ * clamp widens the minor axis to 64 / 16 = 4, lod = 2, and on level 2 the
+ * ellipse is again 16 by 1 texels: the same 79 reads. A footprint with
+ * major <= 1 texel (magnification) gives exactly the bilinear lookup of
+ * level 0, so EWA, like trilinear, steps from bilinear at major = 1 (by at
+ * most the difference between a bilinear read and a 2-texel-wide
+ * Gaussian).
  *
  * DEGENERATE FOOTPRINTS, defined and tested: zero (0, 0, 0, 0) -> the
  * bilinear lookup of level 0, bit for bit; NaN or infinite components ->

@@ -56,6 +56,8 @@ if [ "$QUICK" != 1 ]; then
 else
   rm -f "$OUT/peers_float.csv"
 fi
+# Filtered lookups against OpenImageIO (issue 9): double only, part of the peers step.
+"$OUT/double/bench_mip" $Q --dir "$OUT" || rc=1
 echo "seconds=$(( $(date +%s) - START ))" >> "$OUT/machine.txt"
 echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 step $N $N "report"
