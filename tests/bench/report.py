@@ -572,6 +572,75 @@ if oi:
       "shift would instead give differences of the order of the texture's contrast (0.2 and more)." %
       (f(pf[0]["err_max"]) if pf else "?"))
     w("")
+
+
+def section_filtered_lookups():
+    """Issue 9: MIP pyramid build, filtered lookups, OpenImageIO's filtered modes (bench_mip)."""
+    rows = read_csv("mip_double.csv")
+    if not rows:
+        return
+    w("## Filtered texture lookups (MIP pyramid, trilinear, EWA), beside OpenImageIO")
+    w("")
+    w("tests/bench/bench_mip.cpp, double build, one thread, a 1024 x 1024 RGB float texture, repeat wrap. "
+      "*random*: uniform (u, v), footprints of 0.5 to 64 texels, axis ratio 1 to 8, any angle; *floor*: a "
+      "512 x 256 view of a floor to the horizon in scanline order (coherent; anisotropy up to 32); "
+      "*isotropic*: round axis-aligned footprints of 1 to 64 texels. OIIO gets the same (s, t) = (u, 1 - v) "
+      "and derivatives (dt = -dv) on a tiled MIP file made by its make_texture (box-filtered levels), "
+      "anisotropic = %d. Millions of lookups per second (median [min max]); diff = channel difference from "
+      "uvtrace's lookup of the same filter (OIIO aniso against uvtrace EWA)." % 16)
+    w("")
+    build = [r for r in rows if r["filter"] == "build"]
+    if build:
+        w("| pyramid build | Mtexel/s | ms per megatexel | memory / base |")
+        w("|---|--:|--:|--:|")
+        for r in build:
+            w("| %s | %s [%s %s] | %s | %s |" % (r["set"], f(r["median"]), f(r["min"]), f(r["max"]),
+                                                 f(1e3 / float(r["median"])), f(r["max_diff"], 5)))
+        w("")
+    look = [r for r in rows if r["filter"] not in ("build", "trilinear-same-pyramid")]
+    w("| lookups | system | filter | M/s | cost / uvtrace bilinear | max diff | mean diff |")
+    w("|---|---|---|--:|--:|--:|--:|")
+    for r in look:
+        base = first(rows, system="uvtrace", filter="bilinear", set=r["set"])
+        cost = float(base["median"]) / float(r["median"]) if base and float(r["median"]) > 0 else 0
+        w("| %s | %s | %s | %s [%s %s] | %.2f | %s | %s |" %
+          (r["set"], r["system"], r["filter"], f(r["median"]), f(r["min"]), f(r["max"]), cost,
+           "-" if float(r["max_diff"]) < 0 else f(r["max_diff"]), "-" if float(r["mean_diff"]) < 0 else f(r["mean_diff"])))
+    w("")
+    same = [r for r in rows if r["filter"] == "trilinear-same-pyramid"]
+    for r in same:
+        w("- %s: OIIO trilinear against uvtrace's trilinear lookup on OIIO's own pyramid: max %s, mean %s." %
+          (r["set"], f(r["max_diff"]), f(r["mean_diff"])))
+    w("")
+    w("Where they differ: (1) the pyramid: uvtrace reduces with a tent (1/8 3/8 3/8 1/8), OIIO with a box, "
+      "so uvtrace's coarser levels are smoother; on OIIO's own pyramid the difference shrinks (the line above). "
+      "(2) The blend between two levels: uvtrace's weight is log2(L) - floor(log2(L)), OIIO's is linear in the "
+      "width, L / 2^l - 1: at L = 3 texels 0.585 against 0.5 of the coarser level; at powers of two both read "
+      "one level and agree to float rounding (1e-6). (3) OIIO's footprint size is the largest derivative "
+      "component, uvtrace's the largest derivative length (a diagonal footprint: up to half a level apart). "
+      "(4) Anisotropic: OIIO takes several bilinear probes along the major axis, uvtrace the Gaussian-weighted "
+      "sum of every texel in the ellipse (Heckbert's EWA).")
+    w("")
+    for st in ("random", "floor", "isotropic"):
+        ub = first(rows, system="uvtrace", filter="bilinear", set=st)
+        ut = first(rows, system="uvtrace", filter="trilinear", set=st)
+        ue = first(rows, system="uvtrace", filter="ewa", set=st)
+        ot = first(rows, system="oiio", filter="trilinear", set=st)
+        oa = first(rows, system="oiio", filter="aniso", set=st)
+        if ub and ut and ue:
+            w("- %s: trilinear costs %.2f bilinear lookups, EWA %.2f (target <= 3: %s / %s)." %
+              (st, float(ub["median"]) / float(ut["median"]), float(ub["median"]) / float(ue["median"]),
+               "met" if float(ub["median"]) / float(ut["median"]) <= 3 else "NOT met",
+               "met" if float(ub["median"]) / float(ue["median"]) <= 3 else "NOT met"))
+        if ut and ot and ue and oa:
+            w("- %s: uvtrace / OIIO, trilinear %.2f, EWA / aniso %.2f (target >= 2: %s / %s)." %
+              (st, float(ut["median"]) / float(ot["median"]), float(ue["median"]) / float(oa["median"]),
+               "met" if float(ut["median"]) / float(ot["median"]) >= 2 else "NOT met",
+               "met" if float(ue["median"]) / float(oa["median"]) >= 2 else "NOT met"))
+    w("")
+
+
+section_filtered_lookups()
 with open(md_path, "w") as fh:
     fh.write("\n".join(md) + "\n")
 print("report: wrote %s, %s/speed_vs_error.svg, %s/image_rmse_vs_time.svg" % (md_path, chart_dir, chart_dir))
