@@ -35,7 +35,7 @@
  *   dv = 0.01 / pi = 0.0031831. Near the poles du/dx grows as 1 / rho: it is
  *   clamped to [-1, 1] (one period of u, the whole texture width: no
  *   filter needs more), and at the pole itself (rho = 0, where u is the
- *   constant 0.5 of CONVENTIONS 3) du = +-1 and dv = |e| / pi.
+ *   constant 0.5 of CONVENTIONS 3) du = 1 and dv = |e| / pi.
  *   Triangle: with e1 = p1 - p0, e2 = p2 - p0 and N = e1 x e2, dp splits as
  *   dp = dt e1 + dw e2 (t, w the barycentric weights of p1, p2) by
  *       dt = (dp x e2) . N / |N|^2,   dw = (e1 x dp) . N / |N|^2,
