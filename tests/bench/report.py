@@ -337,7 +337,7 @@ def filter_section(w, rows, chart_dir, chart_link):
       "render time):")
     w("")
     for sc in scenes:
-        for col in ("rmse", "rmse_tex"):
+        for col in ("rmse", "rmse_tex") if sc != "warp" else ("rmse",):
             b = [r for r in rows if r["scene"] == sc and r["filter"] == "bilinear"]
             e = [r for r in rows if r["scene"] == sc and r["filter"] == "ewa"]
             if not b or not e:
@@ -347,7 +347,7 @@ def filter_section(w, rows, chart_dir, chart_link):
             ratio = interp(bt, be, et[0]) / ee[0] if ee[0] > 0 else float("inf")
             tb, te = time_to(bt, be, 0.01), time_to(et, ee, 0.01)
             if tb and te:
-                tt = "%.1fx shorter (%s s against %s s)" % (tb / te, f(tb), f(te))
+                tt = "%.1fx shorter (bilinear %s s, EWA %s s)" % (tb / te, f(tb), f(te))
                 met = tb / te >= 10
             elif te:
                 tt = "more than %.1fx shorter (bilinear does not reach 0.01 by 64 spp)" % (bt[-1] / te)
