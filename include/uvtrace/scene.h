@@ -191,8 +191,10 @@ uvt_material uvt_material_default(void);
 uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image image, int *index);
 
 /* Appends a copy of material: colour components finite and >= 0, texture
- * -1 or an existing texture index, valid filter and wrap enums, specular
- * finite >= 0, shininess finite > 0. Writes its index to *index (may be
+ * -1 or an existing texture index, valid filter and wrap enums, the
+ * sampler's max_anisotropy 0 (the default, UVT_DEFAULT_ANISOTROPY) or from
+ * 1 to UVT_MAX_ANISOTROPY (image.h), specular finite >= 0, shininess
+ * finite > 0. Writes its index to *index (may be
  * NULL). */
 uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material material, int *index);
 
