@@ -1,6 +1,6 @@
 /* test_footprint.c - ray differentials (scene.h) and (u, v) footprints
  * (footprint.h). The camera's differentials are checked against central
- * differences of a long double evaluation of render.h's camera formula; the
+ * differences of a binary128 evaluation of render.h's camera formula; the
  * footprints at hits against central differences of REAL hits: the
  * neighbouring rays are traced through the renderer, and their (u, v)
  * differenced (unwrapped across the sphere's seam, where the naive
@@ -9,6 +9,7 @@
  * then the worked numbers of the headers and the hard cases: the pole
  * itself, degenerate (u, v), grazing and tangent rays, NaN and inf input. */
 #include <float.h>
+#include <quadmath.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,10 +18,11 @@
 #include "uvtrace.h"
 #include "uvtrace/footprint.h"
 
-typedef long double ld;
+/* References in binary128 (software, so also exact under valgrind). */
+typedef __float128 ld;
 
 #define EPS ((double)UVT_REAL_EPSILON)
-#define PI_L 3.141592653589793238462643383279502884L
+#define PI_L 3.141592653589793238462643383279502884
 #define IS_FLOAT (sizeof(uvt_real) == sizeof(float))
 
 static uint64_t rng_state = 0x51ED2701F00Du;
@@ -72,15 +74,15 @@ static v3l lcross(v3l a, v3l b)
 {
     return L3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
 }
-static v3l lnorm(v3l a) { return lscale(a, 1 / sqrtl(ldot(a, a))); }
+static v3l lnorm(v3l a) { return lscale(a, 1 / sqrtq(ldot(a, a))); }
 
-/* render.h's camera formula in long double (a camera without fallbacks). */
+/* render.h's camera formula in binary128 (a camera without fallbacks). */
 static v3l ref_dir(const uvt_camera *c, ld px, ld py)
 {
     v3l w = lnorm(lsub(LV(c->look_at), LV(c->eye)));
     v3l r = lnorm(lcross(w, LV(c->up)));
     v3l s = lcross(r, w);
-    ld h = tanl((ld)c->vfov_deg * PI_L / 360), aspect = (ld)c->width / (ld)c->height;
+    ld h = tanq((ld)c->vfov_deg * (4 * atanq(1)) / 360), aspect = (ld)c->width / (ld)c->height;
     ld sx = (2 * px / c->width - 1) * h * aspect, sy = (1 - 2 * py / c->height) * h;
     return lnorm(ladd(w, ladd(lscale(r, sx), lscale(s, sy))));
 }
@@ -118,19 +120,19 @@ static void test_camera_differentials(void)
         CHECK_NEAR(rd.ddir_dx.y, c, 8 * EPS * c);
         CHECK_NEAR(rd.ddir_dx.z, -c, 8 * EPS * c);
     }
-    /* Against the five-point central difference of the long double camera,
-     * h = 1e-2 pixels: truncation ~h^4 |d^(5)| and rounding ~1e-19 / h,
+    /* Against the five-point central difference of the binary128 camera,
+     * h = 1e-2 pixels: truncation ~h^4 |d^(5)| and rounding ~1e-34 / h,
      * both far below the tolerance. */
     for (ci = 0; ci < 3; ci++) {
         const uvt_camera *c = &cams[ci];
         for (k = 0; k < 200; k++) {
-            ld px = (ld)(rnd() * c->width), py = (ld)(rnd() * c->height), h = 1e-2L;
+            ld px = (ld)(rnd() * c->width), py = (ld)(rnd() * c->height), h = (ld)0.01;
             uvt_ray_differential rd = uvt_camera_ray_differential(c, (uvt_real)px, (uvt_real)py);
             uvt_ray ray = uvt_camera_ray(c, (uvt_real)px, (uvt_real)py);
             v3l fx = diff5(c, px, py, h, 0), fy = diff5(c, px, py, 0, h);
             v3l ex = lsub(LV(rd.ddir_dx), fx), ey = lsub(LV(rd.ddir_dy), fy);
-            double e = (double)(sqrtl(ldot(ex, ex)) / sqrtl(ldot(fx, fx)));
-            double e2 = (double)(sqrtl(ldot(ey, ey)) / sqrtl(ldot(fy, fy)));
+            double e = (double)(sqrtq(ldot(ex, ex)) / sqrtq(ldot(fx, fx)));
+            double e2 = (double)(sqrtq(ldot(ey, ey)) / sqrtq(ldot(fy, fy)));
             if (e2 > e) e = e2;
             if (e > worst) worst = e;
             if (!same_v3(rd.ray.dir, ray.dir) || !same_v3(rd.ray.origin, ray.origin)) bad_ray++;
