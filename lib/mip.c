@@ -490,8 +490,10 @@ static uvt_color mip_filtered(const uvt_mipmap *m, uvt_sampler s, const mip_at *
         sx = (double)m->levels[l].width / m->levels[0].width;
         sy = (double)m->levels[l].height / m->levels[0].height;
         level_pos(m, at, l, &cx, &cy);
-        /* Q = S M S + I; det Q = det(S M S) + tr(S M S) + 1, a sum of
-         * non-negative terms. */
+        /* Q = S M S + I. det Q = det(S M S) + tr(S M S) + 1 >= 1 + tr, so
+         * ewa_level's q_a q_c - q_b^2 (in double) loses at most about
+         * epsilon q_a q_c <= epsilon tr^2, under 1e-11 of det Q: on the
+         * level read the axes are at most 2 k + 1 texels, tr < 2 (2 k + 1)^2. */
         c0 = ewa_level(&m->levels[l], s, cx, cy, ma * sx * sx + 1, mb * sx * sy, mc * sy * sy + 1);
         if (lod == l) return c0;
         sx = (double)m->levels[l + 1].width / m->levels[0].width;
