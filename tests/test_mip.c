@@ -684,32 +684,33 @@ static void test_ewa_weights(void)
 }
 
 /* A checker of 1-texel squares seen at 1/64: every texel of the level read
- * averages whole squares, so the lookup is the mean, 0.5. Also squares of 3
- * texels on a 960 x 960 texture (not a power of two, not aligned with any
- * level): the pyramid's tent leaves a residue of the pattern, stated here
- * as 0.02 (measured about 0.004). */
+ * averages whole squares, so the lookup is the mean, 0.5. Also squares of 7
+ * texels on a 1000 x 1000 texture (not a power of two, not aligned with any
+ * level) seen at 1/50 (lod 5.64, a blend of two levels): the tent leaves a
+ * residue of the pattern, stated here as 0.01 (measured: see the output). */
 static void test_checker_minified(void)
 {
     int pass, f, k;
     for (pass = 0; pass < 2; pass++) {
         uvt_image img;
         uvt_mipmap m;
-        int N = pass ? 960 : 1024;
-        double worst = 0, tol = pass ? 0.02 : 1e-6;
+        int N = pass ? 1000 : 1024, sq = pass ? 7 : 1;
+        double worst = 0, tol = pass ? 0.01 : 1e-6, scale = pass ? 50 : 64;
         CHECK_INT(uvt_image_new(&img, N, N, 1), UVT_OK);
-        fill_checker(&img, pass ? 3 : 1);
+        fill_checker(&img, sq);
         CHECK_INT(uvt_mipmap_build(&m, &img, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT), UVT_OK);
         for (f = UVT_FILTER_TRILINEAR; f <= UVT_FILTER_EWA; f++)
             for (k = 0; k < 400; k++) {
                 uvt_sampler s = sampler((uvt_filter)f, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT);
                 double t = rng_unit() * 6.283185307179586;
-                uvt_footprint fp = footprint(64.0 / N * cos(t), 64.0 / N * sin(t), -64.0 / N * sin(t),
-                                             64.0 / N * cos(t));
+                uvt_footprint fp = footprint(scale / N * cos(t), scale / N * sin(t), -scale / N * sin(t),
+                                             scale / N * cos(t));
                 uvt_vec2 uv = uvt_v2((uvt_real)rng_unit(), (uvt_real)rng_unit());
                 uvt_color c = uvt_mipmap_sample(&m, s, uv, fp, NULL);
                 if (fabs(c.r - 0.5) > worst) worst = fabs(c.r - 0.5);
             }
-        if (!(worst <= tol)) fprintf(stderr, "    checker %d: worst %.3g\n", pass, worst);
+        printf("# checker of %d-texel squares on %d^2 at 1/%g: worst |lookup - 0.5| = %.3g (tolerance %.3g)\n",
+               sq, N, scale, worst, tol);
         CHECK_NEAR(worst, 0, tol);
         /* and bilinear, the aliasing it replaces, is far off */
         {
