@@ -49,6 +49,8 @@ if [ "$QUICK" != 1 ]; then
 else
   rm -f "$OUT/render_float.csv"
 fi
+echo "== texture filters: image error against time (tests/bench/bench_filter.c)"
+"$OUT/double/bench_filter" $Q --dir "$OUT" --spot "$SPOT" --textures textures/ppm || rc=1
 step $((N - 1)) $N "peers (Embree, OpenImageIO), double"
 "$OUT/double/bench_peers" $Q --dir "$OUT" --spot "$SPOT" || rc=1
 if [ "$QUICK" != 1 ]; then
@@ -56,6 +58,8 @@ if [ "$QUICK" != 1 ]; then
 else
   rm -f "$OUT/peers_float.csv"
 fi
+# Filtered lookups against OpenImageIO (issue 9): double only, part of the peers step.
+"$OUT/double/bench_mip" $Q --dir "$OUT" || rc=1
 echo "seconds=$(( $(date +%s) - START ))" >> "$OUT/machine.txt"
 echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 step $N $N "report"

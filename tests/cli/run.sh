@@ -106,13 +106,13 @@ uvt info
 if [ $rc -eq 0 ] && grep -q "precision" "$tmp/out"; then ok; else bad "info"; fi
 uvt render --help
 missing=
-for opt in --output --spp --threads --aov --size --quiet --help color uv normal depth barycentric default; do
+for opt in --output --spp --threads --aov --filter --size --quiet --help color uv normal depth barycentric lod trilinear ewa default; do
     grep -qe "$opt" "$tmp/out" || missing="$missing $opt"
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "render --help (exit $rc, missing:$missing)"; fi
 uvt warp --help
 missing=
-for opt in --affine --homography --quad --size --filter --wrap --background --help nearest bilinear repeat clamp mirror default; do
+for opt in --affine --homography --quad --size --filter --wrap --background --help --anisotropy nearest bilinear trilinear ewa repeat clamp mirror default; do
     grep -qe "$opt" "$tmp/out" || missing="$missing $opt"
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "warp --help (exit $rc, missing:$missing)"; fi
@@ -149,6 +149,8 @@ expect_usage "--size 8x6x2" render $G -o $O/x.ppm --size 8x6x2
 expect_usage "--size -8x6" render $G -o $O/x.ppm --size -8x6
 expect_usage "--size 100000x100000" render $G -o $O/x.ppm --size 100000x100000
 expect_usage "--aov bogus" render $G -o $O/x.ppm --aov bogus
+expect_usage "--filter bogus" render $G -o $O/x.ppm --filter bogus
+expect_usage "--filter without value" render $G -o $O/x.ppm --filter
 expect_usage "--quiet=1" render $G -o $O/x.ppm --quiet=1
 expect_usage "warp: no transform" warp $G $O/x.ppm
 expect_usage "warp: missing OUT" warp $G --affine 1 0 0 0 1 0
@@ -163,6 +165,9 @@ expect_usage "warp: --quad with 7 values" warp in.ppm $O/x.ppm --quad 0 0 1 0 1 
 expect_usage "warp: degenerate --quad" warp in.ppm $O/x.ppm --quad 0 0 0 0 0 0 0 0
 expect_usage "warp: --quad on a line" warp in.ppm $O/x.ppm --quad 0 0 1 1 2 2 3 3
 expect_usage "warp: --filter cubic" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter cubic
+expect_usage "warp: --anisotropy 0.5" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy 0.5
+expect_usage "warp: --anisotropy 65" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy 65
+expect_usage "warp: --anisotropy nan" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --filter ewa --anisotropy nan
 expect_usage "warp: --wrap bogus" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --wrap bogus
 expect_usage "warp: --background 2 values" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --background 1 2
 expect_usage "warp: --size 0x5" warp in.ppm $O/x.ppm --affine 1 0 0 0 1 0 --size 0x5
@@ -339,6 +344,27 @@ else
     bad "depth AOV exit $rc"
 fi
 
+# ---- --filter and the lod AOV (issue 9) ------------------------------------------------------
+# Bilinear everywhere: level 0 everywhere. Trilinear: the minified textures
+# of the golden scene read levels above 0, never below, never NaN; the
+# filtered colour differs from the scene's own.
+uvt render $G -o "$tmp/lod_bil.pfm" --aov lod --filter bilinear --quiet
+rc1=$rc
+uvt render $G -o "$tmp/lod_tri.pfm" --aov lod --filter trilinear --quiet
+if [ $rc1 -eq 0 ] && [ $rc -eq 0 ]; then
+    res=$(pfm_values "$tmp/lod_bil.pfm" | awk '{ if ($1 != 0) nz++ } END { printf "%d non-zero", nz; exit (nz != 0) }') &&
+        ok || bad "lod AOV with --filter bilinear is 0: $res"
+    res=$(pfm_values "$tmp/lod_tri.pfm" | awk '{ if (!($1 >= 0 && $1 < 12)) badv++; if ($1 > 1) up++; n++ }
+        END { printf "%d above level 1, %d out of range, of %d", up, badv, n; exit (badv > 0 || up < 100) }') &&
+        ok || bad "lod AOV with --filter trilinear: $res"
+else
+    bad "lod AOV renders exit $rc1 $rc"
+fi
+uvt render $G -o "$tmp/ewa.pfm" --spp 4 --filter ewa --quiet
+if [ $rc -eq 0 ] && ! cmp -s "$tmp/ewa.pfm" tests/cli/golden/golden.pfm; then ok; else bad "--filter ewa renders (exit $rc) and changes the picture"; fi
+uvt render $G -o "$tmp/lod.ppm" --aov lod --filter ewa --quiet
+if [ $rc -eq 0 ] && [ -s "$tmp/lod.ppm" ]; then ok; else bad "lod AOV to an 8-bit file (exit $rc)"; fi
+
 # ---- threads -------------------------------------------------------------------------------
 uvt render $G -o "$tmp/t1.pfm" --spp 4 --threads 1 --quiet
 rc1=$rc
@@ -379,6 +405,27 @@ if [ $rc -eq 0 ]; then
 else
     bad "warp: translation exit $rc"
 fi
+# A filtered shrink: a 64 x 64 checker of 2-pixel squares (8-bit data,
+# --raw), shrunk 4 times with --filter ewa and trilinear, is its mean grey,
+# 0.5 -> byte 127 or 128 everywhere; nearest keeps only one colour of it.
+{
+    printf 'P5\n64 64\n255\n'
+    for y in $(seq 0 63); do
+        for x in $(seq 0 15); do
+            if [ $(((y / 2) % 2)) -eq 0 ]; then printf '\000\000\377\377'; else printf '\377\377\000\000'; fi
+        done
+    done
+} >"$tmp/chk.pgm"
+for f in ewa trilinear; do
+    uvt warp "$tmp/chk.pgm" "$tmp/chk_$f.pgm" --affine 0.25 0 0 0 0.25 0 --size 16x16 --filter $f --wrap repeat --raw
+    if [ $rc -eq 0 ] && [ "$(ppm_bytes "$tmp/chk_$f.pgm" | awk '$1 < 127 || $1 > 128' | wc -l)" -eq 0 ] &&
+        [ "$(ppm_bytes "$tmp/chk_$f.pgm" | wc -l)" -eq 256 ]; then ok; else bad "warp: --filter $f shrinks a checker to grey (exit $rc)"; fi
+done
+uvt warp "$tmp/chk.pgm" "$tmp/chk_n.pgm" --affine 0.25 0 0 0 0.25 0 --size 16x16 --filter nearest --wrap repeat --raw
+if [ $rc -eq 0 ] && [ "$(ppm_bytes "$tmp/chk_n.pgm" | awk '$1 > 0 && $1 < 255' | wc -l)" -eq 0 ]; then ok; else bad "warp: nearest shrink aliases"; fi
+# The identity through a filtered warp is the bilinear identity, bit for bit.
+uvt warp "$tmp/in.ppm" "$tmp/ide.ppm" --affine 1 0 0 0 1 0 --filter ewa --anisotropy 4
+if [ $rc -eq 0 ] && cmp -s "$tmp/in.ppm" "$tmp/ide.ppm"; then ok; else bad "warp: identity affine, ewa"; fi
 
 # ---- interruption ----------------------------------------------------------------------------
 # A render of some 10 s is started in the background; once its signal
