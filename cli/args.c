@@ -37,17 +37,28 @@ static const char render_help[] =
     "      --size WxH       image size, overriding the scene's camera (default:\n"
     "                       the camera's 'size')\n"
     "  -q, --quiet          no progress bar and no summary line\n"
+    "      --tile K/N       render only piece K (1..N) of N: the image cut into N\n"
+    "                       bands of whole 32-row tiles (N at most the number of\n"
+    "                       bands, ceil(height / 32)); OUT is the band, and\n"
+    "                       OUT.piece says where it goes (see 'uvtrace assemble')\n"
+    "      --region X0 Y0 X1 Y1\n"
+    "                       render only columns X0..X1-1 and rows Y0..Y1-1; OUT is\n"
+    "                       that window, with OUT.piece as for --tile\n"
     "  -h, --help           this text\n"
     "\n"
     "A progress bar is drawn on stderr when stderr is a terminal. Ctrl-C stops the\n"
-    "render without writing OUT.\n"
+    "render without writing OUT. Pieces and windows hold exactly the pixels of the\n"
+    "whole render (a sample depends only on its pixel and its index); the depth\n"
+    "AOV needs a float OUT for them (8-bit depth is scaled by the whole image).\n"
     "exit status: 0 written, 1 failed (bad scene, missing file, unwritable OUT,\n"
     "interrupted), 2 usage error\n";
+
+static bool args_parse_tile(const char *s, int *k, int *n);
 
 int cli_render_parse(int argc, char **argv, cli_render_args *ra)
 {
     cli_args a;
-    const char *v[1];
+    const char *v[1], *rv[4];
     int rc;
 
     memset(ra, 0, sizeof *ra);
@@ -95,12 +106,198 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
             ra->quiet = true;
             continue;
         }
+        if ((m = cli_match(&a, "--tile", NULL, 1, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR || !args_parse_tile(v[0], &ra->tile_k, &ra->tile_n))
+                return CLI_EXIT_USAGE;
+            continue;
+        }
+        if ((m = cli_match(&a, "--region", NULL, 4, rv)) != CLI_NO_MATCH) {
+            int k;
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            for (k = 0; k < 4; k++)
+                if (!cli_parse_int("render", "--region", rv[k], 0, UVT_IMAGE_MAX_DIM, &ra->region[k]))
+                    return CLI_EXIT_USAGE;
+            if (ra->region[2] <= ra->region[0] || ra->region[3] <= ra->region[1])
+                return cli_usage("render", "--region %d %d %d %d is empty (want X0 < X1 and Y0 < Y1)",
+                                 ra->region[0], ra->region[1], ra->region[2], ra->region[3]);
+            ra->have_region = true;
+            continue;
+        }
         if (cli_is_option(&a)) return cli_usage("render", "unknown option '%s'", argv[a.i]);
         if (ra->scene) return cli_usage("render", "unexpected argument '%s' (one SCENE only)", argv[a.i]);
         ra->scene = argv[a.i];
     }
     if (!ra->scene) return cli_usage("render", "missing SCENE");
     if (!ra->out) return cli_usage("render", "missing -o OUT");
+    if (ra->tile_n && ra->have_region) return cli_usage("render", "give --tile or --region, not both");
+    if ((ra->tile_n || ra->have_region) && ra->aov == UVT_AOV_DEPTH && !cli_path_is_float(ra->out))
+        return cli_usage("render", "--%s with --aov depth needs a float OUT (.pfm, .exr): 8-bit "
+                         "depth is divided by the largest depth of the whole image",
+                         ra->tile_n ? "tile" : "region");
+    return -1;
+}
+
+/* "K/N" with 1 <= K <= N <= 65536. */
+static bool args_parse_tile(const char *s, int *k, int *n)
+{
+    char buf[32];
+    const char *slash = strchr(s, '/');
+    size_t len;
+    if (!slash || (len = (size_t)(slash - s)) == 0 || len >= sizeof buf) {
+        cli_usage("render", "--tile: expected K/N (e.g. 3/8: the third of 8 pieces), got '%s'", s);
+        return false;
+    }
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    if (!cli_parse_int("render", "--tile N", slash + 1, 1, 65536, n)) return false;
+    if (!cli_parse_int("render", "--tile K", buf, 1, *n, k)) return false;
+    return true;
+}
+
+/* ---- assemble -------------------------------------------------------------- */
+
+static const char assemble_help[] =
+    "usage: uvtrace assemble -o OUT PIECE...\n"
+    "\n"
+    "Puts together the pieces written by 'uvtrace render --tile K/N' (or\n"
+    "--region) into the whole image OUT. Each PIECE is a piece's image or its\n"
+    "PIECE.piece sidecar. The pieces must come from the same render (same scene\n"
+    "file, size, spp, AOV and precision), cover the image exactly once (no gap,\n"
+    "no overlap) and be unchanged since they were written (each sidecar holds a\n"
+    "hash of its image). OUT is then bit for bit what one 'uvtrace render' to OUT\n"
+    "writes. Any format for OUT, as for 'render'.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output OUT     the image to write (required)\n"
+    "  -q, --quiet          no summary line\n"
+    "  -h, --help           this text\n"
+    "\n"
+    "exit status: 0 written, 1 failed (a piece missing, damaged or from another\n"
+    "render, gaps or overlaps; OUT is then not written), 2 usage error\n";
+
+void cli_assemble_args_free(cli_assemble_args *aa)
+{
+    if (!aa) return;
+    free(aa->pieces);
+    aa->pieces = NULL;
+    aa->n_pieces = 0;
+}
+
+int cli_assemble_parse(int argc, char **argv, cli_assemble_args *aa)
+{
+    cli_args a;
+    const char *v[1];
+    int rc;
+
+    memset(aa, 0, sizeof *aa);
+    aa->pieces = (const char **)calloc(argc > 0 ? (size_t)argc : 1, sizeof *aa->pieces);
+    if (!aa->pieces) {
+        cli_error("out of memory");
+        return CLI_EXIT_FAIL;
+    }
+    cli_args_begin(&a, "assemble", argc, argv);
+    while (cli_args_next(&a)) {
+        cli_match_result m;
+        if (cli_args_help(&a, assemble_help, &rc)) return rc;
+        if ((m = cli_match(&a, "--output", "-o", 1, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            if (v[0][0] == '\0') return cli_usage("assemble", "--output: empty file name");
+            aa->out = v[0];
+            continue;
+        }
+        if ((m = cli_match(&a, "--quiet", "-q", 0, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            aa->quiet = true;
+            continue;
+        }
+        if (cli_is_option(&a)) return cli_usage("assemble", "unknown option '%s'", argv[a.i]);
+        if (argv[a.i][0] == '\0') return cli_usage("assemble", "empty PIECE name");
+        aa->pieces[aa->n_pieces++] = argv[a.i];
+    }
+    if (!aa->out) return cli_usage("assemble", "missing -o OUT");
+    if (aa->n_pieces == 0) return cli_usage("assemble", "no PIECE given");
+    return -1;
+}
+
+/* ---- explain --------------------------------------------------------------- */
+
+static const char explain_help[] =
+    "usage: uvtrace explain SCENE --pixel X Y [options]\n"
+    "\n"
+    "Follows one sample of one pixel through the inverse map, printing every\n"
+    "step with its numbers: the camera ray, the hit (primitive, t, point), the\n"
+    "texture coordinates (sphere: theta, phi; triangle: (s, t, w); quad:\n"
+    "(alpha, beta)), the texture lookup (x = u W, y = (1 - v) H, the wrap, the\n"
+    "texels and their weights), and the shading (texture colour, each light's\n"
+    "terms, the linear colour and the 8-bit code written). The numbers are the\n"
+    "renderer's own: the colour, (u, v) and barycentrics are those that\n"
+    "'uvtrace render --spp N' writes for this sample.\n"
+    "\n"
+    "options:\n"
+    "      --pixel X Y      the pixel, (0, 0) the top-left one (required)\n"
+    "      --sample K       sample K (0..N-1) of the render's N samples (default 0)\n"
+    "  -s, --spp N          the sampling that K belongs to, 1..65536 (default 1:\n"
+    "                       the pixel centre)\n"
+    "      --size WxH       image size, overriding the scene's camera\n"
+    "      --json           one JSON object on stdout instead of text (keys:\n"
+    "                       README.md, 'uvtrace explain')\n"
+    "  -h, --help           this text\n"
+    "\n"
+    "exit status: 0 explained (a miss too), 1 failed (bad scene), 2 usage error\n";
+
+int cli_explain_parse(int argc, char **argv, cli_explain_args *ea)
+{
+    cli_args a;
+    const char *v[2];
+    bool have_pixel = false, have_sample = false;
+    int rc;
+
+    memset(ea, 0, sizeof *ea);
+    ea->spp = 1;
+    cli_args_begin(&a, "explain", argc, argv);
+    while (cli_args_next(&a)) {
+        cli_match_result m;
+        if (cli_args_help(&a, explain_help, &rc)) return rc;
+        if ((m = cli_match(&a, "--pixel", NULL, 2, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR ||
+                !cli_parse_int("explain", "--pixel X", v[0], 0, UVT_IMAGE_MAX_DIM - 1, &ea->x) ||
+                !cli_parse_int("explain", "--pixel Y", v[1], 0, UVT_IMAGE_MAX_DIM - 1, &ea->y))
+                return CLI_EXIT_USAGE;
+            have_pixel = true;
+            continue;
+        }
+        if ((m = cli_match(&a, "--sample", NULL, 1, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR ||
+                !cli_parse_int("explain", "--sample", v[0], 0, UVT_RENDER_MAX_SPP - 1, &ea->sample))
+                return CLI_EXIT_USAGE;
+            have_sample = true;
+            continue;
+        }
+        if ((m = cli_match(&a, "--spp", "-s", 1, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR ||
+                !cli_parse_int("explain", "--spp", v[0], 1, UVT_RENDER_MAX_SPP, &ea->spp))
+                return CLI_EXIT_USAGE;
+            continue;
+        }
+        if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR || !cli_parse_size("explain", "--size", v[0], &ea->width, &ea->height))
+                return CLI_EXIT_USAGE;
+            continue;
+        }
+        if ((m = cli_match(&a, "--json", NULL, 0, v)) != CLI_NO_MATCH) {
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            ea->json = true;
+            continue;
+        }
+        if (cli_is_option(&a)) return cli_usage("explain", "unknown option '%s'", argv[a.i]);
+        if (ea->scene) return cli_usage("explain", "unexpected argument '%s' (one SCENE only)", argv[a.i]);
+        ea->scene = argv[a.i];
+    }
+    if (!ea->scene) return cli_usage("explain", "missing SCENE");
+    if (!have_pixel) return cli_usage("explain", "missing --pixel X Y");
+    if (have_sample && ea->sample >= ea->spp)
+        return cli_usage("explain", "--sample %d: a render with --spp %d has samples 0..%d (give --spp)",
+                         ea->sample, ea->spp, ea->spp - 1);
     return -1;
 }
 

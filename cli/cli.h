@@ -120,9 +120,39 @@ typedef struct cli_render_args {
     int width, height;  /* --size, or 0 x 0: the scene camera's */
     uvt_aov aov;        /* default UVT_AOV_COLOR */
     bool quiet;
+    int tile_k, tile_n; /* --tile K/N, 1 <= K <= N <= 65536; 0, 0 without */
+    int region[4];      /* --region X0 Y0 X1 Y1, half-open, with have_region
+                           (checked against the image size once it is known) */
+    bool have_region;
 } cli_render_args;
 
 int cli_render_parse(int argc, char **argv, cli_render_args *args);
+
+/* `uvtrace assemble -o OUT PIECE...` (cli/assemble_cmd.c). pieces points
+ * into argv; the array itself is allocated: free it with
+ * cli_assemble_args_free whatever the parse returned. */
+typedef struct cli_assemble_args {
+    const char *out;
+    const char **pieces;
+    int n_pieces;       /* >= 1 when the parse succeeded */
+    bool quiet;
+} cli_assemble_args;
+
+int cli_assemble_parse(int argc, char **argv, cli_assemble_args *args);
+void cli_assemble_args_free(cli_assemble_args *args);
+
+/* `uvtrace explain SCENE --pixel X Y [options]` (cli/explain_cmd.c). */
+typedef struct cli_explain_args {
+    const char *scene;
+    int x, y;           /* --pixel (required), checked against the size later */
+    int sample;         /* --sample K, 0 .. spp - 1 (default 0) */
+    int spp;            /* --spp N, the render's sampling that sample K is
+                           taken from (default 1: the pixel centre) */
+    int width, height;  /* --size, or 0 x 0: the scene camera's */
+    bool json;
+} cli_explain_args;
+
+int cli_explain_parse(int argc, char **argv, cli_explain_args *args);
 
 /* `uvtrace warp IN OUT TRANSFORM [options]`. The transform is given
  * forward (input position -> output position) and stored here already
@@ -209,6 +239,8 @@ cli_preview_cmd cli_preview_char_command(unsigned int ch);
  * name). Each returns a CLI_EXIT_* code. */
 int cli_render_main(int argc, char **argv);
 int cli_warp_main(int argc, char **argv);
+int cli_assemble_main(int argc, char **argv);
+int cli_explain_main(int argc, char **argv);
 
 /* "double" or "float" and the image backend, for --version and `info`. */
 const char *cli_backend_name(void);

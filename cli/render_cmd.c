@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "piece.h"
 
 /* ---- Interruption --------------------------------------------------------
  * The handler only stores to a volatile sig_atomic_t (async-signal-safe);
@@ -66,6 +67,7 @@ typedef struct progress_state {
     double last_draw; /* time of the last redraw */
     int last_percent;
     bool drawn;       /* something is on the line */
+    char label[64];   /* "rendering" or "piece 3/8" */
 } progress_state;
 
 static void format_duration(char *buf, size_t size, double s)
@@ -100,7 +102,7 @@ static void on_progress(void *user, int done, int total)
         format_duration(left, sizeof left, elapsed * (double)(total - done) / (double)done);
     else
         snprintf(left, sizeof left, "?");
-    fprintf(stderr, "\rrendering %3d%% [%s] elapsed %s, left %s   ", percent, bar, el, left);
+    fprintf(stderr, "\r%s %3d%% [%s] elapsed %s, left %s   ", p->label, percent, bar, el, left);
     fflush(stderr);
     p->drawn = true;
 }
@@ -108,7 +110,7 @@ static void on_progress(void *user, int done, int total)
 static void progress_clear(progress_state *p)
 {
     if (p->drawn) {
-        fprintf(stderr, "\r%70s\r", "");
+        fprintf(stderr, "\r%90s\r", "");
         fflush(stderr);
         p->drawn = false;
     }
@@ -177,6 +179,51 @@ static void normalize_depth(uvt_image *img)
     }
 }
 
+/* ---- Pieces (--tile K/N, --region) ------------------------------------------
+ * The window is checked against the image size here, once the scene's camera
+ * is known; the bands and the sidecar are cli/piece.h's. */
+static bool piece_setup(const cli_render_args *ra, const uvt_camera *cam, int region[4],
+                        char *label, size_t label_size)
+{
+    if (ra->tile_n) {
+        int bands = cli_piece_bands(cam->height);
+        if (ra->tile_n > bands) {
+            cli_usage("render", "--tile %d/%d: a %d-row image has only %d band%s of %d rows; "
+                      "N can be at most %d", ra->tile_k, ra->tile_n, cam->height, bands,
+                      bands == 1 ? "" : "s", UVT_RENDER_TILE, bands);
+            return false;
+        }
+        cli_piece_band(cam->width, cam->height, ra->tile_k, ra->tile_n, region);
+        snprintf(label, label_size, "piece %d/%d", ra->tile_k, ra->tile_n);
+    } else {
+        memcpy(region, ra->region, 4 * sizeof *region);
+        if (region[2] > cam->width || region[3] > cam->height) {
+            cli_usage("render", "--region %d %d %d %d is not inside the %dx%d image", region[0],
+                      region[1], region[2], region[3], cam->width, cam->height);
+            return false;
+        }
+        snprintf(label, label_size, "window %d %d %d %d", region[0], region[1], region[2], region[3]);
+    }
+    return true;
+}
+
+/* After OUT is written: its sidecar OUT.piece. */
+static bool piece_finish(const cli_render_args *ra, const uvt_camera *cam, const int region[4])
+{
+    cli_piece p;
+    memset(&p, 0, sizeof p);
+    p.full_w = cam->width;
+    p.full_h = cam->height;
+    memcpy(p.region, region, sizeof p.region);
+    p.k = ra->tile_k;
+    p.n = ra->tile_n;
+    p.spp = ra->spp;
+    p.aov = ra->aov;
+    snprintf(p.real, sizeof p.real, "%s", UVT_REAL_NAME);
+    return cli_hash_file(ra->scene, &p.scene_hash) && cli_hash_file(ra->out, &p.image_hash) &&
+           cli_piece_write(ra->out, &p);
+}
+
 /* ---- The command ----------------------------------------------------------- */
 
 int cli_render_main(int argc, char **argv)
@@ -231,6 +278,13 @@ int cli_render_main(int argc, char **argv)
     opt.cancel = (const volatile int *)&interrupted;
     memset(&prog, 0, sizeof prog);
     prog.last_percent = -1;
+    snprintf(prog.label, sizeof prog.label, "rendering");
+    if ((ra.tile_n || ra.have_region) &&
+        !piece_setup(&ra, &camera, opt.region, prog.label, sizeof prog.label)) {
+        uvt_renderer_free(renderer);
+        uvt_scene_free(&scene);
+        return CLI_EXIT_USAGE;
+    }
     if (!ra.quiet && isatty(STDERR_FILENO)) {
         opt.progress = on_progress;
         opt.progress_user = &prog;
@@ -258,10 +312,16 @@ int cli_render_main(int argc, char **argv)
             if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ra.out);
             if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
             cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        } else if ((ra.tile_n || ra.have_region) && !piece_finish(&ra, &camera, opt.region)) {
+            rc = CLI_EXIT_FAIL;
         } else {
             rc = CLI_EXIT_OK;
+            if (!ra.quiet && (ra.tile_n || ra.have_region))
+                fprintf(stderr, "uvtrace: %s: columns %d..%d, rows %d..%d of %dx%d; sidecar %s.piece\n",
+                        prog.label, opt.region[0], opt.region[2] - 1, opt.region[1],
+                        opt.region[3] - 1, camera.width, camera.height, ra.out);
             if (!ra.quiet) {
-                double rays = (double)camera.width * (double)camera.height * (double)ra.spp;
+                double rays = (double)img.width * (double)img.height * (double)ra.spp;
                 threads_used = ra.threads;
                 if (threads_used == 0) {
                     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -270,7 +330,7 @@ int cli_render_main(int argc, char **argv)
                 fprintf(stderr,
                         "uvtrace: wrote %s: %dx%d, %d spp, %d thread%s, %s, %.2f s "
                         "(+%.2f s loading), %.2f Mrays/s (camera rays)\n",
-                        ra.out, camera.width, camera.height, ra.spp, threads_used,
+                        ra.out, img.width, img.height, ra.spp, threads_used,
                         threads_used == 1 ? "" : "s", uvt_aov_name(ra.aov), seconds,
                         t_render - t0, seconds > 0 ? rays / seconds * 1e-6 : 0.0);
             }

@@ -23,6 +23,8 @@ static const char main_help[] =
     "  render SCENE -o OUT [options]   trace a scene file to an image\n"
     "  warp IN OUT TRANSFORM [options] warp an image by inverse mapping\n"
     "  preview SCENE [options]         the scene in a window, refined progressively\n"
+    "  explain SCENE --pixel X Y       one pixel through the inverse map, every number\n"
+    "  assemble -o OUT PIECE...        join pieces of 'render --tile K/N' into OUT\n"
     "  info                            precision, image backend, version\n"
     "\n"
     "options:\n"
@@ -66,7 +68,7 @@ int main(int argc, char **argv)
 {
     const char *cmd;
 
-    if (argc < 2) return cli_usage(NULL, "no command given (render, warp, preview or info)");
+    if (argc < 2) return cli_usage(NULL, "no command given (render, warp, preview, explain, assemble or info)");
     cmd = argv[1];
     if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0 || strcmp(cmd, "help") == 0) {
         fputs(main_help, stdout);
@@ -79,7 +81,9 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "render") == 0) return cli_render_main(argc - 2, argv + 2);
     if (strcmp(cmd, "warp") == 0) return cli_warp_main(argc - 2, argv + 2);
     if (strcmp(cmd, "info") == 0) return info_main(argc - 2, argv + 2);
+    if (strcmp(cmd, "explain") == 0) return cli_explain_main(argc - 2, argv + 2);
+    if (strcmp(cmd, "assemble") == 0) return cli_assemble_main(argc - 2, argv + 2);
     if (strcmp(cmd, "preview") == 0) return uvt_cli_preview(argc - 1, argv + 1);
     if (cmd[0] == '-') return cli_usage(NULL, "unknown option '%s'", cmd);
-    return cli_usage(NULL, "unknown command '%s' (render, warp, preview or info)", cmd);
+    return cli_usage(NULL, "unknown command '%s' (render, warp, preview, explain, assemble or info)", cmd);
 }

@@ -58,6 +58,7 @@ void uvt_render_options_init(uvt_render_options *opt)
     opt->progress = NULL;
     opt->progress_user = NULL;
     opt->cancel = NULL;
+    opt->region[0] = opt->region[1] = opt->region[2] = opt->region[3] = 0;
 }
 
 /* ---- construction ------------------------------------------------------- */
@@ -519,6 +520,7 @@ typedef struct render_job {
     const uvt_camera *cam;
     const uvt_render_options *opt;
     uvt_image *out;
+    int x0, y0; /* the window's top-left pixel in the full image */
     int tiles_x, total, next, done;
     bool cancelled;
     pthread_mutex_t lock;
@@ -533,7 +535,7 @@ static void render_tile(render_job *job, int tile)
     if (y1 > job->out->height) y1 = job->out->height;
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++)
-            pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, x, y,
+            pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, job->x0 + x, job->y0 + y,
                         uvt_image_texel(job->out, x, y));
 }
 
@@ -569,7 +571,7 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     uvt_render_options def;
     render_job job;
     pthread_t threads[MAX_THREADS];
-    int n_threads, started = 0, i, tiles_y;
+    int n_threads, started = 0, i, tiles_y, x0 = 0, y0 = 0, x1, y1;
     uvt_status st;
 
     if (out) memset(out, 0, sizeof *out);
@@ -582,15 +584,27 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     if (opt->spp < 1 || opt->spp > UVT_RENDER_MAX_SPP || opt->threads < 0) return UVT_ERR_ARG;
     if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_BARYCENTRIC) return UVT_ERR_ARG;
     if (camera->width > UVT_IMAGE_MAX_DIM || camera->height > UVT_IMAGE_MAX_DIM) return UVT_ERR_LIMIT;
-    st = uvt_image_new(out, camera->width, camera->height, 3);
+    x1 = camera->width;
+    y1 = camera->height;
+    if (opt->region[0] || opt->region[1] || opt->region[2] || opt->region[3]) {
+        x0 = opt->region[0];
+        y0 = opt->region[1];
+        x1 = opt->region[2];
+        y1 = opt->region[3];
+        if (x0 < 0 || y0 < 0 || x1 <= x0 || y1 <= y0 || x1 > camera->width || y1 > camera->height)
+            return UVT_ERR_ARG;
+    }
+    st = uvt_image_new(out, x1 - x0, y1 - y0, 3);
     if (st) return st;
 
     job.r = r;
     job.cam = camera;
     job.opt = opt;
     job.out = out;
-    job.tiles_x = (camera->width + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
-    tiles_y = (camera->height + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
+    job.x0 = x0;
+    job.y0 = y0;
+    job.tiles_x = (out->width + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
+    tiles_y = (out->height + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
     job.total = job.tiles_x * tiles_y;
     job.next = 0;
     job.done = 0;

@@ -105,7 +105,20 @@ bool uvt_aov_parse(const char *name, uvt_aov *out);
  *              done_tiles increasing by one per call; keep it short.
  *   cancel     if not NULL, read before each tile; once *cancel is non-zero
  *              no new tile is started and uvt_render returns
- *              UVT_ERR_CANCELLED. */
+ *              UVT_ERR_CANCELLED.
+ *   region     a window of the image to render, in pixels, half-open:
+ *              {x0, y0, x1, y1} is the columns x0 .. x1 - 1 and the rows
+ *              y0 .. y1 - 1 of the camera's width x height image, with
+ *              0 <= x0 < x1 <= width and 0 <= y0 < y1 <= height. The output
+ *              image is then (x1 - x0) x (y1 - y0) pixels and its pixel
+ *              (i, j) is pixel (x0 + i, y0 + j) of the full image, bit for
+ *              bit: a sample depends only on the full image's pixel and the
+ *              sample index, so windows that cover the image assemble into
+ *              exactly the full render. {0, 0, 0, 0} (the default) means the
+ *              whole image. Worked: a 100 x 50 camera with region
+ *              {32, 16, 64, 50} gives a 32 x 34 image whose pixel (0, 0) is
+ *              full pixel (32, 16). The tiles (and the progress counts)
+ *              are those of the window, starting at its top-left corner. */
 typedef struct uvt_render_options {
     int spp;
     int threads;
@@ -113,12 +126,14 @@ typedef struct uvt_render_options {
     void (*progress)(void *user, int done_tiles, int total_tiles);
     void *progress_user;
     const volatile int *cancel;
+    int region[4];
 } uvt_render_options;
 
 #define UVT_RENDER_MAX_SPP 65536
 #define UVT_RENDER_TILE 32 /* tiles are UVT_RENDER_TILE pixels square */
 
-/* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancel. */
+/* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancel, region
+ * {0, 0, 0, 0} (the whole image). */
 void uvt_render_options_init(uvt_render_options *opt);
 
 /* Build statistics of the bounding volume hierarchy. A node is 32 bytes in
@@ -238,14 +253,16 @@ uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
 
-/* Renders camera->width x camera->height pixels into *out, which this
- * function allocates (3 channels, linear float RGB, rows top to bottom; free
+/* Renders camera->width x camera->height pixels (or opt->region's window of
+ * them) into *out, which this function allocates (3 channels, linear float RGB, rows top to bottom; free
  * with uvt_image_free). The camera is passed apart from the scene so that a
  * preview can move it without rebuilding the BVH; scene->camera is not used.
  * opt NULL means the defaults. Returns
  *   UVT_OK             *out holds the image;
  *   UVT_ERR_ARG        r, camera or out NULL; width or height < 1; spp not in
  *                      1 .. UVT_RENDER_MAX_SPP; threads < 0; unknown aov;
+ *                      a region other than {0, 0, 0, 0} that is empty or
+ *                      not inside the image;
  *   UVT_ERR_LIMIT      the image exceeds the limits of image.h;
  *   UVT_ERR_NOMEM      allocation failed;
  *   UVT_ERR_CANCELLED  *opt->cancel became non-zero.
