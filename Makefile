@@ -174,6 +174,7 @@ test-one: $(TEST_BIN) $(CLI)
 test-cli: $(CLI)
 	@echo "== command-line tests"
 	@tests/cli/run.sh $(CLI) | tee -a build/results.txt
+	@tests/cli/tiles.sh $(CLI) | tee -a build/results.txt
 
 test-preview: $(CLI)
 	@echo "== preview window (GLFW) tests"
@@ -260,7 +261,7 @@ endif
 # the tests (valgrind, xvfb, clang) and the NASA earth map. Uses sudo unless
 # run as root; on other systems prints what to install.
 DEPS_APT := build-essential pkg-config libopenimageio-dev openimageio-tools libglfw3-dev \
-            libgl1-mesa-dri xvfb xauth valgrind clang xplanet-images libembree-dev python3
+            libgl1-mesa-dri xvfb xauth valgrind clang xplanet-images libembree-dev python3 parallel
 deps:
 	@if command -v apt-get >/dev/null 2>&1; then \
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
