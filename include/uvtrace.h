@@ -68,5 +68,6 @@
 #include "uvtrace/scene.h"
 #include "uvtrace/obj.h"
 #include "uvtrace/render.h"
+#include "uvtrace/explain.h"
 
 #endif

@@ -13,6 +13,7 @@
 
 #include "bvh.h"
 #include "internal.h"
+#include "render_internal.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
@@ -327,8 +328,10 @@ static uvt_real wrap01(uvt_real x)
 #define uvt_pow pow
 #endif
 
-/* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). */
-static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh)
+/* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). tr is
+ * NULL while rendering; `uvtrace explain` passes a record that the lines
+ * marked "trace" fill (render_internal.h), and nothing else changes. */
+static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh, uvt_explain *tr)
 {
     const uvt_scene *scene = r->scene;
     const uvt_material *mat =
@@ -356,25 +359,49 @@ static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *s
      * scene). */
     eps = 128 * UVT_REAL_EPSILON * (vmax_abs(p) + vmax_abs(ray.origin) + r->size);
     o = uvt_v3_add(p, uvt_v3_scale(ng, eps));
+    if (tr) { /* trace */
+        tr->albedo = albedo;
+        tr->ambient = col;
+        tr->flipped = uvt_v3_dot(sh->hit.normal, ray.dir) > 0;
+        tr->ng = ng;
+        tr->n = n;
+        tr->view = view;
+        tr->shadow_eps = eps;
+    }
 
     for (i = 0; i < scene->n_lights; i++) {
         const uvt_light *L = &scene->lights[i];
         uvt_vec3 l, radiance = L->color;
-        uvt_real ndl, falloff = 1;
+        uvt_real ndl, falloff = 1, d = 1;
         uvt_ray shadow;
+        uvt_explain_light *lt = tr && tr->lights ? &tr->lights[i] : NULL; /* trace */
+        if (lt) lt->kind = L->kind;                                         /* trace */
         if (L->kind == UVT_LIGHT_POINT) {
             uvt_vec3 to = uvt_v3_sub(L->position, p);
-            uvt_real d = uvt_v3_length(to);
-            if (!(d > 0)) continue;
+            d = uvt_v3_length(to);
+            if (!(d > 0)) {
+                if (lt) lt->outcome = UVT_EXPLAIN_AT_POINT; /* trace */
+                continue;
+            }
             l = uvt_v3_scale(to, 1 / d);
             falloff = 1 / (d * d);
         } else {
             l = uvt_v3_normalize(uvt_v3_neg(L->direction));
         }
+        ndl = uvt_v3_dot(n, l);
+        if (lt) { /* trace */
+            lt->l = l;
+            lt->distance = d;
+            lt->falloff = falloff;
+            lt->ng_dot_l = uvt_v3_dot(ng, l);
+            lt->n_dot_l = ndl;
+            lt->outcome = !(lt->ng_dot_l > 0) ? UVT_EXPLAIN_BEHIND
+                        : !(ndl > 0)          ? UVT_EXPLAIN_AWAY
+                                              : UVT_EXPLAIN_SHADOWED;
+        }
         /* The light must be on the viewer's side of the real surface, and
          * in front of the shading normal. */
         if (!(uvt_v3_dot(ng, l) > 0)) continue;
-        ndl = uvt_v3_dot(n, l);
         if (!(ndl > 0)) continue;
         if (L->kind == UVT_LIGHT_POINT) {
             shadow = uvt_ray_make(o, uvt_v3_sub(L->position, o));
@@ -385,11 +412,20 @@ static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *s
         }
         radiance = uvt_v3_scale(radiance, falloff);
         col = uvt_v3_add(col, uvt_v3_mul(radiance, uvt_v3_scale(albedo, ndl)));
+        if (lt) { /* trace */
+            lt->outcome = UVT_EXPLAIN_LIT;
+            lt->radiance = radiance;
+            lt->diffuse = uvt_v3_mul(radiance, uvt_v3_scale(albedo, ndl));
+        }
         if (mat->specular > 0) {
             uvt_vec3 hv = uvt_v3_normalize(uvt_v3_add(l, view));
             uvt_real ndh = uvt_v3_dot(n, hv);
-            if (ndh > 0)
-                col = uvt_v3_add(col, uvt_v3_scale(radiance, mat->specular * uvt_pow(ndh, mat->shininess)));
+            if (lt) lt->n_dot_h = ndh; /* trace */
+            if (ndh > 0) {
+                uvt_vec3 spec = uvt_v3_scale(radiance, mat->specular * uvt_pow(ndh, mat->shininess));
+                col = uvt_v3_add(col, spec);
+                if (lt) lt->specular = spec; /* trace */
+            }
         }
     }
     return col;
@@ -403,6 +439,21 @@ static uvt_vec3 finite_or_zero(uvt_vec3 c)
     return c;
 }
 
+/* ---- what lib/explain.c shares (render_internal.h) ------------------------ */
+
+const uvt_scene *uvt__renderer_scene(const uvt_renderer *r) { return r->scene; }
+
+const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material)
+{
+    return material >= 0 ? &r->scene->materials[material] : &r->default_material;
+}
+
+uvt_vec3 uvt__shade_explain(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh,
+                            uvt_explain *tr)
+{
+    return finite_or_zero(shade(r, ray, sh, tr));
+}
+
 uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
 {
     uvt_scene_hit sh;
@@ -411,7 +462,7 @@ uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh))
         return aov == UVT_AOV_COLOR ? finite_or_zero(r->scene->background) : c;
     switch (aov) {
-    case UVT_AOV_COLOR: c = shade(r, ray, &sh); break;
+    case UVT_AOV_COLOR: c = shade(r, ray, &sh, NULL); break;
     case UVT_AOV_UV: c = uvt_v3(wrap01(sh.uv.x), wrap01(sh.uv.y), 0); break;
     case UVT_AOV_NORMAL:
         c = uvt_v3(UVT_R(0.5) + UVT_R(0.5) * sh.shading_normal.x,
@@ -444,7 +495,7 @@ static uint64_t mix64(uint64_t z)
 }
 
 /* Sample k of pixel (x, y) in continuous pixel coordinates. */
-static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
+void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
 {
     int gx, gy;
     uint64_t h;
@@ -487,7 +538,7 @@ static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, u
     for (k = 0; k < spp; k++) {
         uvt_real px, py;
         uvt_vec3 c;
-        sample_position(x, y, k, spp, &px, &py);
+        uvt__sample_position(x, y, k, spp, &px, &py);
         c = uvt_render_ray(r, uvt_camera_ray(cam, px, py), aov);
         sum[0] += c.x;
         sum[1] += c.y;

@@ -1,0 +1,25 @@
+/* render_internal.h - what lib/explain.c shares with the renderer
+ * (lib/render.c): the renderer's own shading, run with a record of its
+ * terms, and its sample placement. Not installed. */
+#ifndef UVT_RENDER_INTERNAL_H
+#define UVT_RENDER_INTERNAL_H
+
+#include "uvtrace/explain.h"
+
+/* The scene a renderer was built from, and the material of a hit
+ * (-1: the default material). */
+const uvt_scene *uvt__renderer_scene(const uvt_renderer *r);
+const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material);
+
+/* uvt_render_ray(r, ray, UVT_AOV_COLOR) for a ray known to hit, with its
+ * hit record sh (from uvt_renderer_intersect), recording the shading terms
+ * into tr: albedo, ambient, flipped, ng, n, view, shadow_eps and, when
+ * tr->lights is not NULL, lights[0 .. scene->n_lights - 1]. Returns the
+ * same value as uvt_render_ray. */
+uvt_vec3 uvt__shade_explain(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh,
+                            uvt_explain *tr);
+
+/* Where sample k of pixel (x, y) lies for spp samples (render.h). */
+void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py);
+
+#endif
