@@ -175,6 +175,7 @@ test-cli: $(CLI)
 	@echo "== command-line tests"
 	@tests/cli/run.sh $(CLI) | tee -a build/results.txt
 	@tests/cli/tiles.sh $(CLI) | tee -a build/results.txt
+	@tests/cli/explain.sh $(CLI) | tee -a build/results.txt
 
 test-preview: $(CLI)
 	@echo "== preview window (GLFW) tests"
