@@ -20,6 +20,9 @@ static const char *wrap_name(uvt_wrap w)
     return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
 }
 
+/* A filter this command does not know by name (a newer filtered mode) is
+ * "other": its lookup is then not spelled out texel by texel, and the
+ * library's lookup_matches says so. */
 static const char *filter_name(uvt_filter f)
 {
     return f == UVT_FILTER_BILINEAR ? "bilinear" : f == UVT_FILTER_NEAREST ? "nearest" : "other";
@@ -148,8 +151,8 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
     printf(", texture %d (%s), %d x %d texels\n", e->texture,
            scene->textures[e->texture].path ? scene->textures[e->texture].path : "made in code",
            e->tex_width, e->tex_height);
-    printf("   filter %s, wrap %s in u, %s in v\n", filter_name(e->sampler.filter),
-           wrap_name(e->sampler.wrap_u), wrap_name(e->sampler.wrap_v));
+    printf("   filter %s (uvt_filter %d), wrap %s in u, %s in v\n", filter_name(e->sampler.filter),
+           (int)e->sampler.filter, wrap_name(e->sampler.wrap_u), wrap_name(e->sampler.wrap_v));
     printf("   (u, v) = (%.17g, %.17g); less whole wrap periods: (%.17g, %.17g)\n",
            (double)e->sh.uv.x, (double)e->sh.uv.y, (double)e->uv_reduced.x, (double)e->uv_reduced.y);
     printf("   x = u W = %.17g,   y = (1 - v) H = %.17g\n", (double)e->tex_x, (double)e->tex_y);

@@ -1,7 +1,9 @@
-/* uvtrace.c - the uvtrace command: `render` traces a scene file to an image,
- * `warp` applies the chapter's inverse-mapping warp to an image, `preview`
- * shows a scene in a window (cli/preview.c), `info` tells how the library
- * was built.
+/* uvtrace.c - the uvtrace command: `render` traces a scene file to an image
+ * (or one piece of it), `assemble` joins the pieces (cli/assemble_cmd.c),
+ * `explain` prints one pixel's way through the inverse map
+ * (cli/explain_cmd.c), `warp` applies the chapter's inverse-mapping warp to
+ * an image, `preview` shows a scene in a window (cli/preview.c), `info`
+ * tells how the library was built.
  *
  *   uvtrace render examples/scenes/demo.scene -o demo.png
  *   uvtrace warp in.png out.png --affine 1 0.3 0 0 1 0

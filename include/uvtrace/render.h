@@ -249,7 +249,8 @@ uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same
  * float values): the mean of opt->spp samples placed as described in
  * uvt_render_options. opt NULL means the defaults; spp is clamped to
- * 1 .. UVT_RENDER_MAX_SPP; threads, progress and cancel are ignored. */
+ * 1 .. UVT_RENDER_MAX_SPP; threads, progress, cancel and region are
+ * ignored ((x, y) is a pixel of the full image). */
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
 
