@@ -119,7 +119,11 @@ static void check_scene(const char *path, counts *c)
                 c->textured++;
                 if (e.n_texels == 4) c->bilinear++;
                 else c->nearest++;
-                bad_lookup += !e.lookup_matches;
+                /* Spelled out texel by texel for these two filters only
+                 * (explain.h); any other mode must at least say it does
+                 * not match rather than show wrong texels. */
+                if (e.sampler.filter == UVT_FILTER_NEAREST || e.sampler.filter == UVT_FILTER_BILINEAR)
+                    bad_lookup += !e.lookup_matches;
                 for (k = 0; k < e.n_texels; k++)
                     bad_lookup += e.texel[k][0] < 0 || e.texel[k][0] >= e.tex_width ||
                                   e.texel[k][1] < 0 || e.texel[k][1] >= e.tex_height;

@@ -82,7 +82,7 @@ if e['hit'] is not None:
     if e['hit']['kind'] == 'triangle' and [f32(v) for v in e['hit']['coords']] != list(at(pfm(sys.argv[3]), x, y)):
         problems.append('triangle coords differ from the barycentric AOV')
     u, v = e['uv']['u'], e['uv']['v']
-    if e['texel'] is not None and not e['texel']['matches']:
+    if e['texel'] is not None and e['texel']['filter'] in ('nearest', 'bilinear') and not e['texel']['matches']:
         problems.append('texture lookup does not match')
     if not all(k in e['hit'] for k in ('kind', 't', 'point', 'primitive')):
         problems.append('hit keys')
