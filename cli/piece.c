@@ -183,3 +183,46 @@ bool cli_piece_read(const char *path, cli_piece *p)
     fclose(f);
     return true;
 }
+
+/* ---- `uvtrace render --tile K/N` and `--region` ------------------------- */
+bool cli_piece_setup(const cli_render_args *ra, const uvt_camera *cam, int region[4],
+                     char *label, size_t label_size)
+{
+    if (ra->tile_n) {
+        int bands = cli_piece_bands(cam->height);
+        if (ra->tile_n > bands) {
+            cli_usage("render", "--tile %d/%d: a %d-row image has only %d band%s of %d rows; "
+                      "N can be at most %d", ra->tile_k, ra->tile_n, cam->height, bands,
+                      bands == 1 ? "" : "s", UVT_RENDER_TILE, bands);
+            return false;
+        }
+        cli_piece_band(cam->width, cam->height, ra->tile_k, ra->tile_n, region);
+        snprintf(label, label_size, "piece %d/%d", ra->tile_k, ra->tile_n);
+    } else {
+        memcpy(region, ra->region, 4 * sizeof *region);
+        if (region[2] > cam->width || region[3] > cam->height) {
+            cli_usage("render", "--region %d %d %d %d is not inside the %dx%d image", region[0],
+                      region[1], region[2], region[3], cam->width, cam->height);
+            return false;
+        }
+        snprintf(label, label_size, "window %d %d %d %d", region[0], region[1], region[2], region[3]);
+    }
+    return true;
+}
+
+/* After OUT is written: its sidecar OUT.piece. */
+bool cli_piece_finish(const cli_render_args *ra, const uvt_camera *cam, const int region[4])
+{
+    cli_piece p;
+    memset(&p, 0, sizeof p);
+    p.full_w = cam->width;
+    p.full_h = cam->height;
+    memcpy(p.region, region, sizeof p.region);
+    p.k = ra->tile_k;
+    p.n = ra->tile_n;
+    p.spp = ra->spp;
+    p.aov = ra->aov;
+    snprintf(p.real, sizeof p.real, "%s", UVT_REAL_NAME);
+    return cli_hash_file(ra->scene, &p.scene_hash) && cli_hash_file(ra->out, &p.image_hash) &&
+           cli_piece_write(ra->out, &p);
+}

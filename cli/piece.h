@@ -68,4 +68,14 @@ bool cli_piece_write(const char *image_path, const cli_piece *p);
  * printed when it is missing or malformed. */
 bool cli_piece_read(const char *sidecar_path, cli_piece *p);
 
+/* For `uvtrace render`: the window of --tile or --region for the camera's
+ * image size (a usage error is reported, and false returned, when --tile's
+ * N exceeds the bands or --region is not inside the image), and the label
+ * of the progress bar ("piece 3/8"). */
+bool cli_piece_setup(const cli_render_args *ra, const uvt_camera *cam, int region[4], char *label,
+                     size_t label_size);
+
+/* After `uvtrace render` wrote ra->out: its sidecar ra->out + ".piece". */
+bool cli_piece_finish(const cli_render_args *ra, const uvt_camera *cam, const int region[4]);
+
 #endif

@@ -179,51 +179,6 @@ static void normalize_depth(uvt_image *img)
     }
 }
 
-/* ---- Pieces (--tile K/N, --region) ------------------------------------------
- * The window is checked against the image size here, once the scene's camera
- * is known; the bands and the sidecar are cli/piece.h's. */
-static bool piece_setup(const cli_render_args *ra, const uvt_camera *cam, int region[4],
-                        char *label, size_t label_size)
-{
-    if (ra->tile_n) {
-        int bands = cli_piece_bands(cam->height);
-        if (ra->tile_n > bands) {
-            cli_usage("render", "--tile %d/%d: a %d-row image has only %d band%s of %d rows; "
-                      "N can be at most %d", ra->tile_k, ra->tile_n, cam->height, bands,
-                      bands == 1 ? "" : "s", UVT_RENDER_TILE, bands);
-            return false;
-        }
-        cli_piece_band(cam->width, cam->height, ra->tile_k, ra->tile_n, region);
-        snprintf(label, label_size, "piece %d/%d", ra->tile_k, ra->tile_n);
-    } else {
-        memcpy(region, ra->region, 4 * sizeof *region);
-        if (region[2] > cam->width || region[3] > cam->height) {
-            cli_usage("render", "--region %d %d %d %d is not inside the %dx%d image", region[0],
-                      region[1], region[2], region[3], cam->width, cam->height);
-            return false;
-        }
-        snprintf(label, label_size, "window %d %d %d %d", region[0], region[1], region[2], region[3]);
-    }
-    return true;
-}
-
-/* After OUT is written: its sidecar OUT.piece. */
-static bool piece_finish(const cli_render_args *ra, const uvt_camera *cam, const int region[4])
-{
-    cli_piece p;
-    memset(&p, 0, sizeof p);
-    p.full_w = cam->width;
-    p.full_h = cam->height;
-    memcpy(p.region, region, sizeof p.region);
-    p.k = ra->tile_k;
-    p.n = ra->tile_n;
-    p.spp = ra->spp;
-    p.aov = ra->aov;
-    snprintf(p.real, sizeof p.real, "%s", UVT_REAL_NAME);
-    return cli_hash_file(ra->scene, &p.scene_hash) && cli_hash_file(ra->out, &p.image_hash) &&
-           cli_piece_write(ra->out, &p);
-}
-
 /* ---- The command ----------------------------------------------------------- */
 
 int cli_render_main(int argc, char **argv)
@@ -280,7 +235,7 @@ int cli_render_main(int argc, char **argv)
     prog.last_percent = -1;
     snprintf(prog.label, sizeof prog.label, "rendering");
     if ((ra.tile_n || ra.have_region) &&
-        !piece_setup(&ra, &camera, opt.region, prog.label, sizeof prog.label)) {
+        !cli_piece_setup(&ra, &camera, opt.region, prog.label, sizeof prog.label)) {
         uvt_renderer_free(renderer);
         uvt_scene_free(&scene);
         return CLI_EXIT_USAGE;
@@ -312,7 +267,7 @@ int cli_render_main(int argc, char **argv)
             if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ra.out);
             if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
             cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
-        } else if ((ra.tile_n || ra.have_region) && !piece_finish(&ra, &camera, opt.region)) {
+        } else if ((ra.tile_n || ra.have_region) && !cli_piece_finish(&ra, &camera, opt.region)) {
             rc = CLI_EXIT_FAIL;
         } else {
             rc = CLI_EXIT_OK;
