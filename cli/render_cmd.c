@@ -267,14 +267,8 @@ int cli_render_main(int argc, char **argv)
             if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ra.out);
             if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
             cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
-        } else if ((ra.tile_n || ra.have_region) && !cli_piece_finish(&ra, &camera, opt.region)) {
-            rc = CLI_EXIT_FAIL;
         } else {
             rc = CLI_EXIT_OK;
-            if (!ra.quiet && (ra.tile_n || ra.have_region))
-                fprintf(stderr, "uvtrace: %s: columns %d..%d, rows %d..%d of %dx%d; sidecar %s.piece\n",
-                        prog.label, opt.region[0], opt.region[2] - 1, opt.region[1],
-                        opt.region[3] - 1, camera.width, camera.height, ra.out);
             if (!ra.quiet) {
                 double rays = (double)img.width * (double)img.height * (double)ra.spp;
                 threads_used = ra.threads;
@@ -290,6 +284,15 @@ int cli_render_main(int argc, char **argv)
                         t_render - t0, seconds > 0 ? rays / seconds * 1e-6 : 0.0);
             }
         }
+    }
+    /* A piece: its sidecar, once the image is written (cli/piece.h). */
+    if (rc == CLI_EXIT_OK && (ra.tile_n || ra.have_region)) {
+        if (!cli_piece_finish(&ra, &camera, opt.region))
+            rc = CLI_EXIT_FAIL;
+        else if (!ra.quiet)
+            fprintf(stderr, "uvtrace: %s: columns %d..%d, rows %d..%d of %dx%d; sidecar %s.piece\n",
+                    prog.label, opt.region[0], opt.region[2] - 1, opt.region[1], opt.region[3] - 1,
+                    camera.width, camera.height, ra.out);
     }
     uvt_image_free(&img);
     uvt_renderer_free(renderer);
