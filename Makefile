@@ -302,7 +302,9 @@ ifeq ($(HAVE_OIIO),1)
   BENCH_PEER_FLAGS += -DBENCH_HAVE_OIIO=1 $(shell pkg-config --cflags OpenImageIO)
   BENCH_PEER_LIBS += $(shell pkg-config --libs OpenImageIO)
 endif
-BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers
+BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers \
+             $(BENCH_B)/bench_filter
+BENCH_BIN += $(BENCH_B)/bench_mip
 
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
@@ -314,10 +316,14 @@ bench-build: $(BENCH_BIN)
 $(BENCH_B)/common.o: tests/bench/common.c tests/bench/common.h $(HEADERS) $(STAMP) | $(BENCH_B)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
 
-$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
+$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_filter: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+
+# Filtered lookups (issue 9), beside OpenImageIO's TextureSystem when installed.
+$(BENCH_B)/bench_mip: tests/bench/bench_mip.cpp $(BENCH_B)/common.o $(STATIC)
 	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 $(BENCH_B):

@@ -34,6 +34,13 @@ static const char render_help[] =
     "                                      divided by the largest depth)\n"
     "                         barycentric  (s, t, w) on triangles, (alpha, beta, 0)\n"
     "                                      on quads\n"
+    "                         lod          the MIP level of the texture lookup\n"
+    "                                      (8-bit files: one colour per level,\n"
+    "                                      0 dark blue, 1 blue, 2 cyan, 3 green,\n"
+    "                                      4 yellow, 5 orange, 6 red, 7 magenta,\n"
+    "                                      8 and more white)\n"
+    "  -f, --filter NAME    texture filter for every material, overriding the\n"
+    "                       scene: nearest, bilinear, trilinear or ewa\n"
     "      --size WxH       image size, overriding the scene's camera (default:\n"
     "                       the camera's 'size')\n"
     "  -q, --quiet          no progress bar and no summary line\n"
@@ -65,6 +72,7 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
     ra->spp = 1;
     ra->threads = 0;
     ra->aov = UVT_AOV_COLOR;
+    ra->filter = -1;
     cli_args_begin(&a, "render", argc, argv);
     while (cli_args_next(&a)) {
         cli_match_result m;
@@ -91,8 +99,17 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
             if (!uvt_aov_parse(v[0], &ra->aov))
                 return cli_usage("render",
-                                 "--aov: unknown '%s' (color, uv, normal, depth or barycentric)",
+                                 "--aov: unknown '%s' (color, uv, normal, depth, barycentric or lod)",
                                  v[0]);
+            continue;
+        }
+        if ((m = cli_match(&a, "--filter", "-f", 1, v)) != CLI_NO_MATCH) {
+            uvt_filter f;
+            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
+            if (!uvt_filter_parse(v[0], &f))
+                return cli_usage("render", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)",
+                                 v[0]);
+            ra->filter = (int)f;
             continue;
         }
         if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
@@ -322,7 +339,13 @@ static const char warp_help[] =
     "                                bottom-left (a bilinear patch, section 15.2)\n"
     "options:\n"
     "      --size WxH                output size (default: the input's size)\n"
-    "      --filter nearest|bilinear how to sample the input (default bilinear)\n"
+    "      --filter nearest|bilinear|trilinear|ewa\n"
+    "                                how to sample the input (default bilinear);\n"
+    "                                trilinear and ewa filter each output pixel's\n"
+    "                                footprint on a MIP pyramid: use them when the\n"
+    "                                warp shrinks the input\n"
+    "      --anisotropy K            ewa: the largest ratio of the footprint's axes,\n"
+    "                                1 to 64 (default 16)\n"
     "      --wrap repeat|clamp|mirror\n"
     "                                how the input extends past its borders\n"
     "                                (default clamp)\n"
@@ -335,6 +358,7 @@ static const char warp_help[] =
     "\n"
     "examples:\n"
     "  uvtrace warp in.png out.png --affine 1 0.3 0 0 1 0          (shear)\n"
+    "  uvtrace warp in.png small.png --affine 0.25 0 0 0 0.25 0 --size 256x256 --filter ewa\n"
     "  uvtrace warp in.png out.png --affine -1 0 640 0 1 0         (mirror a 640-wide image)\n"
     "  uvtrace warp photo.jpg page.png --quad 120 80 900 60 940 700 100 720 --size 800x600\n"
     "exit status: 0 written, 1 failed (unreadable IN, unwritable OUT), 2 usage error\n";
@@ -387,12 +411,16 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
         }
         if ((m = cli_match(&a, "--filter", NULL, 1, v)) != CLI_NO_MATCH) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (strcmp(v[0], "nearest") == 0)
-                wa->sampler.filter = UVT_FILTER_NEAREST;
-            else if (strcmp(v[0], "bilinear") == 0)
-                wa->sampler.filter = UVT_FILTER_BILINEAR;
-            else
-                return cli_usage("warp", "--filter: unknown '%s' (nearest or bilinear)", v[0]);
+            if (!uvt_filter_parse(v[0], &wa->sampler.filter))
+                return cli_usage("warp", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)", v[0]);
+            continue;
+        }
+        if ((m = cli_match(&a, "--anisotropy", NULL, 1, v)) != CLI_NO_MATCH) {
+            double aniso;
+            if (m == CLI_MATCH_ERROR || !cli_parse_real("warp", "--anisotropy", v[0], &aniso)) return CLI_EXIT_USAGE;
+            if (!(aniso >= 1 && aniso <= UVT_MAX_ANISOTROPY))
+                return cli_usage("warp", "--anisotropy: %s is not in 1..%d", v[0], UVT_MAX_ANISOTROPY);
+            wa->sampler.max_anisotropy = (float)aniso;
             continue;
         }
         if ((m = cli_match(&a, "--wrap", NULL, 1, v)) != CLI_NO_MATCH) {
@@ -470,9 +498,10 @@ static const char preview_help[] =
     "  wheel                      zoom (move towards the look-at point)\n"
     "keys (also shown in the window title):\n"
     "  N / B                      nearest / bilinear texture filtering\n"
+    "  F                          next filter (nearest, bilinear, trilinear, ewa)\n"
     "  W                          next wrap mode (repeat, clamp, mirror, as in the scene)\n"
     "  A / shift+A                next / previous AOV (color, uv, normal, depth,\n"
-    "                             barycentric)\n"
+    "                             barycentric, lod)\n"
     "  + / -                      double / halve the target spp\n"
     "  arrows, Page Up/Down       orbit by 10 degrees, zoom in / out\n"
     "  R                          reset the view to the scene's camera\n"
@@ -492,7 +521,7 @@ static const char preview_help[] =
     "      --until-done     quit when the refinement has finished\n"
     "      --keys LIST      press these keys, comma separated, each once the\n"
     "                       refinement has finished (a '!' before a key: as soon\n"
-    "                       as the next frame is shown); keys are N B W A a + -\n"
+    "                       as the next frame is shown); keys are N B F W A a + -\n"
     "                       R S Q and LEFT RIGHT UP DOWN PAGEUP PAGEDOWN ESC,\n"
     "                       e.g. --keys 'N,A,!A,S'\n"
     "      --resize WxH     resize the window once it is open (the image keeps its\n"
@@ -511,6 +540,7 @@ cli_preview_cmd cli_preview_char_command(unsigned int ch)
     switch (ch) {
     case 'n': case 'N': return CLI_PREVIEW_NEAREST;
     case 'b': case 'B': return CLI_PREVIEW_BILINEAR;
+    case 'f': case 'F': return CLI_PREVIEW_FILTER_NEXT;
     case 'w': case 'W': return CLI_PREVIEW_WRAP_NEXT;
     case 'a': return CLI_PREVIEW_AOV_NEXT;
     case 'A': return CLI_PREVIEW_AOV_PREV;
@@ -564,7 +594,7 @@ static bool args_parse_keys(const char *s, cli_preview_args *pa)
             if (strlen(named[j].name) == tl && strncmp(named[j].name, p, tl) == 0)
                 k.cmd = named[j].cmd;
         if (k.cmd == CLI_PREVIEW_NONE) {
-            cli_usage("preview", "--keys: unknown key '%.*s' (N B W A a + - R S Q LEFT RIGHT UP "
+            cli_usage("preview", "--keys: unknown key '%.*s' (N B F W A a + - R S Q LEFT RIGHT UP "
                       "DOWN PAGEUP PAGEDOWN ESC)", (int)tl, p);
             return false;
         }

@@ -97,6 +97,12 @@ bool cli_parse_real(const char *cmd, const char *what, const char *s, double *ou
  * "800x600x3" and "800 x 600" are errors. */
 bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, int *h);
 
+/* The colour of MIP level lod in 8-bit pictures of the lod AOV (raw,
+ * linear values; cli/render_cmd.c): 0 dark blue, 1 blue, 2 cyan, 3 green,
+ * 4 yellow, 5 orange, 6 red, 7 magenta, 8 and above white, fractional
+ * levels blended linearly; NaN and negative read as 0. */
+void cli_lod_color(float lod, float rgb[3]);
+
 /* Is the extension of path (case-insensitive) one whose file holds linear
  * floats (.pfm, .exr, .hdr)? Everything else is taken as 8-bit sRGB. */
 bool cli_path_is_float(const char *path);
@@ -119,6 +125,7 @@ typedef struct cli_render_args {
     int threads;        /* 0..4096, 0 = one per core (default) */
     int width, height;  /* --size, or 0 x 0: the scene camera's */
     uvt_aov aov;        /* default UVT_AOV_COLOR */
+    int filter;         /* --filter: a uvt_filter for every material, or -1 (default) */
     bool quiet;
     int tile_k, tile_n; /* --tile K/N, 1 <= K <= N <= 65536; 0, 0 without */
     int region[4];      /* --region X0 Y0 X1 Y1, half-open, with have_region
@@ -174,7 +181,7 @@ typedef struct cli_warp_args {
     uvt_quad_warp quad;        /* QUAD: the input corners; width and height are 0,
                                   the output size being known only with the input */
     int width, height;         /* --size, or 0 x 0: the input's */
-    uvt_sampler sampler;       /* default bilinear, clamp */
+    uvt_sampler sampler;       /* default bilinear, clamp; --filter, --anisotropy */
     double background[3];      /* linear RGB, with have_background */
     bool have_background;      /* preimages outside the input get background */
     bool raw;                  /* 8-bit files hold data, not sRGB */
@@ -201,7 +208,8 @@ typedef enum cli_preview_cmd {
     CLI_PREVIEW_ORBIT_UP,
     CLI_PREVIEW_ORBIT_DOWN,
     CLI_PREVIEW_ZOOM_IN,
-    CLI_PREVIEW_ZOOM_OUT
+    CLI_PREVIEW_ZOOM_OUT,
+    CLI_PREVIEW_FILTER_NEXT
 } cli_preview_cmd;
 
 typedef struct cli_preview_key {

@@ -20,12 +20,9 @@ static const char *wrap_name(uvt_wrap w)
     return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
 }
 
-/* A filter this command does not know by name (a newer filtered mode) is
- * "other": its lookup is then not spelled out texel by texel, and the
- * library's lookup_matches says so. */
 static const char *filter_name(uvt_filter f)
 {
-    return f == UVT_FILTER_BILINEAR ? "bilinear" : f == UVT_FILTER_NEAREST ? "nearest" : "other";
+    return uvt_filter_name(f);
 }
 
 /* ---- text ---------------------------------------------------------------- */
@@ -156,7 +153,11 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
     printf("   (u, v) = (%.17g, %.17g); less whole wrap periods: (%.17g, %.17g)\n",
            (double)e->sh.uv.x, (double)e->sh.uv.y, (double)e->uv_reduced.x, (double)e->uv_reduced.y);
     printf("   x = u W = %.17g,   y = (1 - v) H = %.17g\n", (double)e->tex_x, (double)e->tex_y);
-    if (e->n_texels == 1) {
+    if (e->n_texels == 0) {
+        printf("   %s: a footprint over the MIP pyramid (mip.h, footprint.h); the renderer used\n"
+               "   level %.9g; the texels are not listed one by one for this filter\n",
+               filter_name(e->sampler.filter), (double)e->lod);
+    } else if (e->n_texels == 1) {
         printf("   nearest: column floor(x) = %d -> %d, row floor(y) = %d -> %d after the wrap\n",
                e->texel_raw[0][0], e->texel[0][0], e->texel_raw[0][1], e->texel[0][1]);
     } else {
@@ -182,8 +183,8 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
     printf("   the renderer sampled (%.9g, %.9g, %.9g)%s\n\n", (double)e->tex_color.r,
            (double)e->tex_color.g, (double)e->tex_color.b,
            e->lookup_matches ? "; the texels above blend to exactly this"
-                             : "; WARNING: the texels above do not blend to it (a filter this "
-                               "explanation does not know)");
+           : e->n_texels == 0 ? ""
+                              : "; WARNING: the texels above do not blend to it");
 }
 
 static void text_shading(const uvt_explain *e, const uvt_scene *scene)
@@ -402,6 +403,7 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             printf("], ");
             jkey("x", (double)e->tex_x, true);
             jkey("y", (double)e->tex_y, true);
+            jkey("lod", e->lod, true);
             jkey("fx", e->fx, true);
             jkey("fy", e->fy, true);
             printf("\"texels\": [");

@@ -9,9 +9,11 @@
  *                   triangle.h      (sampling)
  *                   quad.h
  *
- * plus warp.h (the chapter's inverse-mapping image warp), imageio.h (image
+ * plus mip.h (MIP pyramids, trilinear and EWA lookups over a footprint),
+ * warp.h (the chapter's inverse-mapping image warp), imageio.h (image
  * files), and for whole scenes scene.h (what a scene holds, and its file
- * format), obj.h (OBJ meshes) and render.h (camera, BVH, shading, AOVs).
+ * format), obj.h (OBJ meshes), render.h (camera, BVH, shading, AOVs) and
+ * footprint.h (how much texture a pixel covers, for filtered lookups).
  *
  * CONVENTIONS - stated here once, and tested in tests/test_conventions.c.
  *
@@ -63,11 +65,13 @@
 #include "uvtrace/triangle.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/image.h"
+#include "uvtrace/mip.h"
 #include "uvtrace/warp.h"
 #include "uvtrace/imageio.h"
 #include "uvtrace/scene.h"
 #include "uvtrace/obj.h"
 #include "uvtrace/render.h"
+#include "uvtrace/footprint.h"
 #include "uvtrace/explain.h"
 
 #endif

@@ -9,15 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "image_internal.h"
 #include "internal.h"
 #include "render_internal.h"
 #include "uvtrace/imageio.h"
-
-#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-#define ex_trunc truncf
-#else
-#define ex_trunc trunc
-#endif
 
 const char *uvt_explain_outcome_name(uvt_explain_light_outcome outcome)
 {
@@ -78,33 +73,10 @@ static void face_corners(const uvt_scene *scene, uvt_explain *e)
     }
 }
 
-/* ---- the texture lookup, step by step (image.h) --------------------------- */
-
-/* u minus whole wrap periods (image.h, HOW IT STAYS EXACT). */
-static uvt_real reduce_uv(uvt_real s, uvt_wrap wrap)
-{
-    if (!(s - s == 0)) s = 0; /* non-finite -> 0 */
-    switch (wrap) {
-    case UVT_WRAP_REPEAT: return s >= 0 && s < 1 ? s : s - ex_trunc(s);
-    case UVT_WRAP_MIRROR: return s >= 0 && s < 2 ? s : s - 2 * ex_trunc(s / 2);
-    default: return s < -1 ? -1 : s > 2 ? 2 : s;
-    }
-}
-
-static int wrap_index(int k, int n, uvt_wrap wrap)
-{
-    int m;
-    switch (wrap) {
-    case UVT_WRAP_REPEAT:
-        m = k % n;
-        return m < 0 ? m + n : m;
-    case UVT_WRAP_MIRROR:
-        m = k % (2 * n);
-        if (m < 0) m += 2 * n;
-        return m < n ? m : 2 * n - 1 - m;
-    default: return k < 0 ? 0 : k >= n ? n - 1 : k;
-    }
-}
+/* ---- the texture lookup, step by step (image.h) ---------------------------
+ * The addressing (period reduction, index wrap) is image.c's own, shared
+ * through image_internal.h; the two steps below that image.c keeps to
+ * itself follow its definitions, and the result is checked. */
 
 /* floor of the exact product s n (a rounded product that lands on an
  * integer may come from just below it: the fma recovers the error). */
@@ -155,7 +127,8 @@ static void texture_lookup(const uvt_image *img, uvt_explain *e)
 {
     uvt_sampler s = e->sampler;
     uvt_real W = (uvt_real)img->width, H = (uvt_real)img->height;
-    uvt_real su = reduce_uv(e->sh.uv.x, s.wrap_u), sv = reduce_uv(e->sh.uv.y, s.wrap_v);
+    uvt_real su = uvt__reduce_uv(uvt__finite_or_zero(e->sh.uv.x), s.wrap_u);
+    uvt_real sv = uvt__reduce_uv(uvt__finite_or_zero(e->sh.uv.y), s.wrap_v);
     uvt_color c;
     int k;
     e->tex_width = img->width;
@@ -163,7 +136,11 @@ static void texture_lookup(const uvt_image *img, uvt_explain *e)
     e->uv_reduced = uvt_v2(su, sv);
     e->tex_x = su * W;
     e->tex_y = H - sv * H;
-    e->tex_color = uvt_image_sample(img, s, e->sh.uv);
+    if (s.filter == UVT_FILTER_TRILINEAR || s.filter == UVT_FILTER_EWA) {
+        e->n_texels = 0; /* a footprint over a pyramid: not spelled out */
+        e->lookup_matches = false;
+        return;
+    }
     if (s.filter != UVT_FILTER_BILINEAR) {
         /* x = u W -> floor; floor(y) = floor(H - v H) = H - ceil(v H). */
         e->n_texels = 1;
@@ -188,8 +165,8 @@ static void texture_lookup(const uvt_image *img, uvt_explain *e)
         e->weight[3] = e->fx * e->fy;
     }
     for (k = 0; k < e->n_texels; k++) {
-        e->texel[k][0] = wrap_index(e->texel_raw[k][0], img->width, s.wrap_u);
-        e->texel[k][1] = wrap_index(e->texel_raw[k][1], img->height, s.wrap_v);
+        e->texel[k][0] = uvt__wrap_index(e->texel_raw[k][0], img->width, s.wrap_u);
+        e->texel[k][1] = uvt__wrap_index(e->texel_raw[k][1], img->height, s.wrap_v);
         e->texel_value[k] = uvt_image_get(img, e->texel[k][0], e->texel[k][1]);
     }
     /* The check: the texels, blended as image.h says (lerp along the rows,
@@ -203,7 +180,7 @@ static void texture_lookup(const uvt_image *img, uvt_explain *e)
         c.b = lerp(lerp(t[0].b, t[1].b, e->fx), lerp(t[2].b, t[3].b, e->fx), e->fy);
         c.a = lerp(lerp(t[0].a, t[1].a, e->fx), lerp(t[2].a, t[3].a, e->fx), e->fy);
     }
-    e->lookup_matches = same_color(c, e->tex_color);
+    e->lookup_matches = same_color(c, e->tex_color); /* tex_color: the renderer's */
 }
 
 /* ---- the whole sample ------------------------------------------------------ */
@@ -238,12 +215,14 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
     e->height = camera->height;
     uvt__sample_position(x, y, sample, opt->spp, &e->px, &e->py);
     camera_terms(camera, e);
-    e->ray = uvt_camera_ray(camera, e->px, e->py);
+    e->rd = uvt__sample_ray(camera, x, y, sample, opt->spp);
+    e->ray = e->rd.ray;
     e->background = scene->background;
     e->material = -1;
     e->texture = -1;
 
-    for (a = 0; a < UVT_EXPLAIN_N_AOVS; a++) e->aov[a] = uvt_render_ray(r, e->ray, (uvt_aov)a);
+    for (a = 0; a < UVT_EXPLAIN_N_AOVS; a++)
+        e->aov[a] = uvt_render_ray_differential(r, &e->rd, (uvt_aov)a);
     e->color = e->aov[UVT_AOV_COLOR];
     {
         uvt_render_options po = *opt;
@@ -277,7 +256,6 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
         e->shininess = mat->shininess;
         e->sampler = mat->sampler;
         e->texture = mat->texture;
-        if (mat->texture >= 0) texture_lookup(&scene->textures[mat->texture].image, e);
     }
 
     if (scene->n_lights) {
@@ -288,13 +266,9 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
         }
         e->n_lights = scene->n_lights;
     }
-    (void)uvt__shade_explain(r, e->ray, &e->sh, e);
-    /* The record says which texture colour went into the albedo; the
-     * lookup above is right only if it is the same. */
-    if (e->texture >= 0) {
-        uvt_vec3 alb = uvt_v3_mul(e->material_color, uvt_v3(e->tex_color.r, e->tex_color.g, e->tex_color.b));
-        if (alb.x != e->albedo.x || alb.y != e->albedo.y || alb.z != e->albedo.z)
-            e->lookup_matches = false;
-    }
+    /* The renderer's shading, recording its terms (and the texture colour
+     * it sampled, which the lookup below is checked against). */
+    (void)uvt__shade_explain(r, &e->rd, &e->sh, e);
+    if (e->texture >= 0) texture_lookup(&scene->textures[e->texture].image, e);
     return UVT_OK;
 }

@@ -14,6 +14,7 @@
 #include "bvh.h"
 #include "internal.h"
 #include "render_internal.h"
+#include "texfilter.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
@@ -25,11 +26,12 @@ struct uvt_renderer {
     uvt_real size;        /* max |coordinate| over all geometry, for epsilons */
     uvt_material default_material;
     uvt_bvh_stats stats;
+    uvt__texfilter tex;   /* MIP pyramids of filtered materials (texfilter.h) */
 };
 
 /* ---- names and options -------------------------------------------------- */
 
-static const char *const aov_names[] = {"color", "uv", "normal", "depth", "barycentric"};
+static const char *const aov_names[] = {"color", "uv", "normal", "depth", "barycentric", "lod"};
 
 const char *uvt_aov_name(uvt_aov aov)
 {
@@ -180,6 +182,8 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
     t0 = now_seconds();
     st = uvt__bvh_build(&r->bvh, scene, r->first_global);
     r->stats.build_seconds = now_seconds() - t0;
+    if (!st) st = uvt__texfilter_init(&r->tex, scene);
+    if (!st) st = uvt__texfilter_update(&r->tex, scene);
     if (st) {
         uvt_renderer_free(r);
         return st;
@@ -198,9 +202,16 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
 void uvt_renderer_free(uvt_renderer *r)
 {
     if (!r) return;
+    uvt__texfilter_free(&r->tex);
     uvt__bvh_free(&r->bvh);
     free(r->first_global);
     free(r);
+}
+
+uvt_status uvt_renderer_update_textures(uvt_renderer *r)
+{
+    if (!r) return UVT_ERR_ARG;
+    return uvt__texfilter_update(&r->tex, r->scene);
 }
 
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats)
@@ -328,21 +339,32 @@ static uvt_real wrap01(uvt_real x)
 #define uvt_pow pow
 #endif
 
+static const uvt_material *material_of(const uvt_renderer *r, const uvt_scene_hit *sh)
+{
+    return sh->material >= 0 ? &r->scene->materials[sh->material] : &r->default_material;
+}
+
 /* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). tr is
  * NULL while rendering; `uvtrace explain` passes a record that the lines
  * marked "trace" fill (render_internal.h), and nothing else changes. */
-static uvt_vec3 shade(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh, uvt_explain *tr)
+static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_scene_hit *sh,
+                      uvt_explain *tr)
 {
     const uvt_scene *scene = r->scene;
-    const uvt_material *mat =
-        sh->material >= 0 ? &scene->materials[sh->material] : &r->default_material;
+    const uvt_material *mat = material_of(r, sh);
+    uvt_ray ray = rd->ray;
     uvt_vec3 albedo = mat->color, col, ng = sh->hit.normal, n = sh->shading_normal, view, p, o;
     uvt_real eps;
     size_t i;
 
     if (mat->texture >= 0) {
-        uvt_color tc = uvt_image_sample(&scene->textures[mat->texture].image, mat->sampler, sh->uv);
+        float lod;
+        uvt_color tc = uvt__texfilter_sample(&r->tex, scene, mat, sh, rd, &lod);
         albedo = uvt_v3_mul(albedo, uvt_v3(tc.r, tc.g, tc.b));
+        if (tr) { /* trace */
+            tr->tex_color = tc;
+            tr->lod = lod;
+        }
     }
     col = uvt_v3_mul(scene->ambient, albedo);
 
@@ -448,21 +470,24 @@ const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material)
     return material >= 0 ? &r->scene->materials[material] : &r->default_material;
 }
 
-uvt_vec3 uvt__shade_explain(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh,
-                            uvt_explain *tr)
+uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *rd,
+                            const uvt_scene_hit *sh, uvt_explain *tr)
 {
-    return finite_or_zero(shade(r, ray, sh, tr));
+    return finite_or_zero(shade(r, rd, sh, tr));
 }
 
-uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
+uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+                                     uvt_aov aov)
 {
     uvt_scene_hit sh;
     uvt_vec3 c = uvt_v3(0, 0, 0);
-    if (!r) return c;
+    uvt_ray ray;
+    if (!r || !rd) return c;
+    ray = rd->ray;
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh))
         return aov == UVT_AOV_COLOR ? finite_or_zero(r->scene->background) : c;
     switch (aov) {
-    case UVT_AOV_COLOR: c = shade(r, ray, &sh, NULL); break;
+    case UVT_AOV_COLOR: c = shade(r, rd, &sh, NULL); break;
     case UVT_AOV_UV: c = uvt_v3(wrap01(sh.uv.x), wrap01(sh.uv.y), 0); break;
     case UVT_AOV_NORMAL:
         c = uvt_v3(UVT_R(0.5) + UVT_R(0.5) * sh.shading_normal.x,
@@ -478,8 +503,23 @@ uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
         if (sh.kind == UVT_KIND_TRIANGLE) c = sh.hit.coords;
         else if (sh.kind == UVT_KIND_QUAD) c = uvt_v3(sh.hit.coords.x, sh.hit.coords.y, 0);
         break;
+    case UVT_AOV_LOD: {
+        const uvt_material *mat = material_of(r, &sh);
+        float lod = 0;
+        if (mat->texture >= 0) (void)uvt__texfilter_sample(&r->tex, r->scene, mat, &sh, rd, &lod);
+        c = uvt_v3(lod, lod, lod);
+        break;
+    }
     }
     return finite_or_zero(c);
+}
+
+uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
+{
+    uvt_ray_differential rd;
+    memset(&rd, 0, sizeof rd);
+    rd.ray = ray;
+    return uvt_render_ray_differential(r, &rd, aov);
 }
 
 /* ---- sampling ----------------------------------------------------------- */
@@ -494,8 +534,23 @@ static uint64_t mix64(uint64_t z)
     return z ^ (z >> 31);
 }
 
+/* The strata of spp samples: gx = ceil(sqrt spp) columns, gy rows. */
+static void strata(int spp, int *gx_out, int *gy_out)
+{
+    int gx;
+    if (spp <= 1) {
+        *gx_out = *gy_out = 1;
+        return;
+    }
+    gx = (int)sqrt((double)spp);
+    while (gx * gx < spp) gx++;
+    while (gx > 1 && (gx - 1) * (gx - 1) >= spp) gx--;
+    *gx_out = gx;
+    *gy_out = (spp + gx - 1) / gx;
+}
+
 /* Sample k of pixel (x, y) in continuous pixel coordinates. */
-void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
+static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
 {
     int gx, gy;
     uint64_t h;
@@ -505,16 +560,40 @@ void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *
         *py = (uvt_real)y + UVT_R(0.5);
         return;
     }
-    gx = (int)sqrt((double)spp);
-    while (gx * gx < spp) gx++;
-    while (gx > 1 && (gx - 1) * (gx - 1) >= spp) gx--;
-    gy = (spp + gx - 1) / gx;
+    strata(spp, &gx, &gy);
     h = mix64(mix64(mix64((uint64_t)(uint32_t)x) ^ (uint64_t)(uint32_t)y) ^ (uint64_t)(uint32_t)k);
     /* 24-bit fractions: exact in float, so always < 1. */
     jx = (uvt_real)(h >> 40) * (UVT_R(1) / 16777216);
     jy = (uvt_real)((h >> 16) & 0xFFFFFFu) * (UVT_R(1) / 16777216);
     *px = (uvt_real)x + ((uvt_real)(k % gx) + jx) / (uvt_real)gx;
     *py = (uvt_real)y + ((uvt_real)(k / gx) + jy) / (uvt_real)gy;
+}
+
+/* The ray differential of sample k of pixel (x, y): the camera's, with each
+ * sample's filter covering its stratum, 1/gx by 1/gy pixels. What every
+ * sample of uvt_render traces, and what `uvtrace explain` follows. */
+uvt_ray_differential uvt__sample_ray(const uvt_camera *cam, int x, int y, int k, int spp)
+{
+    uvt_ray_differential rd;
+    uvt_real px, py;
+    int gx, gy;
+    strata(spp, &gx, &gy);
+    sample_position(x, y, k, spp, &px, &py);
+    rd = uvt_camera_ray_differential(cam, px, py);
+    if (gx > 1) {
+        rd.ddir_dx = uvt_v3_scale(rd.ddir_dx, 1 / (uvt_real)gx);
+        rd.dorigin_dx = uvt_v3_scale(rd.dorigin_dx, 1 / (uvt_real)gx);
+    }
+    if (gy > 1) {
+        rd.ddir_dy = uvt_v3_scale(rd.ddir_dy, 1 / (uvt_real)gy);
+        rd.dorigin_dy = uvt_v3_scale(rd.dorigin_dy, 1 / (uvt_real)gy);
+    }
+    return rd;
+}
+
+void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
+{
+    sample_position(x, y, k, spp, px, py);
 }
 
 /* A pixel is stored as float: a finite mean beyond the float range (a
@@ -536,10 +615,8 @@ static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, u
     double sum[3] = {0, 0, 0};
     int k;
     for (k = 0; k < spp; k++) {
-        uvt_real px, py;
-        uvt_vec3 c;
-        uvt__sample_position(x, y, k, spp, &px, &py);
-        c = uvt_render_ray(r, uvt_camera_ray(cam, px, py), aov);
+        uvt_ray_differential rd = uvt__sample_ray(cam, x, y, k, spp);
+        uvt_vec3 c = uvt_render_ray_differential(r, &rd, aov);
         sum[0] += c.x;
         sum[1] += c.y;
         sum[2] += c.z;
@@ -633,7 +710,8 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     }
     if (camera->width < 1 || camera->height < 1) return UVT_ERR_ARG;
     if (opt->spp < 1 || opt->spp > UVT_RENDER_MAX_SPP || opt->threads < 0) return UVT_ERR_ARG;
-    if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_BARYCENTRIC) return UVT_ERR_ARG;
+    if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_LOD) return UVT_ERR_ARG;
+    if (uvt__texfilter_missing(&r->tex, r->scene)) return UVT_ERR_ARG;
     if (camera->width > UVT_IMAGE_MAX_DIM || camera->height > UVT_IMAGE_MAX_DIM) return UVT_ERR_LIMIT;
     x1 = camera->width;
     y1 = camera->height;

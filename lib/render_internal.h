@@ -11,15 +11,17 @@
 const uvt_scene *uvt__renderer_scene(const uvt_renderer *r);
 const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material);
 
-/* uvt_render_ray(r, ray, UVT_AOV_COLOR) for a ray known to hit, with its
- * hit record sh (from uvt_renderer_intersect), recording the shading terms
- * into tr: albedo, ambient, flipped, ng, n, view, shadow_eps and, when
- * tr->lights is not NULL, lights[0 .. scene->n_lights - 1]. Returns the
- * same value as uvt_render_ray. */
-uvt_vec3 uvt__shade_explain(const uvt_renderer *r, uvt_ray ray, const uvt_scene_hit *sh,
-                            uvt_explain *tr);
+/* uvt_render_ray_differential(r, rd, UVT_AOV_COLOR) for a ray known to
+ * hit, with its hit record sh (from uvt_renderer_intersect), recording the
+ * shading terms into tr: tex_color and lod (textured materials), albedo,
+ * ambient, flipped, ng, n, view, shadow_eps and, when tr->lights is not
+ * NULL, lights[0 .. scene->n_lights - 1]. Returns the same value. */
+uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *rd,
+                            const uvt_scene_hit *sh, uvt_explain *tr);
 
-/* Where sample k of pixel (x, y) lies for spp samples (render.h). */
+/* Where sample k of pixel (x, y) lies for spp samples (render.h), and the
+ * ray differential uvt_render traces for it. */
 void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py);
+uvt_ray_differential uvt__sample_ray(const uvt_camera *cam, int x, int y, int k, int spp);
 
 #endif

@@ -24,7 +24,7 @@ static const char *const scenes[] = {
     "examples/scenes/demo.scene",      "examples/scenes/filters.scene",
     "examples/scenes/quads.scene",     "examples/scenes/sphere_map.scene",
     "examples/scenes/triangle_uv.scene", "examples/scenes/wrap_modes.scene",
-    "tests/cli/golden/golden.scene"};
+    "examples/scenes/horizon.scene",   "tests/cli/golden/golden.scene"};
 
 static bool same_float(float a, double b) { return memcmp(&a, &(float){(float)b}, sizeof a) == 0; }
 
@@ -45,7 +45,8 @@ static uvt_status render_aov(const uvt_renderer *r, const uvt_camera *cam, uvt_a
 }
 
 typedef struct counts {
-    long pixels, hits, misses, textured, bilinear, nearest, spheres, triangles, quads, lit, shadowed;
+    long pixels, hits, misses, textured, bilinear, nearest, filtered, spheres, triangles, quads, lit,
+        shadowed;
 } counts;
 
 static void check_scene(const char *path, counts *c)
@@ -118,7 +119,8 @@ static void check_scene(const char *path, counts *c)
             if (e.texture >= 0) {
                 c->textured++;
                 if (e.n_texels == 4) c->bilinear++;
-                else c->nearest++;
+                else if (e.n_texels == 1) c->nearest++;
+                else c->filtered++;
                 /* Spelled out texel by texel for these two filters only
                  * (explain.h); any other mode must at least say it does
                  * not match rather than show wrong texels. */
@@ -344,9 +346,10 @@ int main(void)
     test_region();
     for (i = 0; i < sizeof scenes / sizeof scenes[0]; i++) check_scene(scenes[i], &c);
     printf("explained %ld pixels: %ld hits (%ld spheres, %ld triangles, %ld quads), %ld misses; "
-           "%ld textured (%ld bilinear, %ld nearest); light records: %ld lit, %ld in shadow\n",
+           "%ld textured (%ld bilinear, %ld nearest, %ld trilinear or EWA); light records: %ld lit, "
+           "%ld in shadow\n",
            c.pixels, c.hits, c.spheres, c.triangles, c.quads, c.misses, c.textured, c.bilinear,
-           c.nearest, c.lit, c.shadowed);
+           c.nearest, c.filtered, c.lit, c.shadowed);
     /* The scenes must exercise every kind of step, or the test proves little. */
     if (c.pixels > 0) {
         CHECK(c.spheres > 100 && c.triangles > 100 && c.quads > 100 && c.misses > 100);

@@ -20,12 +20,13 @@
  * by the formulas of the modules' headers, for display only, and say so:
  *   - the camera terms (w, r, s, h, the image-plane offsets): render.h;
  *   - theta and phi of a sphere hit from the hit point: sphere.h;
- *   - the texel coordinates and indices of the lookup: image.h. The colour
- *     they give is blended again here and compared, bit for bit, with what
- *     the renderer sampled: lookup_matches is true when they agree (a filter
- *     this code does not know, or a renderer that samples differently,
- *     makes it false instead of printing wrong numbers as if they were
- *     right).
+ *   - the texel coordinates and indices of the lookup: image.h. For the
+ *     nearest and bilinear filters the texels found are blended again here
+ *     and compared, bit for bit, with the colour the renderer sampled
+ *     (recorded while it shaded): lookup_matches is true when they agree.
+ *     For the filtered modes (trilinear, EWA: mip.h, footprint.h) only the
+ *     filter, the MIP level the renderer used (lod) and its colour are
+ *     reported; n_texels is 0 and lookup_matches false.
  */
 #ifndef UVTRACE_EXPLAIN_H
 #define UVTRACE_EXPLAIN_H
@@ -60,7 +61,7 @@ typedef struct uvt_explain_light {
 } uvt_explain_light;
 
 /* Indices of uvt_explain.aov[]: the uvt_aov values. */
-#define UVT_EXPLAIN_N_AOVS 5
+#define UVT_EXPLAIN_N_AOVS ((int)UVT_AOV_LOD + 1)
 
 typedef struct uvt_explain {
     /* The sample. */
@@ -75,6 +76,7 @@ typedef struct uvt_explain {
     uvt_vec3 cam_w, cam_r, cam_s;
     uvt_real half_h, half_w, sx, sy;
     uvt_ray ray;           /* uvt_camera_ray(camera, px, py): the renderer's */
+    uvt_ray_differential rd; /* the ray and the differentials uvt_render traces */
 
     /* The hit. When hit is false, nothing below is set except background,
      * color, aov[], pixel and rgb8. */
@@ -98,13 +100,14 @@ typedef struct uvt_explain {
     int tex_width, tex_height;
     uvt_vec2 uv_reduced;   /* (u, v) after removing whole wrap periods */
     uvt_real tex_x, tex_y; /* x = u W, y = (1 - v) H of the reduced (u, v) */
-    int n_texels;          /* 1 (nearest) or 4 (bilinear) */
+    int n_texels;          /* 1 (nearest), 4 (bilinear), 0 (a filtered mode) */
     int texel_raw[4][2];   /* unwrapped column, row of each texel */
     int texel[4][2];       /* after the wrap: the texel read */
     uvt_color texel_value[4];
     float weight[4];       /* bilinear: (1-fx)(1-fy), fx(1-fy), (1-fx)fy, fx fy */
     float fx, fy;          /* bilinear fractions (after snapping to texel centres) */
-    uvt_color tex_color;   /* the sampled colour the renderer used */
+    uvt_color tex_color;   /* the sampled colour the renderer used (recorded) */
+    float lod;             /* the MIP level it used (0 without a pyramid; recorded) */
     bool lookup_matches;   /* the texels above blend to exactly tex_color */
 
     /* The shading (render.h, uvt_render_ray), recorded by the renderer. */

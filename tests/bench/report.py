@@ -273,6 +273,98 @@ panel(body, 0, 0, 640, 400, "Grazing floor + distant sphere: RMSE against render
       "render time, seconds (all cores)", "RMSE against the filter's own reference", 1e-5, lines=True)
 write_svg(os.path.join(chart_dir, "image_rmse_vs_time.svg"), 640, 400, body)
 
+# chart 3 and section 4b: the texture filters (tests/bench/bench_filter.c)
+def filter_section(w, rows, chart_dir, chart_link):
+    """Image error against time for nearest, bilinear, trilinear and EWA
+    against one bilinear reference per scene; the issue 9 targets."""
+    if not rows:
+        return
+
+    def interp(x, y, at):
+        if at <= x[0]:
+            return y[0]
+        for i in range(1, len(x)):
+            if at <= x[i]:
+                t = (math.log(at) - math.log(x[i - 1])) / (math.log(x[i]) - math.log(x[i - 1]))
+                return math.exp(math.log(y[i - 1]) + t * (math.log(y[i]) - math.log(y[i - 1])))
+        return y[-1]
+
+    def time_to(t, e, target):
+        if e[0] <= target:
+            return t[0]
+        for i in range(1, len(t)):
+            if e[i] <= target:
+                a = (math.log(target) - math.log(e[i - 1])) / (math.log(e[i]) - math.log(e[i - 1]))
+                return math.exp(math.log(t[i - 1]) + a * (math.log(t[i]) - math.log(t[i - 1])))
+        return None
+
+    scenes = []
+    for r in rows:
+        if r["scene"] not in scenes:
+            scenes.append(r["scene"])
+    filters = ["nearest", "bilinear", "trilinear", "ewa"]
+    body = []
+    for i, sc in enumerate(scenes):
+        series = []
+        for j, flt in enumerate(filters):
+            pts = [(float(r["seconds"]), float(r["rmse_tex"]), r["spp"]) for r in rows
+                   if r["scene"] == sc and r["filter"] == flt and float(r["rmse_tex"]) > 0]
+            series.append((flt, COLORS[j], pts))
+        panel(body, i * 400, 0, 400, 340, "%s: RMSE (textured pixels) against time" % sc, series,
+              "render time, s (all cores)", "RMSE vs bilinear reference", 1e-5, lines=True)
+    write_svg(os.path.join(chart_dir, "filter_rmse_vs_time.svg"), 400 * max(1, len(scenes)), 340, body)
+
+    any_row = rows[0]
+    w("## 4b. Texture filters: image error against time")
+    w("")
+    w("tests/bench/bench_filter.c. Scenes of %s x %s pixels: a checker floor to the horizon, a distant "
+      "earth-mapped globe, Spot seen small. ONE reference per scene for every filter: a bilinear render at %s "
+      "spp (the pixel-box average). RMSE of linear RGB over the whole image, and over the pixels wholly on one "
+      "textured object (`tex`: a silhouette against the background aliases alike in every filter). Renders on "
+      "all cores. The `warp` rows: a 1024 x 1024 checker of 3-pixel squares scaled by 0.2 and turned 0.3 "
+      "radians (uvt_warp, one thread); N spp there is an n x n times larger output box-averaged down, the "
+      "reference a bilinear warp at 64 x 64 per pixel." % (any_row["width"], any_row["height"], any_row["ref_spp"]))
+    w("")
+    w("| scene | filter | spp | RMSE | RMSE tex | render s |")
+    w("|---|---|--:|--:|--:|--:|")
+    for r in rows:
+        if r["filter"] == "reference":
+            continue
+        w("| %s | %s | %s | %s | %s | %s |" % (r["scene"], r["filter"], r["spp"], f(r["rmse"], 4),
+                                               f(r["rmse_tex"], 4), f(r["seconds"])))
+    w("")
+    w("Targets (bilinear against EWA; \"equal time\": bilinear's RMSE interpolated log-log at EWA's 1-spp "
+      "render time):")
+    w("")
+    for sc in scenes:
+        for col in ("rmse", "rmse_tex"):
+            b = [r for r in rows if r["scene"] == sc and r["filter"] == "bilinear"]
+            e = [r for r in rows if r["scene"] == sc and r["filter"] == "ewa"]
+            if not b or not e:
+                continue
+            bt, be = [float(r["seconds"]) for r in b], [float(r[col]) for r in b]
+            et, ee = [float(r["seconds"]) for r in e], [float(r[col]) for r in e]
+            ratio = interp(bt, be, et[0]) / ee[0] if ee[0] > 0 else float("inf")
+            tb, te = time_to(bt, be, 0.01), time_to(et, ee, 0.01)
+            if tb and te:
+                tt = "%.1fx shorter (%s s against %s s)" % (tb / te, f(tb), f(te))
+                met = tb / te >= 10
+            elif te:
+                tt = "more than %.1fx shorter (bilinear does not reach 0.01 by 64 spp)" % (bt[-1] / te)
+                met = bt[-1] / te >= 10
+            else:
+                tt = "EWA does not reach 0.01 by 64 spp"
+                met = False
+            w("- %s, %s: at equal time EWA's RMSE is %.1fx lower (target >= 4: %s); time to RMSE 0.01: %s "
+              "(target >= 10: %s)." % (sc, col.replace("rmse_tex", "RMSE tex").replace("rmse", "RMSE"), ratio,
+                                        "met" if ratio >= 4 else "NOT met", tt, "met" if met else "NOT met"))
+    w("")
+    w("![filters: RMSE against time](%s/filter_rmse_vs_time.svg)" % chart_link)
+    w("")
+
+
+filters_rows = read_csv("filter_double.csv")
+
 # ---- BENCHMARKS.md ---------------------------------------------------------
 md = []
 w = md.append
@@ -472,6 +564,8 @@ if image:
     w("![image RMSE against time](%s/image_rmse_vs_time.svg)" % chart_link)
     w("")
 
+filter_section(w, filters_rows, chart_dir, chart_link)
+
 # ---- peers
 w("## 5. Peers, in the same run")
 w("")
@@ -572,6 +666,75 @@ if oi:
       "shift would instead give differences of the order of the texture's contrast (0.2 and more)." %
       (f(pf[0]["err_max"]) if pf else "?"))
     w("")
+
+
+def section_filtered_lookups():
+    """Issue 9: MIP pyramid build, filtered lookups, OpenImageIO's filtered modes (bench_mip)."""
+    rows = read_csv("mip_double.csv")
+    if not rows:
+        return
+    w("## Filtered texture lookups (MIP pyramid, trilinear, EWA), beside OpenImageIO")
+    w("")
+    w("tests/bench/bench_mip.cpp, double build, one thread, a 1024 x 1024 RGB float texture, repeat wrap. "
+      "*random*: uniform (u, v), footprints of 0.5 to 64 texels, axis ratio 1 to 8, any angle; *floor*: a "
+      "512 x 256 view of a floor to the horizon in scanline order (coherent; anisotropy up to 32); "
+      "*isotropic*: round axis-aligned footprints of 1 to 64 texels. OIIO gets the same (s, t) = (u, 1 - v) "
+      "and derivatives (dt = -dv) on a tiled MIP file made by its make_texture (box-filtered levels), "
+      "anisotropic = %d. Millions of lookups per second (median [min max]); diff = channel difference from "
+      "uvtrace's lookup of the same filter (OIIO aniso against uvtrace EWA)." % 16)
+    w("")
+    build = [r for r in rows if r["filter"] == "build"]
+    if build:
+        w("| pyramid build | Mtexel/s | ms per megatexel | memory / base |")
+        w("|---|--:|--:|--:|")
+        for r in build:
+            w("| %s | %s [%s %s] | %s | %s |" % (r["set"], f(r["median"]), f(r["min"]), f(r["max"]),
+                                                 f(1e3 / float(r["median"])), f(r["max_diff"], 5)))
+        w("")
+    look = [r for r in rows if r["filter"] not in ("build", "trilinear-same-pyramid")]
+    w("| lookups | system | filter | M/s | cost / uvtrace bilinear | max diff | mean diff |")
+    w("|---|---|---|--:|--:|--:|--:|")
+    for r in look:
+        base = first(rows, system="uvtrace", filter="bilinear", set=r["set"])
+        cost = float(base["median"]) / float(r["median"]) if base and float(r["median"]) > 0 else 0
+        w("| %s | %s | %s | %s [%s %s] | %.2f | %s | %s |" %
+          (r["set"], r["system"], r["filter"], f(r["median"]), f(r["min"]), f(r["max"]), cost,
+           "-" if float(r["max_diff"]) < 0 else f(r["max_diff"]), "-" if float(r["mean_diff"]) < 0 else f(r["mean_diff"])))
+    w("")
+    same = [r for r in rows if r["filter"] == "trilinear-same-pyramid"]
+    for r in same:
+        w("- %s: OIIO trilinear against uvtrace's trilinear lookup on OIIO's own pyramid: max %s, mean %s." %
+          (r["set"], f(r["max_diff"]), f(r["mean_diff"])))
+    w("")
+    w("Where they differ: (1) the pyramid: uvtrace reduces with a tent (1/8 3/8 3/8 1/8), OIIO with a box, "
+      "so uvtrace's coarser levels are smoother; on OIIO's own pyramid the difference shrinks (the line above). "
+      "(2) The blend between two levels: uvtrace's weight is log2(L) - floor(log2(L)), OIIO's is linear in the "
+      "width, L / 2^l - 1: at L = 3 texels 0.585 against 0.5 of the coarser level; at powers of two both read "
+      "one level and agree to float rounding (1e-6). (3) OIIO's footprint size is the largest derivative "
+      "component, uvtrace's the largest derivative length (a diagonal footprint: up to half a level apart). "
+      "(4) Anisotropic: OIIO takes several bilinear probes along the major axis, uvtrace the Gaussian-weighted "
+      "sum of every texel in the ellipse (Heckbert's EWA).")
+    w("")
+    for st in ("random", "floor", "isotropic"):
+        ub = first(rows, system="uvtrace", filter="bilinear", set=st)
+        ut = first(rows, system="uvtrace", filter="trilinear", set=st)
+        ue = first(rows, system="uvtrace", filter="ewa", set=st)
+        ot = first(rows, system="oiio", filter="trilinear", set=st)
+        oa = first(rows, system="oiio", filter="aniso", set=st)
+        if ub and ut and ue:
+            w("- %s: trilinear costs %.2f bilinear lookups, EWA %.2f (target <= 3: %s / %s)." %
+              (st, float(ub["median"]) / float(ut["median"]), float(ub["median"]) / float(ue["median"]),
+               "met" if float(ub["median"]) / float(ut["median"]) <= 3 else "NOT met",
+               "met" if float(ub["median"]) / float(ue["median"]) <= 3 else "NOT met"))
+        if ut and ot and ue and oa:
+            w("- %s: uvtrace / OIIO, trilinear %.2f, EWA / aniso %.2f (target >= 2: %s / %s)." %
+              (st, float(ut["median"]) / float(ot["median"]), float(ue["median"]) / float(oa["median"]),
+               "met" if float(ut["median"]) / float(ot["median"]) >= 2 else "NOT met",
+               "met" if float(ue["median"]) / float(oa["median"]) >= 2 else "NOT met"))
+    w("")
+
+
+section_filtered_lookups()
 with open(md_path, "w") as fh:
     fh.write("\n".join(md) + "\n")
 print("report: wrote %s, %s/speed_vs_error.svg, %s/image_rmse_vs_time.svg" % (md_path, chart_dir, chart_dir))
