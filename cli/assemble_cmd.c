@@ -50,6 +50,9 @@ static const char *differs(const cli_piece *a, const cli_piece *b, char *buf, si
         snprintf(buf, size, "spp %d, not %d", b->spp, a->spp);
     else if (a->aov != b->aov)
         snprintf(buf, size, "aov %s, not %s", uvt_aov_name(b->aov), uvt_aov_name(a->aov));
+    else if (a->filter != b->filter)
+        snprintf(buf, size, "--filter %s, not %s", b->filter < 0 ? "(the scene's)" : uvt_filter_name((uvt_filter)b->filter),
+                 a->filter < 0 ? "(the scene's)" : uvt_filter_name((uvt_filter)a->filter));
     else if (strcmp(a->real, b->real) != 0)
         snprintf(buf, size, "a %s build, not %s", b->real, a->real);
     else if (a->n != b->n && a->n && b->n)

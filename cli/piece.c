@@ -68,9 +68,10 @@ bool cli_piece_write(const char *image_path, const cli_piece *p)
         return false;
     }
     fprintf(f, "uvtrace-piece 1\nfull %d %d\nregion %d %d %d %d\ntile %d %d\nspp %d\naov %s\n"
-               "real %s\nscene %016" PRIx64 "\nimage %016" PRIx64 "\n",
+               "filter %s\nreal %s\nscene %016" PRIx64 "\nimage %016" PRIx64 "\n",
             p->full_w, p->full_h, p->region[0], p->region[1], p->region[2], p->region[3], p->k,
-            p->n, p->spp, uvt_aov_name(p->aov), p->real, p->scene_hash, p->image_hash);
+            p->n, p->spp, uvt_aov_name(p->aov), p->filter < 0 ? "scene" : uvt_filter_name((uvt_filter)p->filter),
+            p->real, p->scene_hash, p->image_hash);
     ok = !ferror(f);
     ok = fflush(f) == 0 && ok;
     ok = fsync(fileno(f)) == 0 && ok;
@@ -117,7 +118,7 @@ static bool parse_hex64(const char *s, uint64_t *out)
 bool cli_piece_read(const char *path, cli_piece *p)
 {
     static const char *const keys[] = {"uvtrace-piece", "full", "region", "tile", "spp",
-                                       "aov", "real", "scene", "image"};
+                                       "aov", "filter", "real", "scene", "image"};
     char line[256], word[32], rest[200], extra[2];
     FILE *f = fopen(path, "r");
     int ln;
@@ -167,10 +168,17 @@ bool cli_piece_read(const char *path, cli_piece *p)
                      p->spp <= UVT_RENDER_MAX_SPP;
             break;
         case 6: ok = uvt_aov_parse(rest, &p->aov); break;
-        case 7: ok = strcmp(rest, "double") == 0 || strcmp(rest, "float") == 0;
+        case 7: {
+            uvt_filter flt;
+            p->filter = -1;
+            ok = strcmp(rest, "scene") == 0 || uvt_filter_parse(rest, &flt);
+            if (ok && strcmp(rest, "scene") != 0) p->filter = (int)flt;
+            break;
+        }
+        case 8: ok = strcmp(rest, "double") == 0 || strcmp(rest, "float") == 0;
             if (ok) memcpy(p->real, rest, strlen(rest) + 1);
             break;
-        case 8: ok = parse_hex64(rest, &p->scene_hash); break;
+        case 9: ok = parse_hex64(rest, &p->scene_hash); break;
         default: ok = parse_hex64(rest, &p->image_hash); break;
         }
         if (!ok) {
@@ -222,6 +230,7 @@ bool cli_piece_finish(const cli_render_args *ra, const uvt_camera *cam, const in
     p.n = ra->tile_n;
     p.spp = ra->spp;
     p.aov = ra->aov;
+    p.filter = ra->filter;
     snprintf(p.real, sizeof p.real, "%s", UVT_REAL_NAME);
     return cli_hash_file(ra->scene, &p.scene_hash) && cli_hash_file(ra->out, &p.image_hash) &&
            cli_piece_write(ra->out, &p);

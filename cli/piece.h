@@ -23,6 +23,7 @@
  *     tile 2 4                        K N (0 0 for a --region window)
  *     spp 4
  *     aov color
+ *     filter scene                    --filter's override, or "scene" (none)
  *     real double                     the build's precision (uvt_real)
  *     scene 9f2c...                   FNV-1a 64 of the scene file's bytes
  *     image 03be...                   FNV-1a 64 of the piece image file's bytes
@@ -45,6 +46,7 @@ typedef struct cli_piece {
     int k, n;               /* 0, 0 for a --region window */
     int spp;
     uvt_aov aov;
+    int filter;             /* --filter: a uvt_filter, or -1 for the scene's own */
     char real[8];           /* "double" or "float" */
     uint64_t scene_hash, image_hash;
 } cli_piece;

@@ -142,6 +142,8 @@ expect_refusal "the same piece twice" "overlap in columns 0..60, rows 32..63 (th
 "$UVT" render "$G" -o "$tmp/spp1.pfm" --tile 2/5 --size 61x150 --quiet
 expect_refusal "another spp" "not from the same render as .*: spp 1, not 3" "$P/p1.pfm" "$tmp/spp1.pfm"
 expect_refusal "another aov" "aov uv, not color" "$P/p1.pfm" "$tmp/pfm-uv/p2.pfm"
+"$UVT" render "$G" -o "$tmp/nearest.pfm" --tile 2/5 --filter nearest $OPTS
+expect_refusal "another --filter" "--filter nearest, not (the scene's)" "$P/p1.pfm" "$tmp/nearest.pfm"
 expect_refusal "another N" "one of 3 pieces, not of 5" "$P/p1.pfm" "$tmp/ppm-color/p2.ppm"
 sed 's/^scene .*/scene 0123456789abcdef/' "$P/p2.pfm.piece" > "$tmp/other.pfm.piece"
 cp "$P/p2.pfm" "$tmp/other.pfm"
