@@ -51,12 +51,13 @@ static const char render_help[] =
     "      --region X0 Y0 X1 Y1\n"
     "                       render only columns X0..X1-1 and rows Y0..Y1-1; OUT is\n"
     "                       that window, with OUT.piece as for --tile\n"
+    "                       (pieces and windows hold exactly the pixels of the\n"
+    "                       whole render; with --aov depth they need a float OUT,\n"
+    "                       as 8-bit depth is scaled by the whole image's range)\n"
     "  -h, --help           this text\n"
     "\n"
     "A progress bar is drawn on stderr when stderr is a terminal. Ctrl-C stops the\n"
-    "render without writing OUT. Pieces and windows hold exactly the pixels of the\n"
-    "whole render (a sample depends only on its pixel and its index); the depth\n"
-    "AOV needs a float OUT for them (8-bit depth is scaled by the whole image).\n"
+    "render without writing OUT.\n"
     "exit status: 0 written, 1 failed (bad scene, missing file, unwritable OUT,\n"
     "interrupted), 2 usage error\n";
 
