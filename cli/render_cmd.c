@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "piece.h"
 
 /* ---- Progress ------------------------------------------------------------ */
 
@@ -47,6 +48,7 @@ typedef struct progress_state {
     double last_draw; /* time of the last redraw */
     int last_percent;
     bool drawn;       /* something is on the line */
+    char label[64];   /* "rendering" or "piece 3/8" */
 } progress_state;
 
 static void format_duration(char *buf, size_t size, double s)
@@ -81,7 +83,7 @@ static void on_progress(void *user, int done, int total)
         format_duration(left, sizeof left, elapsed * (double)(total - done) / (double)done);
     else
         snprintf(left, sizeof left, "?");
-    fprintf(stderr, "\rrendering %3d%% [%s] elapsed %s, left %s   ", percent, bar, el, left);
+    fprintf(stderr, "\r%s %3d%% [%s] elapsed %s, left %s   ", p->label, percent, bar, el, left);
     fflush(stderr);
     p->drawn = true;
 }
@@ -89,7 +91,7 @@ static void on_progress(void *user, int done, int total)
 static void progress_clear(progress_state *p)
 {
     if (p->drawn) {
-        fprintf(stderr, "\r%70s\r", "");
+        fprintf(stderr, "\r%90s\r", "");
         fflush(stderr);
         p->drawn = false;
     }
@@ -220,6 +222,13 @@ int cli_render_main(int argc, char **argv)
     opt.cancel = cli_cancel_flag();
     memset(&prog, 0, sizeof prog);
     prog.last_percent = -1;
+    snprintf(prog.label, sizeof prog.label, "rendering");
+    if ((ra.tile_n || ra.have_region) &&
+        !cli_piece_setup(&ra, &camera, opt.region, prog.label, sizeof prog.label)) {
+        uvt_renderer_free(renderer);
+        uvt_scene_free(&scene);
+        return CLI_EXIT_USAGE;
+    }
     if (!ra.quiet && isatty(STDERR_FILENO)) {
         opt.progress = on_progress;
         opt.progress_user = &prog;
@@ -251,7 +260,7 @@ int cli_render_main(int argc, char **argv)
         } else {
             rc = CLI_EXIT_OK;
             if (!ra.quiet) {
-                double rays = (double)camera.width * (double)camera.height * (double)ra.spp;
+                double rays = (double)img.width * (double)img.height * (double)ra.spp;
                 threads_used = ra.threads;
                 if (threads_used == 0) {
                     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -260,11 +269,20 @@ int cli_render_main(int argc, char **argv)
                 fprintf(stderr,
                         "uvtrace: wrote %s: %dx%d, %d spp, %d thread%s, %s, %.2f s "
                         "(+%.2f s loading), %.2f Mrays/s (camera rays)\n",
-                        ra.out, camera.width, camera.height, ra.spp, threads_used,
+                        ra.out, img.width, img.height, ra.spp, threads_used,
                         threads_used == 1 ? "" : "s", uvt_aov_name(ra.aov), seconds,
                         t_render - t0, seconds > 0 ? rays / seconds * 1e-6 : 0.0);
             }
         }
+    }
+    /* A piece: its sidecar, once the image is written (cli/piece.h). */
+    if (rc == CLI_EXIT_OK && (ra.tile_n || ra.have_region)) {
+        if (!cli_piece_finish(&ra, &camera, opt.region))
+            rc = CLI_EXIT_FAIL;
+        else if (!ra.quiet)
+            fprintf(stderr, "uvtrace: %s: columns %d..%d, rows %d..%d of %dx%d; sidecar %s.piece\n",
+                    prog.label, opt.region[0], opt.region[2] - 1, opt.region[1], opt.region[3] - 1,
+                    camera.width, camera.height, ra.out);
     }
     uvt_image_free(&img);
     uvt_renderer_free(renderer);

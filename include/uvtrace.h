@@ -72,5 +72,6 @@
 #include "uvtrace/obj.h"
 #include "uvtrace/render.h"
 #include "uvtrace/footprint.h"
+#include "uvtrace/explain.h"
 
 #endif

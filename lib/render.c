@@ -13,6 +13,7 @@
 
 #include "bvh.h"
 #include "internal.h"
+#include "render_internal.h"
 #include "texfilter.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/render.h"
@@ -60,6 +61,7 @@ void uvt_render_options_init(uvt_render_options *opt)
     opt->progress = NULL;
     opt->progress_user = NULL;
     opt->cancel = NULL;
+    opt->region[0] = opt->region[1] = opt->region[2] = opt->region[3] = 0;
 }
 
 /* ---- construction ------------------------------------------------------- */
@@ -342,8 +344,11 @@ static const uvt_material *material_of(const uvt_renderer *r, const uvt_scene_hi
     return sh->material >= 0 ? &r->scene->materials[sh->material] : &r->default_material;
 }
 
-/* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). */
-static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_scene_hit *sh)
+/* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). tr is
+ * NULL while rendering; `uvtrace explain` passes a record that the lines
+ * marked "trace" fill (render_internal.h), and nothing else changes. */
+static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_scene_hit *sh,
+                      uvt_explain *tr)
 {
     const uvt_scene *scene = r->scene;
     const uvt_material *mat = material_of(r, sh);
@@ -356,6 +361,10 @@ static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, con
         float lod;
         uvt_color tc = uvt__texfilter_sample(&r->tex, scene, mat, sh, rd, &lod);
         albedo = uvt_v3_mul(albedo, uvt_v3(tc.r, tc.g, tc.b));
+        if (tr) { /* trace */
+            tr->tex_color = tc;
+            tr->lod = lod;
+        }
     }
     col = uvt_v3_mul(scene->ambient, albedo);
 
@@ -372,25 +381,49 @@ static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, con
      * scene). */
     eps = 128 * UVT_REAL_EPSILON * (vmax_abs(p) + vmax_abs(ray.origin) + r->size);
     o = uvt_v3_add(p, uvt_v3_scale(ng, eps));
+    if (tr) { /* trace */
+        tr->albedo = albedo;
+        tr->ambient = col;
+        tr->flipped = uvt_v3_dot(sh->hit.normal, ray.dir) > 0;
+        tr->ng = ng;
+        tr->n = n;
+        tr->view = view;
+        tr->shadow_eps = eps;
+    }
 
     for (i = 0; i < scene->n_lights; i++) {
         const uvt_light *L = &scene->lights[i];
         uvt_vec3 l, radiance = L->color;
-        uvt_real ndl, falloff = 1;
+        uvt_real ndl, falloff = 1, d = 1;
         uvt_ray shadow;
+        uvt_explain_light *lt = tr && tr->lights ? &tr->lights[i] : NULL; /* trace */
+        if (lt) lt->kind = L->kind;                                         /* trace */
         if (L->kind == UVT_LIGHT_POINT) {
             uvt_vec3 to = uvt_v3_sub(L->position, p);
-            uvt_real d = uvt_v3_length(to);
-            if (!(d > 0)) continue;
+            d = uvt_v3_length(to);
+            if (!(d > 0)) {
+                if (lt) lt->outcome = UVT_EXPLAIN_AT_POINT; /* trace */
+                continue;
+            }
             l = uvt_v3_scale(to, 1 / d);
             falloff = 1 / (d * d);
         } else {
             l = uvt_v3_normalize(uvt_v3_neg(L->direction));
         }
+        ndl = uvt_v3_dot(n, l);
+        if (lt) { /* trace */
+            lt->l = l;
+            lt->distance = d;
+            lt->falloff = falloff;
+            lt->ng_dot_l = uvt_v3_dot(ng, l);
+            lt->n_dot_l = ndl;
+            lt->outcome = !(lt->ng_dot_l > 0) ? UVT_EXPLAIN_BEHIND
+                        : !(ndl > 0)          ? UVT_EXPLAIN_AWAY
+                                              : UVT_EXPLAIN_SHADOWED;
+        }
         /* The light must be on the viewer's side of the real surface, and
          * in front of the shading normal. */
         if (!(uvt_v3_dot(ng, l) > 0)) continue;
-        ndl = uvt_v3_dot(n, l);
         if (!(ndl > 0)) continue;
         if (L->kind == UVT_LIGHT_POINT) {
             shadow = uvt_ray_make(o, uvt_v3_sub(L->position, o));
@@ -401,11 +434,20 @@ static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, con
         }
         radiance = uvt_v3_scale(radiance, falloff);
         col = uvt_v3_add(col, uvt_v3_mul(radiance, uvt_v3_scale(albedo, ndl)));
+        if (lt) { /* trace */
+            lt->outcome = UVT_EXPLAIN_LIT;
+            lt->radiance = radiance;
+            lt->diffuse = uvt_v3_mul(radiance, uvt_v3_scale(albedo, ndl));
+        }
         if (mat->specular > 0) {
             uvt_vec3 hv = uvt_v3_normalize(uvt_v3_add(l, view));
             uvt_real ndh = uvt_v3_dot(n, hv);
-            if (ndh > 0)
-                col = uvt_v3_add(col, uvt_v3_scale(radiance, mat->specular * uvt_pow(ndh, mat->shininess)));
+            if (lt) lt->n_dot_h = ndh; /* trace */
+            if (ndh > 0) {
+                uvt_vec3 spec = uvt_v3_scale(radiance, mat->specular * uvt_pow(ndh, mat->shininess));
+                col = uvt_v3_add(col, spec);
+                if (lt) lt->specular = spec; /* trace */
+            }
         }
     }
     return col;
@@ -429,6 +471,21 @@ static uvt_vec3 finite_or_zero(uvt_vec3 c)
     return c;
 }
 
+/* ---- what lib/explain.c shares (render_internal.h) ------------------------ */
+
+const uvt_scene *uvt__renderer_scene(const uvt_renderer *r) { return r->scene; }
+
+const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material)
+{
+    return material >= 0 ? &r->scene->materials[material] : &r->default_material;
+}
+
+uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *rd,
+                            const uvt_scene_hit *sh, uvt_explain *tr)
+{
+    return finite_or_zero(shade(r, rd, sh, tr));
+}
+
 uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
                                      uvt_aov aov)
 {
@@ -440,7 +497,7 @@ uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differ
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh))
         return aov == UVT_AOV_COLOR ? finite_or_zero(r->scene->background) : c;
     switch (aov) {
-    case UVT_AOV_COLOR: c = shade(r, rd, &sh); break;
+    case UVT_AOV_COLOR: c = shade(r, rd, &sh, NULL); break;
     case UVT_AOV_UV: c = uvt_v3(wrap01(sh.uv.x), wrap01(sh.uv.y), 0); break;
     case UVT_AOV_NORMAL:
         c = uvt_v3(UVT_R(0.5) + UVT_R(0.5) * sh.shading_normal.x,
@@ -522,6 +579,33 @@ static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real
     *py = (uvt_real)y + ((uvt_real)(k / gx) + jy) / (uvt_real)gy;
 }
 
+/* The ray differential of sample k of pixel (x, y): the camera's, with each
+ * sample's filter covering its stratum, 1/gx by 1/gy pixels. What every
+ * sample of uvt_render traces, and what `uvtrace explain` follows. */
+uvt_ray_differential uvt__sample_ray(const uvt_camera *cam, int x, int y, int k, int spp)
+{
+    uvt_ray_differential rd;
+    uvt_real px, py;
+    int gx, gy;
+    strata(spp, &gx, &gy);
+    sample_position(x, y, k, spp, &px, &py);
+    rd = uvt_camera_ray_differential(cam, px, py);
+    if (gx > 1) {
+        rd.ddir_dx = uvt_v3_scale(rd.ddir_dx, 1 / (uvt_real)gx);
+        rd.dorigin_dx = uvt_v3_scale(rd.dorigin_dx, 1 / (uvt_real)gx);
+    }
+    if (gy > 1) {
+        rd.ddir_dy = uvt_v3_scale(rd.ddir_dy, 1 / (uvt_real)gy);
+        rd.dorigin_dy = uvt_v3_scale(rd.dorigin_dy, 1 / (uvt_real)gy);
+    }
+    return rd;
+}
+
+void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py)
+{
+    sample_position(x, y, k, spp, px, py);
+}
+
 /* A pixel is stored as float: a finite mean beyond the float range (a
  * depth of 1e90, a background of 1e300 in a double build, or a sum of
  * samples that overflowed) saturates to +-FLT_MAX instead of becoming
@@ -539,24 +623,10 @@ static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, u
                         int y, float rgb[3])
 {
     double sum[3] = {0, 0, 0};
-    int k, gx, gy;
-    strata(spp, &gx, &gy);
+    int k;
     for (k = 0; k < spp; k++) {
-        uvt_real px, py;
-        uvt_vec3 c;
-        uvt_ray_differential rd;
-        sample_position(x, y, k, spp, &px, &py);
-        /* Each sample's filter covers its stratum, 1/gx by 1/gy pixels. */
-        rd = uvt_camera_ray_differential(cam, px, py);
-        if (gx > 1) {
-            rd.ddir_dx = uvt_v3_scale(rd.ddir_dx, 1 / (uvt_real)gx);
-            rd.dorigin_dx = uvt_v3_scale(rd.dorigin_dx, 1 / (uvt_real)gx);
-        }
-        if (gy > 1) {
-            rd.ddir_dy = uvt_v3_scale(rd.ddir_dy, 1 / (uvt_real)gy);
-            rd.dorigin_dy = uvt_v3_scale(rd.dorigin_dy, 1 / (uvt_real)gy);
-        }
-        c = uvt_render_ray_differential(r, &rd, aov);
+        uvt_ray_differential rd = uvt__sample_ray(cam, x, y, k, spp);
+        uvt_vec3 c = uvt_render_ray_differential(r, &rd, aov);
         sum[0] += c.x;
         sum[1] += c.y;
         sum[2] += c.z;
@@ -588,6 +658,7 @@ typedef struct render_job {
     const uvt_camera *cam;
     const uvt_render_options *opt;
     uvt_image *out;
+    int x0, y0; /* the window's top-left pixel in the full image */
     int tiles_x, total, next, done;
     bool cancelled;
     pthread_mutex_t lock;
@@ -602,7 +673,7 @@ static void render_tile(render_job *job, int tile)
     if (y1 > job->out->height) y1 = job->out->height;
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++)
-            pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, x, y,
+            pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, job->x0 + x, job->y0 + y,
                         uvt_image_texel(job->out, x, y));
 }
 
@@ -638,7 +709,7 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     uvt_render_options def;
     render_job job;
     pthread_t threads[MAX_THREADS];
-    int n_threads, started = 0, i, tiles_y;
+    int n_threads, started = 0, i, tiles_y, x0 = 0, y0 = 0, x1, y1;
     uvt_status st;
 
     if (out) memset(out, 0, sizeof *out);
@@ -652,15 +723,27 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     if ((int)opt->aov < 0 || (int)opt->aov > (int)UVT_AOV_LOD) return UVT_ERR_ARG;
     if (uvt__texfilter_missing(&r->tex, r->scene)) return UVT_ERR_ARG;
     if (camera->width > UVT_IMAGE_MAX_DIM || camera->height > UVT_IMAGE_MAX_DIM) return UVT_ERR_LIMIT;
-    st = uvt_image_new(out, camera->width, camera->height, 3);
+    x1 = camera->width;
+    y1 = camera->height;
+    if (opt->region[0] || opt->region[1] || opt->region[2] || opt->region[3]) {
+        x0 = opt->region[0];
+        y0 = opt->region[1];
+        x1 = opt->region[2];
+        y1 = opt->region[3];
+        if (x0 < 0 || y0 < 0 || x1 <= x0 || y1 <= y0 || x1 > camera->width || y1 > camera->height)
+            return UVT_ERR_ARG;
+    }
+    st = uvt_image_new(out, x1 - x0, y1 - y0, 3);
     if (st) return st;
 
     job.r = r;
     job.cam = camera;
     job.opt = opt;
     job.out = out;
-    job.tiles_x = (camera->width + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
-    tiles_y = (camera->height + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
+    job.x0 = x0;
+    job.y0 = y0;
+    job.tiles_x = (out->width + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
+    tiles_y = (out->height + UVT_RENDER_TILE - 1) / UVT_RENDER_TILE;
     job.total = job.tiles_x * tiles_y;
     job.next = 0;
     job.done = 0;
