@@ -39,8 +39,14 @@ static const char render_help[] =
     "  -q, --quiet          no progress bar and no summary line\n"
     "  -h, --help           this text\n"
     "\n"
-    "A progress bar is drawn on stderr when stderr is a terminal. Ctrl-C stops the\n"
-    "render without writing OUT.\n"
+    "A progress bar is drawn on stderr when stderr is a terminal. Ctrl-C (or\n"
+    "SIGTERM, SIGHUP) stops the render without writing OUT.\n"
+    "\n"
+    "OUT is checked before the render starts. It is written to a temporary file\n"
+    "beside it, then renamed over it, so it is either the old file or the whole\n"
+    "new image. An existing OUT keeps its permissions; a read-only one is refused.\n"
+    "A symbolic link is followed (the file it points to is replaced, the link\n"
+    "kept). A directory, FIFO or device is refused, never written into.\n"
     "exit status: 0 written, 1 failed (bad scene, missing file, unwritable OUT,\n"
     "interrupted), 2 usage error\n";
 

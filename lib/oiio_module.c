@@ -7,11 +7,11 @@
  * Where it is looked for, first match wins:
  *   1. $UVT_OIIO_MODULE, when set and not empty: that file and nothing else
  *      (tests point it at a build tree, or at a missing file);
- *   2. beside the file that holds libuvtrace's code, found with dladdr():
- *      $(LIBDIR) for the installed shared library, the build folder for
- *      the build's own; for the static library linked into a program, that
- *      program's folder;
- *   3. beside the running program (/proc/self/exe), then in its parent
+ *   2. beside the shared library libuvtrace.so that holds this code, found
+ *      with dladdr(): $(LIBDIR) once installed, the build folder in the
+ *      build tree;
+ *   3. for the static library, linked into a program: beside the running
+ *      program (/proc/self/exe), then in its parent
  *      folder and in ../lib: build/double/uvtrace and the programs in build/double/tests
  *      find build/double, an installed $(BINDIR)/uvtrace finds
  *      $(BINDIR)/../lib;
@@ -84,7 +84,8 @@ static void load_module(void)
 {
     static const char *const rel[] = {UVT_MODULE_NAME, "../" UVT_MODULE_NAME,
                                       "../lib/" UVT_MODULE_NAME};
-    const char *env = getenv("UVT_OIIO_MODULE");
+    /* Not from the environment of a set-user-ID program. */
+    const char *env = secure_getenv("UVT_OIIO_MODULE");
     char path[PATH_MAX + 64], exe[PATH_MAX];
     Dl_info info;
     ssize_t n;
@@ -99,7 +100,11 @@ static void load_module(void)
         open_module(env);
         return;
     }
+    /* For the main program dladdr gives argv[0], which may be anything:
+     * only a shared libuvtrace is trusted here, the program is found
+     * through /proc below. */
     if (dladdr((const void *)&module_once, &info) && info.dli_fname &&
+        strstr(info.dli_fname, "libuvtrace") &&
         beside(info.dli_fname, UVT_MODULE_NAME, path, sizeof path) && access(path, F_OK) == 0) {
         open_module(path);
         return;

@@ -37,7 +37,9 @@
  *   masks) the value is k / M as it is: 188 -> 0.7373.
  *   Float files (PFM, EXR, HDR) are linear and read unchanged; a NaN or
  *   infinite value in any of them is rejected (UVT_ERR_FORMAT) with its
- *   texel's position, "x.exr: texel (3, 1) channel 2 is NaN ...".
+ *   texel's position, "x.exr: texel (3, 1) channel 2 is NaN ..." (the
+ *   check covers every float format; Radiance HDR's RGBE codes cannot
+ *   hold either, EXR and TIFF float can).
  *   A file its decoder reports as damaged or short (a truncated JPEG,
  *   which libjpeg would finish in grey) is UVT_ERR_FORMAT too.
  *   Alpha (the last channel of a 2- or 4-channel image) is never sRGB-coded.
