@@ -58,10 +58,14 @@ static bool beside(const char *file, const char *rel, char *out, size_t size)
     return n > 0 && (size_t)n < size;
 }
 
-/* dlopen()s path; fills module or module_why. */
+/* dlopen()s path; fills module or module_why. RTLD_LAZY, as a program
+ * linked with OpenImageIO would be: binding its ~260 libraries' symbols up
+ * front (RTLD_NOW) costs some 10 % more; the module itself was linked with
+ * -z defs, so every symbol it needs exists. RTLD_LOCAL: nothing of
+ * OpenImageIO becomes visible to the rest of the program. */
 static void open_module(const char *path)
 {
-    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    void *h = dlopen(path, RTLD_LAZY | RTLD_LOCAL);
     const uvt__oiio_module *m;
     if (!h) {
         const char *e = dlerror();
