@@ -76,6 +76,11 @@ needs=$(readelf -d "$lib/libuvtrace.so" "$bin" 2>/dev/null | grep NEEDED | grep 
 if command -v readelf >/dev/null 2>&1; then
     [ -z "$needs" ] && ok || bad "libuvtrace.so or uvtrace needs at link time: $needs"
 fi
+# The static library: no C++ symbol (mangled _Z..., __cxa_...) left undefined.
+if command -v nm >/dev/null 2>&1; then
+    cxx=$(nm -u "$lib/libuvtrace.a" 2>/dev/null | grep -E ' (_Z|__cxa_|__gxx_)' | head -n 3)
+    [ -z "$cxx" ] && ok || bad "libuvtrace.a needs C++ symbols: $cxx"
+fi
 if grep -v '^#' "$pcdir/uvtrace.pc" | grep -Eq 'OpenImageIO|stdc\+\+'; then
     bad "uvtrace.pc names OpenImageIO or libstdc++"
 else
