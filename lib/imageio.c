@@ -1,7 +1,9 @@
 /* imageio.c - uvt_image_load / uvt_image_save: choosing a codec by the file
  * extension, reading files whole, and atomic output (a temporary file in the
- * destination's folder, fsync, rename). The codecs live in pnm.c and, when
- * built with OpenImageIO, imageio_oiio.cpp.
+ * destination's folder, fsync, rename), with every decision about the
+ * destination made before a byte is written (plan_output). The codecs live
+ * in pnm.c and, when built with OpenImageIO, in the module built from
+ * imageio_oiio.cpp, which oiio_module.c loads on first use.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 
