@@ -33,6 +33,7 @@ t_start=$(date +%s)
 # Arrays indexed by mutant number.
 names=() what=() file=() old=() new=() tests=() reals=()
 bad=0
+failures=()
 
 parse_mutant() { # $1 = path of a .mut file
     local path=$1 name line key val have_old=0 have_new=0
@@ -87,7 +88,10 @@ for path in "$here"/*.mut; do
     [ -e "$path" ] || continue
     n=$(basename "$path" .mut)
     if [ $# -gt 0 ] && [[ $want != *" $n "* ]]; then continue; fi
-    parse_mutant "$path" || bad=$((bad + 1))
+    parse_mutant "$path" || {
+        bad=$((bad + 1))
+        failures+=("$n (broken)")
+    }
 done
 if [ ${#names[@]} -eq 0 ] && [ $bad -eq 0 ]; then
     echo "mutate: no mutants selected" >&2
@@ -199,7 +203,6 @@ for r in double float; do
 done
 save=$work/save
 killed=0 survived=0
-failures=()
 for i in "${!names[@]}"; do
     name=${names[$i]}
     rel=${file[$i]}
@@ -282,8 +285,8 @@ done
 secs=$(($(date +%s) - t_start))
 total=$((${#names[@]} + bad))
 echo "mutate: $total mutants, $killed killed, $survived survived, $((total - killed - survived)) stale or broken, ${secs} s"
-if [ ${#failures[@]} -gt 0 ] || [ $bad -gt 0 ]; then
-    [ ${#failures[@]} -gt 0 ] && printf 'mutate: FAILED: %s\n' "${failures[@]}"
+if [ ${#failures[@]} -gt 0 ]; then
+    printf 'mutate: FAILED: %s\n' "${failures[@]}"
     exit 1
 fi
 exit 0
