@@ -14,7 +14,8 @@
 # failures, reported by name, like a survivor.
 #
 # NAME... runs only those mutants (file names without .mut). Environment:
-#   MUTATE_JOBS=2      make -j for the builds
+#   MUTATE_JOBS=2      make -j for the builds (shared by the workers)
+#   MUTATE_WORKERS=2   mutants tried at the same time, each in its own copy
 #   MUTATE_TIMEOUT=120 seconds per test program run
 #   MUTATE_ALL=1       run every listed program of a mutant, not only up to
 #                      the first that kills it (to check a mutant's list)
@@ -26,6 +27,7 @@ export LC_ALL=C
 here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
 jobs=${MUTATE_JOBS:-2}
+workers=${MUTATE_WORKERS:-2}
 limit=${MUTATE_TIMEOUT:-120}
 t_start=$(date +%s)
 
@@ -201,16 +203,19 @@ includers() { # $1 = path relative to the tree; prints the sources that include 
 for r in double float; do
     [ -d "$tree/build/$r" ] && cp -a "$tree/build/$r" "$work/snapshot-$r"
 done
-save=$work/save
-killed=0 survived=0
-for i in "${!names[@]}"; do
+
+# One mutant, $1 = its number, in the worker's $tree: prints its line and
+# appends "VERDICT NAME" to $results.
+one_mutant() {
+    local i=$1 name rel f orig o rest count mutated verdict by t0 r t rc bst g
+    local -a touched targets
     name=${names[$i]}
     rel=${file[$i]}
     f=$tree/$rel
     if [ ! -f "$f" ]; then
         echo "STALE    $name: $rel does not exist"
-        failures+=("$name (stale)")
-        continue
+        echo "stale $name" >>"$results"
+        return
     fi
     # The file's exact bytes (the x keeps trailing newlines).
     orig=$(cat "$f" && printf x)
@@ -220,8 +225,8 @@ for i in "${!names[@]}"; do
     count=$(((${#orig} - ${#rest}) / ${#o}))
     if [ "$count" -ne 1 ]; then
         echo "STALE    $name: the old text occurs $count times in $rel, not once: '$o'"
-        failures+=("$name (stale)")
-        continue
+        echo "stale $name" >>"$results"
+        return
     fi
     mutated=${orig/"$o"/"${new[$i]}"}
     touched=()
@@ -266,20 +271,49 @@ for i in "${!names[@]}"; do
         if [ $verdict = killed ] && [ "${MUTATE_ALL:-0}" != 1 ]; then break; fi
     done
     case $verdict in
-    killed)
-        echo "killed   $name by$by ($(($(date +%s) - t0)) s)"
-        killed=$((killed + 1))
-        ;;
-    survived)
-        echo "SURVIVED $name: ${what[$i]} ($rel; ran ${tests[$i]} in ${reals[$i]})"
-        survived=$((survived + 1))
-        failures+=("$name (survived)")
-        ;;
-    broken)
-        echo "BROKEN   $name: the mutated $rel does not build"
-        failures+=("$name (broken)")
-        ;;
+    killed) echo "killed   $name by$by ($(($(date +%s) - t0)) s)" ;;
+    survived) echo "SURVIVED $name: ${what[$i]} ($rel; ran ${tests[$i]} in ${reals[$i]})" ;;
+    broken) echo "BROKEN   $name: the mutated $rel does not build" ;;
     esac
+    echo "$verdict $name" >>"$results"
+}
+
+# Workers: each has its own copy of the built tree and takes every
+# workers-th mutant; the per-mutant builds share the make jobs.
+n=${#names[@]}
+[ "$workers" -gt "$n" ] && workers=$n
+[ "$workers" -lt 1 ] && workers=1
+jobs=$((jobs / workers))
+[ "$jobs" -lt 1 ] && jobs=1
+for ((w = 1; w < workers; w++)); do cp -a "$work/tree" "$work/tree$w"; done
+pids=()
+for ((w = 0; w < workers; w++)); do
+    (
+        if [ $w -gt 0 ]; then tree=$work/tree$w; fi
+        log=$work/log$w
+        save=$work/save$w
+        results=$work/results$w
+        mkdir -p "$log"
+        : >"$results"
+        for ((i = w; i < n; i += workers)); do one_mutant "$i"; done
+    ) &
+    pids+=($!)
+done
+trap 'kill "${pids[@]}" 2>/dev/null; exit 130' INT TERM
+wait
+
+killed=0 survived=0
+for ((w = 0; w < workers; w++)); do
+    while read -r verdict name; do
+        case $verdict in
+        killed) killed=$((killed + 1)) ;;
+        survived)
+            survived=$((survived + 1))
+            failures+=("$name (survived)")
+            ;;
+        *) failures+=("$name ($verdict)") ;;
+        esac
+    done <"$work/results$w"
 done
 
 secs=$(($(date +%s) - t_start))
