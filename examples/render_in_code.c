@@ -31,8 +31,9 @@ static uvt_status make_checker(uvt_image *img, int w, int h, int size, uvt_color
 }
 
 /* Adds a texture image to the scene and a material that uses it. The scene
- * takes the image's pixels (also on failure), so there is nothing to free. */
-static uvt_status add_textured_material(uvt_scene *scene, uvt_image img, uvt_wrap wrap, int *material)
+ * moves the image's pixels in and leaves *img empty (also on failure), so
+ * there is nothing to free. */
+static uvt_status add_textured_material(uvt_scene *scene, uvt_image *img, uvt_wrap wrap, int *material)
 {
     uvt_material m = uvt_material_default();
     uvt_status st = uvt_scene_add_texture(scene, img, &m.texture);
@@ -68,12 +69,12 @@ static uvt_status build_scene(uvt_scene *scene)
      * 22.5 degrees of longitude (u) and of latitude (v). */
     if ((st = make_checker(&img, 256, 128, 16, uvt_rgba(0.9f, 0.3f, 0.1f, 1), uvt_rgba(0.95f, 0.9f, 0.8f, 1))))
         return st;
-    if ((st = add_textured_material(scene, img, UVT_WRAP_REPEAT, &ball))) return st;
+    if ((st = add_textured_material(scene, &img, UVT_WRAP_REPEAT, &ball))) return st;
 
     /* Floor texture: a 2 x 2 checker repeated, uv 0..6 across the floor. */
     if ((st = make_checker(&img, 64, 64, 32, uvt_rgba(0.1f, 0.1f, 0.1f, 1), uvt_rgba(0.7f, 0.7f, 0.7f, 1))))
         return st;
-    if ((st = add_textured_material(scene, img, UVT_WRAP_REPEAT, &floor))) return st;
+    if ((st = add_textured_material(scene, &img, UVT_WRAP_REPEAT, &floor))) return st;
 
     sphere.sphere.center = uvt_v3(0, 0.8, 0);
     sphere.sphere.radius = 0.8;
@@ -109,7 +110,7 @@ static uvt_status build_scene(uvt_scene *scene)
         mesh.faces[0].vn[k] = -1; /* no normals: the geometric one is used */
     }
     mesh.material = floor;
-    if ((st = uvt_scene_add_mesh(scene, mesh))) return st;
+    if ((st = uvt_scene_add_mesh(scene, &mesh))) return st;
 
     /* A point light up and to the right; its light falls off as 1 / d^2. */
     light.kind = UVT_LIGHT_POINT;

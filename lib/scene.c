@@ -91,6 +91,13 @@ static bool sc_finite(uvt_real x) { return x - x == 0; }
 static bool sc_finite3(uvt_vec3 v) { return sc_finite(v.x) && sc_finite(v.y) && sc_finite(v.z); }
 static bool sc_color_ok(uvt_vec3 c) { return sc_finite3(c) && c.x >= 0 && c.y >= 0 && c.z >= 0; }
 
+/* An object's material: -1 (the default material, as the renderer draws
+ * it) or an existing index. */
+static bool sc_material_ok(const uvt_scene *scene, int m)
+{
+    return m == -1 || (m >= 0 && (size_t)m < scene->n_materials);
+}
+
 /* Appends a texture without checking the image (the NO_FILES placeholder
  * is empty); path is owned by the scene from here on, also on failure. */
 static uvt_status sc_push_texture(uvt_scene *scene, uvt_image image, char *path, int *index)
@@ -108,14 +115,18 @@ static uvt_status sc_push_texture(uvt_scene *scene, uvt_image image, char *path,
     return UVT_OK;
 }
 
-uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image image, int *index)
+uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image *image, int *index)
 {
-    if (!scene || image.width < 1 || image.height < 1 || image.channels < 1 ||
-        image.channels > 4 || !image.data) {
-        uvt_image_free(&image);
+    uvt_image img;
+    if (!image) return UVT_ERR_ARG;
+    img = *image;
+    memset(image, 0, sizeof *image); /* moved: the caller's struct is empty from here on */
+    if (!scene || img.width < 1 || img.height < 1 || img.channels < 1 || img.channels > 4 ||
+        !img.data) {
+        uvt_image_free(&img);
         return UVT_ERR_ARG;
     }
-    return sc_push_texture(scene, image, NULL, index);
+    return sc_push_texture(scene, img, NULL, index);
 }
 
 uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
@@ -171,7 +182,7 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object s)
     if (!scene || !sc_finite3(s.sphere.center) || !sc_finite(s.sphere.radius) ||
         !(s.sphere.radius > 0))
         return UVT_ERR_ARG;
-    if (s.material < 0 || (size_t)s.material >= scene->n_materials) return UVT_ERR_ARG;
+    if (!sc_material_ok(scene, s.material)) return UVT_ERR_ARG;
     st = sc_reserve((void **)&scene->spheres, scene->n_spheres, sizeof *scene->spheres);
     if (st) return st;
     scene->spheres[scene->n_spheres++] = s;
@@ -196,7 +207,7 @@ static bool sc_face_indices_ok(const int32_t *ix, int n, size_t count, bool may_
 static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m)
 {
     size_t i;
-    if (m->material < 0 || (size_t)m->material >= scene->n_materials) return UVT_ERR_ARG;
+    if (!sc_material_ok(scene, m->material)) return UVT_ERR_ARG;
     if ((m->n_positions && !m->positions) || (m->n_uvs && !m->uvs) ||
         (m->n_normals && !m->normals) || (m->n_faces && !m->faces))
         return UVT_ERR_ARG;
@@ -220,9 +231,13 @@ static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m)
     return UVT_OK;
 }
 
-uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh mesh)
+uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *moved)
 {
+    uvt_mesh mesh;
     uvt_status st;
+    if (!moved) return UVT_ERR_ARG;
+    mesh = *moved;
+    memset(moved, 0, sizeof *moved); /* moved: the caller's struct is empty from here on */
     if (!scene) {
         uvt_mesh_free(&mesh);
         return UVT_ERR_ARG;
@@ -1071,7 +1086,7 @@ static uvt_status sc_face(sc_parser *p, const sc_token *kw, int corners)
         }
     }
     m.material = material;
-    st = uvt_scene_add_mesh(p->scene, m);
+    st = uvt_scene_add_mesh(p->scene, &m);
     if (st) return sc_item_fail(p, st, kw->col, "meshes");
     return UVT_OK;
 }
@@ -1203,7 +1218,7 @@ static uvt_status sc_mesh(sc_parser *p, const sc_token *kw)
         return sc_fail(p, st, kw->col, "out of memory computing the mesh's normals");
     }
     m.material = material;
-    st = uvt_scene_add_mesh(p->scene, m);
+    st = uvt_scene_add_mesh(p->scene, &m);
     if (st) return sc_item_fail(p, st, kw->col, "meshes");
     return UVT_OK;
 }

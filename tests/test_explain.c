@@ -196,7 +196,7 @@ static void test_worked_example(void)
     uvt_scene_init(&s);
     CHECK_INT(uvt_image_new(&tex, 2, 2, 1), UVT_OK);
     for (k = 0; k < 4; k++) tex.data[k] = v[k];
-    CHECK_INT(uvt_scene_add_texture(&s, tex, &tex_index), UVT_OK);
+    CHECK_INT(uvt_scene_add_texture(&s, &tex, &tex_index), UVT_OK);
     m.texture = tex_index;
     m.color = uvt_v3(1, 1, 1);
     m.sampler.filter = UVT_FILTER_NEAREST;

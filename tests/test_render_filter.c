@@ -62,7 +62,7 @@ static int add_textured(uvt_scene *s, uvt_image tex, uvt_filter f)
     uvt_material m = uvt_material_default();
     int ti = -1, mi = -1;
     s->ambient = uvt_v3(1, 1, 1);
-    CHECK_INT(uvt_scene_add_texture(s, tex, &ti), UVT_OK);
+    CHECK_INT(uvt_scene_add_texture(s, &tex, &ti), UVT_OK);
     m.color = uvt_v3(1, 1, 1);
     m.texture = ti;
     m.sampler.filter = f;
@@ -86,7 +86,7 @@ static void add_floor(uvt_scene *s, int material)
     uvt_mesh m;
     CHECK_INT(uvt_mesh_parse_obj(obj, sizeof obj - 1, "floor.obj", &m, NULL), UVT_OK);
     m.material = material;
-    CHECK_INT(uvt_scene_add_mesh(s, m), UVT_OK);
+    CHECK_INT(uvt_scene_add_mesh(s, &m), UVT_OK);
 }
 
 static uvt_status render(const uvt_renderer *r, const uvt_camera *cam, int spp, int threads,

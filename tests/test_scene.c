@@ -445,16 +445,26 @@ static void test_build(void)
     CHECK(m.sampler.wrap_u == UVT_WRAP_REPEAT && m.sampler.wrap_v == UVT_WRAP_REPEAT);
     CHECK(m.specular == 0);
 
-    /* Textures: ownership passes also on failure (valgrind checks the free). */
+    /* Textures are moved in: the caller's image is empty afterwards, on
+     * success and on failure alike, so freeing it again is harmless (ASan
+     * and valgrind check that nothing is freed twice or leaked). */
     CHECK_INT(uvt_image_new(&img, 2, 2, 3), UVT_OK);
-    CHECK_INT(uvt_scene_add_texture(&s, img, &index), UVT_OK);
+    CHECK_INT(uvt_scene_add_texture(&s, &img, &index), UVT_OK);
     CHECK_INT(index, 0);
+    CHECK(img.data == NULL && img.width == 0 && img.height == 0 && img.channels == 0);
+    uvt_image_free(&img);
     CHECK(s.textures[0].path == NULL && s.textures[0].image.width == 2);
     CHECK_INT(uvt_image_new(&img, 2, 2, 3), UVT_OK);
     img.channels = 5;
-    CHECK_INT(uvt_scene_add_texture(&s, img, &index), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_texture(&s, &img, &index), UVT_ERR_ARG);
+    CHECK(img.data == NULL && img.width == 0 && img.channels == 0);
+    uvt_image_free(&img);
     memset(&img, 0, sizeof img);
-    CHECK_INT(uvt_scene_add_texture(&s, img, NULL), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_texture(&s, &img, NULL), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_texture(&s, NULL, NULL), UVT_ERR_ARG);
+    CHECK_INT(uvt_image_new(&img, 2, 2, 3), UVT_OK);
+    CHECK_INT(uvt_scene_add_texture(NULL, &img, NULL), UVT_ERR_ARG);
+    CHECK(img.data == NULL);
     CHECK_INT(s.n_textures, 1);
 
     /* Materials. */
@@ -560,26 +570,59 @@ static void test_build(void)
         free(before);
     }
 
-    /* Meshes: ownership passes also on failure. */
-    CHECK_INT(uvt_scene_add_mesh(&s, one_triangle(1)), UVT_OK);
+    /* Meshes are moved in: the caller's mesh is empty afterwards, on
+     * success and on failure alike, so the natural cleanup is harmless. */
+    mesh = one_triangle(1);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+    CHECK(mesh.positions == NULL && mesh.faces == NULL && mesh.n_positions == 0 && mesh.n_faces == 0);
+    uvt_mesh_free(&mesh);
     mesh = one_triangle(1);
     mesh.faces[0].v[2] = 3;
-    CHECK_INT(uvt_scene_add_mesh(&s, mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK(mesh.positions == NULL && mesh.uvs == NULL && mesh.faces == NULL && mesh.n_faces == 0);
+    uvt_mesh_free(&mesh);
     mesh = one_triangle(1);
     mesh.faces[0].n = 5;
-    CHECK_INT(uvt_scene_add_mesh(&s, mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
     mesh = one_triangle(1);
     mesh.faces[0].vt[1] = 0; /* vt[0] = -1 but vt[1] set */
-    CHECK_INT(uvt_scene_add_mesh(&s, mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
     mesh = one_triangle(1);
     mesh.positions[1].y = z / z;
-    CHECK_INT(uvt_scene_add_mesh(&s, mesh), UVT_ERR_ARG);
-    CHECK_INT(uvt_scene_add_mesh(&s, one_triangle(-1)), UVT_ERR_ARG);
-    CHECK_INT(uvt_scene_add_mesh(&s, one_triangle(2)), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    mesh = one_triangle(2);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    mesh = one_triangle(-2);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
     CHECK_INT(s.n_meshes, 1);
+    /* Material -1 is the default material, as the renderer draws it (and as
+     * uvt_mesh_load_obj leaves a mesh): accepted for meshes and spheres. */
+    mesh = one_triangle(-1);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+    CHECK(mesh.positions == NULL);
+    CHECK_INT(s.n_meshes, 2);
+    CHECK_INT(s.meshes[1].material, -1);
+    so.material = -1;
+    CHECK_INT(uvt_scene_add_sphere(&s, so), UVT_OK);
+    CHECK_INT(s.spheres[s.n_spheres - 1].material, -1);
+    so.material = -2;
+    CHECK_INT(uvt_scene_add_sphere(&s, so), UVT_ERR_ARG);
+    /* The reported case: an OBJ (material -1) added, then freed by the
+     * caller as usual. */
+    {
+        static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        CHECK_INT(uvt_mesh_parse_obj(obj, sizeof obj - 1, "t.obj", &mesh, NULL), UVT_OK);
+        CHECK_INT(mesh.material, -1);
+        CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+        uvt_mesh_free(&mesh);
+        CHECK_INT(s.n_meshes, 3);
+    }
 
     CHECK_INT(uvt_scene_add_sphere(NULL, so), UVT_ERR_ARG);
-    CHECK_INT(uvt_scene_add_mesh(NULL, one_triangle(0)), UVT_ERR_ARG);
+    mesh = one_triangle(0);
+    CHECK_INT(uvt_scene_add_mesh(NULL, &mesh), UVT_ERR_ARG);
+    CHECK(mesh.positions == NULL);
+    CHECK_INT(uvt_scene_add_mesh(&s, NULL), UVT_ERR_ARG);
 
     /* Freeing the half-built scene (run under valgrind: no leak). */
     uvt_scene_free(&s);

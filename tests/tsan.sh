@@ -147,7 +147,7 @@ int main(void)
         for (y = 0; y < 64; y++)
             for (x = 0; x < 64; x++)
                 uvt_image_set(&tex, x, y, ((x ^ y) & 4) ? uvt_rgba(1, 1, 1, 1) : uvt_rgba(0.1f, 0.2f, 0.3f, 1));
-        CHECK_INT(uvt_scene_add_texture(&scene, tex, &ti), UVT_OK);
+        CHECK_INT(uvt_scene_add_texture(&scene, &tex, &ti), UVT_OK);
         m.texture = ti;
         m.sampler.filter = UVT_FILTER_EWA;
         CHECK_INT(uvt_scene_add_material(&scene, m, &mi), UVT_OK);

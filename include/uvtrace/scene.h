@@ -184,11 +184,17 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
  * filtering, repeat in u and v, specular 0, shininess 32. */
 uvt_material uvt_material_default(void);
 
-/* Appends a texture made from image. Ownership of image->data passes to
- * the scene, also on failure (then it is freed). The image must be
- * non-empty: width, height >= 1, channels 1..4, data not NULL. Writes the
- * new texture's index to *index (may be NULL). The texture's path is NULL. */
-uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image image, int *index);
+/* Appends a texture made from *image, MOVING it in: on return *image is
+ * empty (all zero, data NULL) on success and on failure alike, so the
+ * caller's natural cleanup (uvt_image_free(image)) is always safe and
+ * never a double free; on failure the pixels have been freed. The image
+ * must be non-empty: width, height >= 1, channels 1..4, data not NULL.
+ * Writes the new texture's index to *index (may be NULL). The texture's
+ * path is NULL. image NULL: UVT_ERR_ARG, nothing freed. Example:
+ *     uvt_image img;  int t;
+ *     uvt_image_new(&img, 2, 2, 3);               ... fill img.data ...
+ *     st = uvt_scene_add_texture(&scene, &img, &t);  (img is now empty) */
+uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image *image, int *index);
 
 /* Appends a copy of material: colour components finite and >= 0, texture
  * -1 or an existing texture index, valid filter and wrap enums, the
@@ -203,17 +209,21 @@ uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material material, int *
  * normalized: <0 -2 0> is stored as <0 -1 0>). */
 uvt_status uvt_scene_add_light(uvt_scene *scene, uvt_light light);
 
-/* Appends a sphere: centre finite, radius finite and > 0, material an
- * existing material index. */
+/* Appends a sphere: centre finite, radius finite and > 0, material -1
+ * (the default material, uvt_material_default(), as the renderer draws it)
+ * or an existing material index. */
 uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
 
-/* Appends a mesh; ownership of its arrays passes to the scene, also on
- * failure (then they are freed with uvt_mesh_free). Checked: material an
- * existing index; every position, uv and normal finite; a non-zero count
- * needs a non-NULL array; every face has n = 3 or 4, indices in range, vt[] all
- * -1 or all valid (the same for vn[]); counts at most 2^26
- * (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). */
-uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh mesh);
+/* Appends the mesh *mesh, MOVING its arrays in: on return *mesh is empty
+ * (all zero) on success and on failure alike (on failure the arrays have
+ * been freed with uvt_mesh_free), so freeing your mesh afterwards is a
+ * harmless no-op, never a double free. mesh NULL: UVT_ERR_ARG, nothing
+ * freed. Checked: material -1 (the default material, which is what
+ * uvt_mesh_load_obj leaves) or an existing index; every position, uv and
+ * normal finite; a non-zero count needs a non-NULL array; every face has
+ * n = 3 or 4, indices in range, vt[] all -1 or all valid (the same for
+ * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). */
+uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *mesh);
 
 #ifdef __cplusplus
 }

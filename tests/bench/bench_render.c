@@ -164,7 +164,7 @@ static uvt_status load_tex(uvt_scene *sc, const char *dir, const char *file, int
     snprintf(path, sizeof path, "%s/%s", dir, file);
     s = uvt_image_load(path, 0, &img, NULL);
     if (s) return s;
-    return uvt_scene_add_texture(sc, img, idx);
+    return uvt_scene_add_texture(sc, &img, idx);
 }
 
 /* The floor: one quad 2000 x 2000 with the 8x8 checker repeated 500 times
@@ -203,7 +203,7 @@ static uvt_status grazing_scene(const char *texdir, uvt_filter filter, uvt_scene
     }
     mesh.faces[0].n = 4;
     mesh.material = m0;
-    if ((s = uvt_scene_add_mesh(sc, mesh))) return s;
+    if ((s = uvt_scene_add_mesh(sc, &mesh))) return s;
     so.sphere.center = uvt_v3(8, 4, -60);
     so.sphere.radius = 3;
     so.material = m1;
