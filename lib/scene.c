@@ -70,20 +70,22 @@ uvt_material uvt_material_default(void)
     return m;
 }
 
-/* Makes room for element n of an array whose capacity is 0 for n = 0 and
- * otherwise the next power of two >= n: only when n is 0 or a power of two
- * is the array full, and then it doubles. */
-static uvt_status sc_reserve(void **arr, size_t n, size_t elem)
+/* Makes room for element n of an array of *cap elements (the scene's
+ * cap_* field). The array is full when n >= *cap, which includes a
+ * capacity of 0 with arrays set up by hand: then it grows to 2n (1 for
+ * n = 0), so appending stays amortized O(1). */
+static uvt_status sc_reserve(void **arr, size_t n, size_t *cap, size_t elem)
 {
     size_t ncap, bytes;
     void *q;
     if (n >= (size_t)UVT_SCENE_MAX_ITEMS) return UVT_ERR_LIMIT;
-    if (n != 0 && (n & (n - 1)) != 0) return UVT_OK;
+    if (n < *cap) return UVT_OK;
     ncap = n ? 2 * n : 1;
     if (!uvt__mul_size(ncap, elem, &bytes)) return UVT_ERR_NOMEM;
     q = realloc(*arr, bytes);
     if (!q) return UVT_ERR_NOMEM;
     *arr = q;
+    *cap = ncap;
     return UVT_OK;
 }
 
@@ -102,7 +104,8 @@ static bool sc_material_ok(const uvt_scene *scene, int m)
  * is empty); path is owned by the scene from here on, also on failure. */
 static uvt_status sc_push_texture(uvt_scene *scene, uvt_image image, char *path, int *index)
 {
-    uvt_status st = sc_reserve((void **)&scene->textures, scene->n_textures, sizeof *scene->textures);
+    uvt_status st = sc_reserve((void **)&scene->textures, scene->n_textures, &scene->cap_textures,
+                    sizeof *scene->textures);
     if (st) {
         uvt_image_free(&image);
         free(path);
@@ -148,7 +151,8 @@ uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
         return UVT_ERR_ARG;
     if (!sc_finite(m.specular) || m.specular < 0) return UVT_ERR_ARG;
     if (!sc_finite(m.shininess) || !(m.shininess > 0)) return UVT_ERR_ARG;
-    st = sc_reserve((void **)&scene->materials, scene->n_materials, sizeof *scene->materials);
+    st = sc_reserve((void **)&scene->materials, scene->n_materials, &scene->cap_materials,
+                    sizeof *scene->materials);
     if (st) return st;
     scene->materials[scene->n_materials] = m;
     if (index) *index = (int)scene->n_materials;
@@ -170,7 +174,8 @@ uvt_status uvt_scene_add_light(uvt_scene *scene, uvt_light light)
     } else {
         return UVT_ERR_ARG;
     }
-    st = sc_reserve((void **)&scene->lights, scene->n_lights, sizeof *scene->lights);
+    st = sc_reserve((void **)&scene->lights, scene->n_lights, &scene->cap_lights,
+                    sizeof *scene->lights);
     if (st) return st;
     scene->lights[scene->n_lights++] = light;
     return UVT_OK;
@@ -183,7 +188,8 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object s)
         !(s.sphere.radius > 0))
         return UVT_ERR_ARG;
     if (!sc_material_ok(scene, s.material)) return UVT_ERR_ARG;
-    st = sc_reserve((void **)&scene->spheres, scene->n_spheres, sizeof *scene->spheres);
+    st = sc_reserve((void **)&scene->spheres, scene->n_spheres, &scene->cap_spheres,
+                    sizeof *scene->spheres);
     if (st) return st;
     scene->spheres[scene->n_spheres++] = s;
     return UVT_OK;
@@ -243,7 +249,8 @@ uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *moved)
         return UVT_ERR_ARG;
     }
     st = sc_check_mesh(scene, &mesh);
-    if (!st) st = sc_reserve((void **)&scene->meshes, scene->n_meshes, sizeof *scene->meshes);
+    if (!st) st = sc_reserve((void **)&scene->meshes, scene->n_meshes, &scene->cap_meshes,
+                    sizeof *scene->meshes);
     if (st) {
         uvt_mesh_free(&mesh);
         return st;

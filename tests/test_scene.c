@@ -631,6 +631,75 @@ static void test_build(void)
     uvt_scene_free(NULL);
 }
 
+/* Arrays set up by hand (the struct is public), of lengths that are not
+ * powers of two, then appended to: the builders must grow them rather than
+ * write past the end (ASan reports the overflow that a hidden power-of-two
+ * capacity caused). Each length 3, 5, 6, 7 is tried with cap 0 and with the
+ * true length. */
+static void test_hand_built(void)
+{
+    static const size_t lengths[] = {3, 5, 6, 7};
+    size_t li, k;
+    int with_cap;
+    for (with_cap = 0; with_cap < 2; with_cap++)
+        for (li = 0; li < sizeof lengths / sizeof lengths[0]; li++) {
+            size_t n = lengths[li], cap = with_cap ? n : 0;
+            uvt_scene s;
+            uvt_sphere_object so;
+            uvt_light l;
+            uvt_mesh mesh;
+            uvt_image img;
+            bool ok = true;
+            uvt_scene_init(&s);
+            s.materials = (uvt_material *)malloc(n * sizeof *s.materials);
+            s.spheres = (uvt_sphere_object *)malloc(n * sizeof *s.spheres);
+            s.lights = (uvt_light *)malloc(n * sizeof *s.lights);
+            s.meshes = (uvt_mesh *)calloc(n, sizeof *s.meshes);
+            s.textures = (uvt_texture *)calloc(n, sizeof *s.textures);
+            CHECK(s.materials && s.spheres && s.lights && s.meshes && s.textures);
+            if (!(s.materials && s.spheres && s.lights && s.meshes && s.textures)) {
+                uvt_scene_free(&s);
+                continue;
+            }
+            memset(&so, 0, sizeof so);
+            so.sphere.radius = 1;
+            memset(&l, 0, sizeof l);
+            l.kind = UVT_LIGHT_POINT;
+            l.color = uvt_v3(1, 1, 1);
+            for (k = 0; k < n; k++) {
+                s.materials[k] = uvt_material_default();
+                so.sphere.center = uvt_v3((uvt_real)k, 0, 0);
+                s.spheres[k] = so;
+                s.lights[k] = l;
+            }
+            s.n_materials = s.n_spheres = s.n_lights = s.n_meshes = s.n_textures = n;
+            s.cap_materials = s.cap_spheres = s.cap_lights = s.cap_meshes = s.cap_textures = cap;
+            /* Several appends each, across the next doubling. */
+            for (k = 0; k < n + 2; k++) {
+                so.sphere.center = uvt_v3((uvt_real)(n + k), 0, 0);
+                ok = ok && uvt_scene_add_material(&s, uvt_material_default(), NULL) == UVT_OK;
+                ok = ok && uvt_scene_add_sphere(&s, so) == UVT_OK;
+                ok = ok && uvt_scene_add_light(&s, l) == UVT_OK;
+                mesh = one_triangle(0);
+                ok = ok && uvt_scene_add_mesh(&s, &mesh) == UVT_OK;
+                ok = ok && uvt_image_new(&img, 1, 1, 3) == UVT_OK;
+                ok = ok && uvt_scene_add_texture(&s, &img, NULL) == UVT_OK;
+            }
+            CHECK(ok);
+            CHECK_INT(s.n_spheres, 2 * n + 2);
+            CHECK_INT(s.n_meshes, 2 * n + 2);
+            CHECK_INT(s.n_textures, 2 * n + 2);
+            CHECK(s.cap_spheres >= s.n_spheres && s.cap_meshes >= s.n_meshes &&
+                  s.cap_textures >= s.n_textures && s.cap_lights >= s.n_lights &&
+                  s.cap_materials >= s.n_materials);
+            for (k = 0; k < s.n_spheres; k++)
+                if (s.spheres[k].sphere.center.x != (uvt_real)k) break;
+            CHECK_INT(k, s.n_spheres);
+            uvt_scene_free(&s);
+            CHECK(s.cap_spheres == 0 && s.cap_meshes == 0 && s.spheres == NULL);
+        }
+}
+
 /* ---- a real folder: texture and OBJ resolved next to the scene --------- */
 
 static bool write_file(const char *path, const void *data, size_t n)
@@ -919,6 +988,7 @@ int main(void)
     test_filters();
     test_errors();
     test_build();
+    test_hand_built();
     test_files();
     test_examples();
     test_mutations();

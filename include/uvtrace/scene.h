@@ -108,25 +108,33 @@ typedef struct uvt_mesh {
     int material;
 } uvt_mesh;
 
+/* The object arrays: each x has a count n_x and a capacity cap_x, the
+ * number of elements allocated (cap_x >= n_x; the builders set it). All
+ * arrays are owned by the scene and freed by uvt_scene_free, so an array
+ * you set up by hand must come from malloc; set its cap_x to its true
+ * length or to 0 ("exactly n_x"): with cap_x <= n_x the next
+ * uvt_scene_add_* reallocates instead of writing past the end.
+ * Example: spheres = malloc(3 * sizeof *spheres), n_spheres = 3,
+ * cap_spheres = 0; uvt_scene_add_sphere then grows the array to 6. */
 typedef struct uvt_scene {
     uvt_camera camera;
     uvt_vec3 background; /* linear RGB */
     uvt_vec3 ambient;    /* linear RGB, added to every lit surface */
     uvt_light *lights;
-    size_t n_lights;
+    size_t n_lights, cap_lights;
     uvt_texture *textures;
-    size_t n_textures;
+    size_t n_textures, cap_textures;
     uvt_material *materials;
-    size_t n_materials;
+    size_t n_materials, cap_materials;
     uvt_sphere_object *spheres;
-    size_t n_spheres;
+    size_t n_spheres, cap_spheres;
     uvt_mesh *meshes;
-    size_t n_meshes;
+    size_t n_meshes, cap_meshes;
 } uvt_scene;
 
 /* An empty scene: no objects, black background and ambient, a 640x480
  * camera at the origin looking down -z (up +y) with a 45 degree field of
- * view. Every pointer NULL, every count 0. */
+ * view. Every pointer NULL, every count and capacity 0. */
 void uvt_scene_init(uvt_scene *scene);
 
 /* Frees everything the scene owns (texture paths and images, mesh arrays,
@@ -176,9 +184,9 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
 /* Each uvt_scene_add_* checks what the file format checks and returns
  * UVT_ERR_ARG (invalid value), UVT_ERR_LIMIT (UVT_SCENE_MAX_ITEMS) or
  * UVT_ERR_NOMEM; on failure the scene is unchanged (and still valid).
- * The object arrays grow by doubling, with a capacity that is always the
- * next power of two of the count: build and grow them only through these
- * functions (shrinking a count by hand is harmless). */
+ * The object arrays grow by doubling and record their capacity in the
+ * scene's cap_* fields (see uvt_scene above), so arrays set up by hand are
+ * safe to append to. */
 
 /* The default material: colour 0.8 0.8 0.8, no texture (-1), bilinear
  * filtering, repeat in u and v, specular 0, shininess 32. */
