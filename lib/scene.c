@@ -730,7 +730,7 @@ static uvt_status sc_path(sc_parser *p, const sc_token *kw, const sc_token **tok
                        UVT_SCENE_MAX_PATH);
     r = malloc(total + 1);
     if (!r) return sc_fail(p, UVT_ERR_NOMEM, t->col, "out of memory");
-    memcpy(r, p->base_dir, nb);
+    if (nb) memcpy(r, p->base_dir, nb); /* base_dir may be NULL: no memcpy from NULL */
     if (nb && r[nb - 1] != '/' && r[nb - 1] != '\\') r[nb++] = '/';
     memcpy(r + nb, t->s, t->n);
     r[nb + t->n] = '\0';
@@ -1267,6 +1267,7 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
     if (!scene) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no scene to read into");
     uvt_scene_init(scene);
     if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
+    if (!text) text = ""; /* NULL, 0 reads as an empty file (NULL + 0 is undefined in C) */
     if (len > (size_t)UVT_SCENE_MAX_FILE)
         return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes",
                          (long)UVT_SCENE_MAX_FILE);

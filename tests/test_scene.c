@@ -700,6 +700,32 @@ static void test_hand_built(void)
         }
 }
 
+/* Arguments documented as allowed that once reached undefined behaviour
+ * (the SAN=1 build's UBSan stops at it): a NULL base_dir with a relative
+ * path (memcpy from NULL), and no text at all (NULL + 0). */
+static void test_null_arguments(void)
+{
+    static const char text[] = "camera eye 0 0 5 look_at 0 0 0 up 0 1 0 fov 40 size 8 8\n"
+                               "texture t \"a.ppm\"\n";
+    uvt_scene s;
+    uvt_diag d;
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_scene_parse(text, sizeof text - 1, "n.scene", NULL, UVT_SCENE_NO_FILES, &s, &d),
+              UVT_OK);
+    CHECK_INT(s.n_textures, 1);
+    if (s.n_textures == 1) CHECK_STR(s.textures[0].path, "a.ppm");
+    uvt_scene_free(&s);
+    CHECK_INT(uvt_scene_parse(text, sizeof text - 1, "n.scene", "", UVT_SCENE_NO_FILES, &s, &d),
+              UVT_OK);
+    if (s.n_textures == 1) CHECK_STR(s.textures[0].path, "a.ppm");
+    uvt_scene_free(&s);
+    /* No text: an empty file, which lacks the required camera. */
+    CHECK_INT(uvt_scene_parse(NULL, 0, NULL, NULL, 0, &s, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "no 'camera'") != NULL);
+    CHECK(scene_is_empty(&s));
+    CHECK_INT(uvt_scene_parse(NULL, 5, NULL, NULL, 0, &s, &d), UVT_ERR_ARG);
+}
+
 /* ---- a real folder: texture and OBJ resolved next to the scene --------- */
 
 static bool write_file(const char *path, const void *data, size_t n)
@@ -989,6 +1015,7 @@ int main(void)
     test_errors();
     test_build();
     test_hand_built();
+    test_null_arguments();
     test_files();
     test_examples();
     test_mutations();

@@ -173,7 +173,8 @@ void uvt_scene_free(uvt_scene *scene);
  * On success free the scene with uvt_scene_free. */
 uvt_status uvt_scene_load(const char *path, uvt_scene *scene, uvt_diag *diag);
 
-/* The same from len bytes of text (need not be NUL-terminated). name is
+/* The same from len bytes of text (need not be NUL-terminated; NULL with
+ * len 0 reads as an empty file, which fails for lack of a camera). name is
  * the file name used in diagnostics (NULL reads as "<scene>"); base_dir is
  * the folder relative paths are resolved against (NULL or "" = the current
  * directory). flags: 0 or UVT_SCENE_NO_FILES. */
