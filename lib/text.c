@@ -88,7 +88,7 @@ uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_
 {
     FILE *f;
     char *buf = NULL;
-    size_t n = 0, cap = 0;
+    size_t n = 0, cap = 0, limit;
     unsigned long long size;
     int fd;
     uvt_status s;
@@ -108,17 +108,25 @@ uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s",
                          e ? strerror(e) : "unknown reason");
     }
+    /* The size above may be stale (the file can grow while it is read), so
+     * the limit is enforced on what is read: up to max_bytes + 1 bytes, the
+     * one extra byte telling "exactly max_bytes" from "more". The buffer
+     * keeps one byte for the NUL, so it never needs more than max_bytes + 2
+     * (a file of exactly max_bytes = 2^k - 1 once hit a check on the
+     * capacity instead and was refused). */
+    limit = max_bytes < (size_t)-1 - 2 ? max_bytes + 2 : (size_t)-1;
     for (;;) {
         size_t got;
-        if (n + 1 >= cap) {
-            size_t ncap = cap ? 2 * cap : 16384;
+        if (n > max_bytes) {
+            free(buf);
+            fclose(f);
+            return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0, "file is larger than %lu bytes",
+                             (unsigned long)max_bytes);
+        }
+        if (n + 1 >= cap) { /* full: n <= max_bytes, so cap < limit and it can grow */
+            size_t ncap = cap ? (cap <= limit / 2 ? 2 * cap : limit) : 16384;
             char *q;
-            if (cap > max_bytes) {
-                free(buf);
-                fclose(f);
-                return uvt__fail(diag, UVT_ERR_LIMIT, path, 0, 0, "file is larger than %lu bytes",
-                                 (unsigned long)max_bytes);
-            }
+            if (ncap > limit) ncap = limit;
             q = realloc(buf, ncap);
             if (!q) {
                 free(buf);
