@@ -14,6 +14,7 @@
  */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <uvtrace.h>
 #include <uvtrace/render.h>
@@ -51,9 +52,7 @@ static uvt_status build_scene(uvt_scene *scene)
     uvt_status st;
     int ball, floor;
     uvt_sphere_object sphere;
-    uvt_mesh mesh = {0};
     uvt_light light;
-    int k;
 
     /* The camera: 480 x 360 pixels, looking at the ball from the front. */
     scene->camera.eye = uvt_v3(0, 1.4, 4.5);
@@ -81,36 +80,14 @@ static uvt_status build_scene(uvt_scene *scene)
     sphere.material = ball;
     if ((st = uvt_scene_add_sphere(scene, sphere))) return st;
 
-    /* The floor: one quad face, corners p0 = P(0,0), p1 = P(1,0), p2 = P(1,1),
+    /* The floor: one quad, corners p0 = P(0,0), p1 = P(1,0), p2 = P(1,1),
      * p3 = P(0,1), counter-clockwise seen from above, each with its (u, v).
-     * The arrays must come from malloc: the scene takes and frees them. */
-    mesh.positions = malloc(4 * sizeof *mesh.positions);
-    mesh.uvs = malloc(4 * sizeof *mesh.uvs);
-    mesh.faces = malloc(sizeof *mesh.faces);
-    if (!mesh.positions || !mesh.uvs || !mesh.faces) {
-        free(mesh.positions);
-        free(mesh.uvs);
-        free(mesh.faces);
-        return UVT_ERR_NOMEM;
+     * No normals: the geometric one is used. */
+    {
+        const uvt_vec3 p[4] = {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4}};
+        const uvt_vec2 uv[4] = {{0, 0}, {6, 0}, {6, 6}, {0, 6}};
+        if ((st = uvt_scene_add_quad(scene, p, uv, floor, NULL))) return st;
     }
-    mesh.positions[0] = uvt_v3(-4, 0, 4);
-    mesh.positions[1] = uvt_v3(4, 0, 4);
-    mesh.positions[2] = uvt_v3(4, 0, -4);
-    mesh.positions[3] = uvt_v3(-4, 0, -4);
-    mesh.uvs[0] = uvt_v2(0, 0);
-    mesh.uvs[1] = uvt_v2(6, 0);
-    mesh.uvs[2] = uvt_v2(6, 6);
-    mesh.uvs[3] = uvt_v2(0, 6);
-    mesh.n_positions = mesh.n_uvs = 4;
-    mesh.n_faces = 1;
-    mesh.faces[0].n = 4;
-    for (k = 0; k < 4; k++) {
-        mesh.faces[0].v[k] = k;
-        mesh.faces[0].vt[k] = k;
-        mesh.faces[0].vn[k] = -1; /* no normals: the geometric one is used */
-    }
-    mesh.material = floor;
-    if ((st = uvt_scene_add_mesh(scene, &mesh))) return st;
 
     /* A point light up and to the right; its light falls off as 1 / d^2. */
     light.kind = UVT_LIGHT_POINT;
@@ -132,15 +109,18 @@ int main(int argc, char **argv)
     char msg[1024];
 
     uvt_scene_init(&scene);
+    memset(&diag, 0, sizeof diag);
     st = build_scene(&scene);
-    if (st == UVT_OK) st = uvt_renderer_new(&scene, &renderer);
+    /* The _diag form says which object is wrong if the scene was edited badly. */
+    if (st == UVT_OK) st = uvt_renderer_new_diag(&scene, &renderer, &diag);
     if (st == UVT_OK) {
         uvt_render_options_init(&opt); /* 1 sample per pixel, one thread per core */
         opt.spp = 4;
         st = uvt_render(renderer, &scene.camera, &opt, &img);
     }
     if (st != UVT_OK) {
-        fprintf(stderr, "render_in_code: %s\n", uvt_strerror(st));
+        fprintf(stderr, "render_in_code: %s\n",
+                diag.message[0] ? uvt_diag_format(&diag, msg, sizeof msg) : uvt_strerror(st));
     } else if ((st = uvt_image_save(out, &img, 0, &diag)) != UVT_OK) {
         fprintf(stderr, "render_in_code: %s\n", uvt_diag_format(&diag, msg, sizeof msg));
     } else {

@@ -81,53 +81,90 @@ static uvt_real vmax_abs(uvt_vec3 p)
     return m;
 }
 
+#define RN_FN "uvt_renderer_new"
+
 /* Checks every index the renderer follows; see uvt_renderer_new in
- * render.h for the list. Also returns the geometry's size. */
-static uvt_status check_scene(const uvt_scene *scene, uvt_real *size)
+ * render.h for the list. Also returns the geometry's size. The first fault
+ * is named in diag (objects and indices counted from 0). */
+static uvt_status check_scene(const uvt_scene *scene, uvt_real *size, uvt_diag *diag)
 {
     size_t i, f;
     uvt_real s = 0;
     if ((scene->n_lights && !scene->lights) || (scene->n_textures && !scene->textures) ||
         (scene->n_materials && !scene->materials) || (scene->n_spheres && !scene->spheres) ||
         (scene->n_meshes && !scene->meshes))
-        return UVT_ERR_ARG;
+        return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                         "a scene array is NULL but its count is not 0");
     for (i = 0; i < scene->n_materials; i++) {
         int t = scene->materials[i].texture;
         if (t == -1) continue;
-        if (t < 0 || (size_t)t >= scene->n_textures) return UVT_ERR_ARG;
+        if (t < 0 || (size_t)t >= scene->n_textures)
+            return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                             "material %lu: texture %d does not exist (the scene has %lu)",
+                             (unsigned long)i, t, (unsigned long)scene->n_textures);
         {
             const uvt_image *img = &scene->textures[t].image;
             if (!img->data || img->width < 1 || img->height < 1 || img->channels < 1 ||
                 img->channels > 4)
-                return UVT_ERR_ARG;
+                return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                 "material %lu: texture %d has no pixels", (unsigned long)i, t);
         }
     }
     for (i = 0; i < scene->n_spheres; i++) {
         const uvt_sphere_object *so = &scene->spheres[i];
         uvt_real r = so->sphere.radius, m;
-        if (!uvt_v3_is_finite(so->sphere.center) || !(r > 0 && r <= UVT_REAL_MAX)) return UVT_ERR_ARG;
-        if (!material_index_ok(scene, so->material)) return UVT_ERR_ARG;
+        if (!uvt_v3_is_finite(so->sphere.center) || !(r > 0 && r <= UVT_REAL_MAX))
+            return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                             "sphere %lu: centre not finite or radius not > 0", (unsigned long)i);
+        if (!material_index_ok(scene, so->material))
+            return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                             "sphere %lu: material %d does not exist (the scene has %lu; -1 is the default)",
+                             (unsigned long)i, so->material, (unsigned long)scene->n_materials);
         m = vmax_abs(so->sphere.center) + r;
         if (m > s) s = m;
     }
     for (i = 0; i < scene->n_meshes; i++) {
         const uvt_mesh *mesh = &scene->meshes[i];
-        if (!material_index_ok(scene, mesh->material)) return UVT_ERR_ARG;
-        if (mesh->n_faces && !mesh->faces) return UVT_ERR_ARG;
+        if (!material_index_ok(scene, mesh->material))
+            return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                             "mesh %lu: material %d does not exist (the scene has %lu; -1 is the default)",
+                             (unsigned long)i, mesh->material, (unsigned long)scene->n_materials);
+        if (mesh->n_faces && !mesh->faces)
+            return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0, "mesh %lu: faces is NULL",
+                             (unsigned long)i);
         for (f = 0; f < mesh->n_faces; f++) {
             const uvt_face *face = &mesh->faces[f];
             int k;
-            if (face->n != 3 && face->n != 4) return UVT_ERR_ARG;
+            if (face->n != 3 && face->n != 4)
+                return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                 "mesh %lu, face %lu: n = %d corners (3 or 4)", (unsigned long)i,
+                                 (unsigned long)f, face->n);
             for (k = 0; k < face->n; k++) {
                 uvt_vec3 p;
-                if (!index_ok(face->v[k], mesh->n_positions) || !mesh->positions) return UVT_ERR_ARG;
+                if (!index_ok(face->v[k], mesh->n_positions) || !mesh->positions)
+                    return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                     "mesh %lu, face %lu: position index of corner %d is %ld, "
+                                     "not in 0 .. %ld",
+                                     (unsigned long)i, (unsigned long)f, k, (long)face->v[k],
+                                     (long)mesh->n_positions - 1);
                 p = mesh->positions[face->v[k]];
-                if (!uvt_v3_is_finite(p)) return UVT_ERR_ARG;
+                if (!uvt_v3_is_finite(p))
+                    return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                     "mesh %lu: position %ld is not finite", (unsigned long)i,
+                                     (long)face->v[k]);
                 if (vmax_abs(p) > s) s = vmax_abs(p);
                 if (face->vt[0] != -1 && (!index_ok(face->vt[k], mesh->n_uvs) || !mesh->uvs))
-                    return UVT_ERR_ARG;
+                    return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                     "mesh %lu, face %lu: uv index of corner %d is %ld, "
+                                     "not in 0 .. %ld",
+                                     (unsigned long)i, (unsigned long)f, k, (long)face->vt[k],
+                                     (long)mesh->n_uvs - 1);
                 if (face->vn[0] != -1 && (!index_ok(face->vn[k], mesh->n_normals) || !mesh->normals))
-                    return UVT_ERR_ARG;
+                    return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                     "mesh %lu, face %lu: normal index of corner %d is %ld, "
+                                     "not in 0 .. %ld",
+                                     (unsigned long)i, (unsigned long)f, k, (long)face->vn[k],
+                                     (long)mesh->n_normals - 1);
             }
         }
     }
@@ -144,6 +181,11 @@ static double now_seconds(void)
 
 uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
 {
+    return uvt_renderer_new_diag(scene, out, NULL);
+}
+
+uvt_status uvt_renderer_new_diag(const uvt_scene *scene, uvt_renderer **out, uvt_diag *diag)
+{
     uvt_renderer *r;
     uvt_status st;
     size_t m, total;
@@ -151,14 +193,16 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
     double t0;
 
     if (out) *out = NULL;
-    if (!scene || !out) return UVT_ERR_ARG;
-    st = check_scene(scene, &size);
+    if (!scene || !out) return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0, "no scene or no out given");
+    st = check_scene(scene, &size, diag);
     if (st) return st;
 
     /* Global numbers: spheres, then the faces of each mesh. */
     total = scene->n_spheres;
     for (m = 0; m < scene->n_meshes; m++) {
-        if (scene->meshes[m].n_faces > (size_t)UINT32_MAX - 1 - total) return UVT_ERR_LIMIT;
+        if (scene->meshes[m].n_faces > (size_t)UINT32_MAX - 1 - total)
+            return uvt__fail(diag, UVT_ERR_LIMIT, RN_FN, 0, 0,
+                             "more than 2^32 - 2 spheres and faces together");
         total += scene->meshes[m].n_faces;
     }
 

@@ -196,67 +196,171 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object s)
 }
 
 /* One index array of a face: all -1 (allowed only when may_be_absent), or
- * all n in [0, count). */
-static bool sc_face_indices_ok(const int32_t *ix, int n, size_t count, bool may_be_absent)
+ * all n in [0, count). On failure *bad is the first corner at fault (0 for
+ * a mix of -1 and indices). */
+static bool sc_face_indices_ok(const int32_t *ix, int n, size_t count, bool may_be_absent, int *bad)
 {
     int k;
     if (ix[0] == -1 && may_be_absent) {
         for (k = 1; k < n; k++)
-            if (ix[k] != -1) return false;
+            if (ix[k] != -1) {
+                *bad = k;
+                return false;
+            }
         return true;
     }
     for (k = 0; k < n; k++)
-        if (ix[k] < 0 || (size_t)ix[k] >= count) return false;
+        if (ix[k] < 0 || (size_t)ix[k] >= count) {
+            *bad = k;
+            return false;
+        }
     return true;
 }
 
-static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m)
+#define SC_API_MESH "uvt_scene_add_mesh"
+
+/* The mesh's first fault, named in diag (file = the function's name;
+ * indices from 0, as in the arrays). */
+static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m, uvt_diag *diag)
 {
+    static const char *const what[3] = {"position (v)", "uv (vt)", "normal (vn)"};
     size_t i;
-    if (!sc_material_ok(scene, m->material)) return UVT_ERR_ARG;
+    if (!sc_material_ok(scene, m->material))
+        return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
+                         "material %d does not exist (the scene has %lu; -1 is the default)",
+                         m->material, (unsigned long)scene->n_materials);
     if ((m->n_positions && !m->positions) || (m->n_uvs && !m->uvs) ||
         (m->n_normals && !m->normals) || (m->n_faces && !m->faces))
-        return UVT_ERR_ARG;
+        return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
+                         "an array is NULL but its count is not 0");
     if (m->n_positions > (size_t)UVT_OBJ_MAX_ELEMENTS || m->n_uvs > (size_t)UVT_OBJ_MAX_ELEMENTS ||
         m->n_normals > (size_t)UVT_OBJ_MAX_ELEMENTS || m->n_faces > (size_t)UVT_OBJ_MAX_ELEMENTS)
-        return UVT_ERR_LIMIT;
+        return uvt__fail(diag, UVT_ERR_LIMIT, SC_API_MESH, 0, 0,
+                         "more than %ld positions, uvs, normals or faces",
+                         (long)UVT_OBJ_MAX_ELEMENTS);
     for (i = 0; i < m->n_positions; i++)
-        if (!sc_finite3(m->positions[i])) return UVT_ERR_ARG;
+        if (!sc_finite3(m->positions[i]))
+            return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0, "position %lu is not finite",
+                             (unsigned long)i);
     for (i = 0; i < m->n_normals; i++)
-        if (!sc_finite3(m->normals[i])) return UVT_ERR_ARG;
+        if (!sc_finite3(m->normals[i]))
+            return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0, "normal %lu is not finite",
+                             (unsigned long)i);
     for (i = 0; i < m->n_uvs; i++)
-        if (!sc_finite(m->uvs[i].x) || !sc_finite(m->uvs[i].y)) return UVT_ERR_ARG;
+        if (!sc_finite(m->uvs[i].x) || !sc_finite(m->uvs[i].y))
+            return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0, "uv %lu is not finite",
+                             (unsigned long)i);
     for (i = 0; i < m->n_faces; i++) {
         const uvt_face *f = &m->faces[i];
-        if (f->n != 3 && f->n != 4) return UVT_ERR_ARG;
-        if (!sc_face_indices_ok(f->v, f->n, m->n_positions, false) ||
-            !sc_face_indices_ok(f->vt, f->n, m->n_uvs, true) ||
-            !sc_face_indices_ok(f->vn, f->n, m->n_normals, true))
-            return UVT_ERR_ARG;
+        const int32_t *ix[3];
+        size_t count[3];
+        int j, bad = 0;
+        if (f->n != 3 && f->n != 4)
+            return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
+                             "face %lu has n = %d corners (3 or 4)", (unsigned long)i, f->n);
+        ix[0] = f->v, ix[1] = f->vt, ix[2] = f->vn;
+        count[0] = m->n_positions, count[1] = m->n_uvs, count[2] = m->n_normals;
+        for (j = 0; j < 3; j++) {
+            if (sc_face_indices_ok(ix[j], f->n, count[j], j > 0, &bad)) continue;
+            if (j > 0 && ix[j][0] == -1)
+                return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
+                                 "face %lu: %s index of corner %d is %ld but corner 0's is -1 "
+                                 "(all -1 or all valid)",
+                                 (unsigned long)i, what[j], bad, (long)ix[j][bad]);
+            return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
+                             "face %lu: %s index of corner %d is %ld, not in 0 .. %ld",
+                             (unsigned long)i, what[j], bad, (long)ix[j][bad], (long)count[j] - 1);
+        }
     }
     return UVT_OK;
 }
 
-uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *moved)
+uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *moved, uvt_diag *diag)
 {
     uvt_mesh mesh;
     uvt_status st;
-    if (!moved) return UVT_ERR_ARG;
+    if (!moved) return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0, "no mesh given");
     mesh = *moved;
     memset(moved, 0, sizeof *moved); /* moved: the caller's struct is empty from here on */
     if (!scene) {
         uvt_mesh_free(&mesh);
-        return UVT_ERR_ARG;
+        return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0, "no scene given");
     }
-    st = sc_check_mesh(scene, &mesh);
-    if (!st) st = sc_reserve((void **)&scene->meshes, scene->n_meshes, &scene->cap_meshes,
-                    sizeof *scene->meshes);
+    st = sc_check_mesh(scene, &mesh, diag);
+    if (!st) {
+        st = sc_reserve((void **)&scene->meshes, scene->n_meshes, &scene->cap_meshes,
+                        sizeof *scene->meshes);
+        if (st == UVT_ERR_LIMIT)
+            uvt__fail(diag, st, SC_API_MESH, 0, 0, "more than %ld meshes",
+                      (long)UVT_SCENE_MAX_ITEMS);
+        else if (st)
+            uvt__fail(diag, st, SC_API_MESH, 0, 0, "out of memory");
+    }
     if (st) {
         uvt_mesh_free(&mesh);
         return st;
     }
     scene->meshes[scene->n_meshes++] = mesh;
     return UVT_OK;
+}
+
+/* One face of n corners as a mesh of its own, like the file's triangle and
+ * quad statements. */
+static uvt_status sc_add_face(uvt_scene *scene, int n, const uvt_vec3 *p, const uvt_vec2 *uv,
+                              int material, uvt_diag *diag)
+{
+    uvt_mesh m;
+    int k;
+    const char *fn = n == 3 ? "uvt_scene_add_triangle" : "uvt_scene_add_quad";
+    uvt_status st;
+    if (!scene || !p) return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "no scene or no corners given");
+    memset(&m, 0, sizeof m);
+    m.positions = malloc((size_t)n * sizeof *m.positions);
+    m.uvs = uv ? malloc((size_t)n * sizeof *m.uvs) : NULL;
+    m.faces = malloc(sizeof *m.faces);
+    if (!m.positions || !m.faces || (uv && !m.uvs)) {
+        uvt_mesh_free(&m);
+        return uvt__fail(diag, UVT_ERR_NOMEM, fn, 0, 0, "out of memory");
+    }
+    m.n_positions = (size_t)n;
+    m.n_uvs = uv ? (size_t)n : 0;
+    m.n_faces = 1;
+    m.faces[0].n = n;
+    for (k = 0; k < 4; k++) {
+        m.faces[0].v[k] = k < n ? k : -1;
+        m.faces[0].vt[k] = k < n && uv ? k : -1;
+        m.faces[0].vn[k] = -1;
+        if (k < n) {
+            m.positions[k] = p[k];
+            if (uv) m.uvs[k] = uv[k];
+        }
+    }
+    m.material = material;
+    st = uvt_scene_add_mesh(scene, &m, diag);
+    if (st && diag) {
+        /* The same fault in the words of this call: corners, not arrays. */
+        char why[sizeof diag->message];
+        snprintf(why, sizeof why, "%s", diag->message);
+        if (strncmp(why, "position ", 9) == 0)
+            uvt__fail(diag, st, fn, 0, 0, "corner %s", why + 9);
+        else if (strncmp(why, "uv ", 3) == 0)
+            uvt__fail(diag, st, fn, 0, 0, "the uv of corner %s", why + 3);
+        else
+            uvt__fail(diag, st, fn, 0, 0, "%s", why);
+    }
+    return st;
+}
+
+uvt_status uvt_scene_add_triangle(uvt_scene *scene, const uvt_vec3 p[3], const uvt_vec2 uv[3],
+                                  int material, uvt_diag *diag)
+{
+    return sc_add_face(scene, 3, p, uv, material, diag);
+}
+
+uvt_status uvt_scene_add_quad(uvt_scene *scene, const uvt_vec3 p[4], const uvt_vec2 uv[4],
+                              int material, uvt_diag *diag)
+{
+    return sc_add_face(scene, 4, p, uv, material, diag);
 }
 
 /* ---- The reader ---------------------------------------------------------- */
@@ -1036,7 +1140,6 @@ static uvt_status sc_face(sc_parser *p, const sc_token *kw, int corners)
     bool has_uv[4] = {false, false, false, false}, seen_mat = false;
     int n = 0, material = -1, k;
     const sc_token *t;
-    uvt_mesh m;
     uvt_status st;
     while ((t = sc_next(p)) != NULL) {
         if (sc_is(t, "material")) {
@@ -1070,30 +1173,7 @@ static uvt_status sc_face(sc_parser *p, const sc_token *kw, int corners)
                            "give 'uv' on every corner of the %s or on none (corner %d differs)", what,
                            has_uv[0] ? k + 1 : 1);
     if (!seen_mat) return sc_fail(p, UVT_ERR_FORMAT, kw->col, "%s needs 'material name'", what);
-    memset(&m, 0, sizeof m);
-    m.positions = malloc((size_t)corners * sizeof *m.positions);
-    m.uvs = has_uv[0] ? malloc((size_t)corners * sizeof *m.uvs) : NULL;
-    m.normals = NULL;
-    m.faces = malloc(sizeof *m.faces);
-    if (!m.positions || !m.faces || (has_uv[0] && !m.uvs)) {
-        uvt_mesh_free(&m);
-        return sc_fail(p, UVT_ERR_NOMEM, kw->col, "out of memory");
-    }
-    m.n_positions = (size_t)corners;
-    m.n_uvs = has_uv[0] ? (size_t)corners : 0;
-    m.n_faces = 1;
-    m.faces[0].n = corners;
-    for (k = 0; k < 4; k++) {
-        m.faces[0].v[k] = k < corners ? k : -1;
-        m.faces[0].vt[k] = k < corners && has_uv[0] ? k : -1;
-        m.faces[0].vn[k] = -1;
-        if (k < corners) {
-            m.positions[k] = pos[k];
-            if (has_uv[0]) m.uvs[k] = uv[k];
-        }
-    }
-    m.material = material;
-    st = uvt_scene_add_mesh(p->scene, &m);
+    st = sc_add_face(p->scene, corners, pos, has_uv[0] ? uv : NULL, material, NULL);
     if (st) return sc_item_fail(p, st, kw->col, "meshes");
     return UVT_OK;
 }
@@ -1225,7 +1305,7 @@ static uvt_status sc_mesh(sc_parser *p, const sc_token *kw)
         return sc_fail(p, st, kw->col, "out of memory computing the mesh's normals");
     }
     m.material = material;
-    st = uvt_scene_add_mesh(p->scene, &m);
+    st = uvt_scene_add_mesh(p->scene, &m, NULL);
     if (st) return sc_item_fail(p, st, kw->col, "meshes");
     return UVT_OK;
 }

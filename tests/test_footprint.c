@@ -317,7 +317,7 @@ static void add_obj(uvt_scene *s, const char *text)
     uvt_mesh m;
     CHECK_INT(uvt_mesh_parse_obj(text, strlen(text), "t.obj", &m, NULL), UVT_OK);
     m.material = default_material(s);
-    CHECK_INT(uvt_scene_add_mesh(s, &m), UVT_OK);
+    CHECK_INT(uvt_scene_add_mesh(s, &m, NULL), UVT_OK);
 }
 
 static void test_sphere_fd(void)

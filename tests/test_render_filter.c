@@ -86,7 +86,7 @@ static void add_floor(uvt_scene *s, int material)
     uvt_mesh m;
     CHECK_INT(uvt_mesh_parse_obj(obj, sizeof obj - 1, "floor.obj", &m, NULL), UVT_OK);
     m.material = material;
-    CHECK_INT(uvt_scene_add_mesh(s, &m), UVT_OK);
+    CHECK_INT(uvt_scene_add_mesh(s, &m, NULL), UVT_OK);
 }
 
 static uvt_status render(const uvt_renderer *r, const uvt_camera *cam, int spp, int threads,

@@ -20,6 +20,7 @@
 #include "testutil.h"
 #include "uvtrace/imageio.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/render.h"
 #include "uvtrace/scene.h"
 
 #define EPS UVT_REAL_EPSILON
@@ -573,32 +574,32 @@ static void test_build(void)
     /* Meshes are moved in: the caller's mesh is empty afterwards, on
      * success and on failure alike, so the natural cleanup is harmless. */
     mesh = one_triangle(1);
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_OK);
     CHECK(mesh.positions == NULL && mesh.faces == NULL && mesh.n_positions == 0 && mesh.n_faces == 0);
     uvt_mesh_free(&mesh);
     mesh = one_triangle(1);
     mesh.faces[0].v[2] = 3;
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     CHECK(mesh.positions == NULL && mesh.uvs == NULL && mesh.faces == NULL && mesh.n_faces == 0);
     uvt_mesh_free(&mesh);
     mesh = one_triangle(1);
     mesh.faces[0].n = 5;
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     mesh = one_triangle(1);
     mesh.faces[0].vt[1] = 0; /* vt[0] = -1 but vt[1] set */
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     mesh = one_triangle(1);
     mesh.positions[1].y = z / z;
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     mesh = one_triangle(2);
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     mesh = one_triangle(-2);
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_ERR_ARG);
     CHECK_INT(s.n_meshes, 1);
     /* Material -1 is the default material, as the renderer draws it (and as
      * uvt_mesh_load_obj leaves a mesh): accepted for meshes and spheres. */
     mesh = one_triangle(-1);
-    CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_OK);
     CHECK(mesh.positions == NULL);
     CHECK_INT(s.n_meshes, 2);
     CHECK_INT(s.meshes[1].material, -1);
@@ -613,16 +614,16 @@ static void test_build(void)
         static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         CHECK_INT(uvt_mesh_parse_obj(obj, sizeof obj - 1, "t.obj", &mesh, NULL), UVT_OK);
         CHECK_INT(mesh.material, -1);
-        CHECK_INT(uvt_scene_add_mesh(&s, &mesh), UVT_OK);
+        CHECK_INT(uvt_scene_add_mesh(&s, &mesh, NULL), UVT_OK);
         uvt_mesh_free(&mesh);
         CHECK_INT(s.n_meshes, 3);
     }
 
     CHECK_INT(uvt_scene_add_sphere(NULL, so), UVT_ERR_ARG);
     mesh = one_triangle(0);
-    CHECK_INT(uvt_scene_add_mesh(NULL, &mesh), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(NULL, &mesh, NULL), UVT_ERR_ARG);
     CHECK(mesh.positions == NULL);
-    CHECK_INT(uvt_scene_add_mesh(&s, NULL), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_mesh(&s, NULL, NULL), UVT_ERR_ARG);
 
     /* Freeing the half-built scene (run under valgrind: no leak). */
     uvt_scene_free(&s);
@@ -681,7 +682,7 @@ static void test_hand_built(void)
                 ok = ok && uvt_scene_add_sphere(&s, so) == UVT_OK;
                 ok = ok && uvt_scene_add_light(&s, l) == UVT_OK;
                 mesh = one_triangle(0);
-                ok = ok && uvt_scene_add_mesh(&s, &mesh) == UVT_OK;
+                ok = ok && uvt_scene_add_mesh(&s, &mesh, NULL) == UVT_OK;
                 ok = ok && uvt_image_new(&img, 1, 1, 3) == UVT_OK;
                 ok = ok && uvt_scene_add_texture(&s, &img, NULL) == UVT_OK;
             }
@@ -698,6 +699,113 @@ static void test_hand_built(void)
             uvt_scene_free(&s);
             CHECK(s.cap_spheres == 0 && s.cap_meshes == 0 && s.spheres == NULL);
         }
+}
+
+/* The builders' and the renderer's messages: which face, index, corner or
+ * material is wrong. Expected texts are written out here, from the
+ * documented formats, never copied from output. */
+static void test_build_messages(void)
+{
+    uvt_scene s;
+    uvt_diag d;
+    uvt_mesh mesh;
+    uvt_renderer *r = NULL;
+    uvt_vec3 p[4];
+    uvt_vec2 uv[4];
+    uvt_real z = 0;
+    int mi = -5;
+    uvt_scene_init(&s);
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_scene_add_material(&s, uvt_material_default(), &mi), UVT_OK);
+
+    mesh = one_triangle(0);
+    mesh.faces[0].v[2] = 3;
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, &d), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_mesh");
+    CHECK_STR(d.message, "face 0: position (v) index of corner 2 is 3, not in 0 .. 2");
+    mesh = one_triangle(4);
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "material 4 does not exist (the scene has 1; -1 is the default)");
+    mesh = one_triangle(0);
+    mesh.faces[0].n = 5;
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "face 0 has n = 5 corners (3 or 4)");
+    mesh = one_triangle(0);
+    mesh.faces[0].vt[1] = 0;
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "face 0: uv (vt) index of corner 1 is 0 but corner 0's is -1 (all -1 or all valid)");
+    mesh = one_triangle(0);
+    mesh.positions[1].y = z / z;
+    CHECK_INT(uvt_scene_add_mesh(&s, &mesh, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "position 1 is not finite");
+    CHECK_INT(uvt_scene_add_mesh(&s, NULL, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "no mesh given");
+    CHECK_INT(s.n_meshes, 0);
+
+    /* Triangles and quads: one face each, as the file's statements make. */
+    p[0] = uvt_v3(-1, 0, 1);
+    p[1] = uvt_v3(1, 0, 1);
+    p[2] = uvt_v3(1, 0, -1);
+    p[3] = uvt_v3(-1, 0, -1);
+    uv[0] = uvt_v2(0, 0);
+    uv[1] = uvt_v2(3, 0);
+    uv[2] = uvt_v2(3, 3);
+    uv[3] = uvt_v2(0, 3);
+    CHECK_INT(uvt_scene_add_quad(&s, p, uv, mi, &d), UVT_OK);
+    CHECK_INT(uvt_scene_add_triangle(&s, p, NULL, -1, &d), UVT_OK);
+    CHECK_INT(s.n_meshes, 2);
+    if (s.n_meshes == 2) {
+        const uvt_mesh *q = &s.meshes[0], *t = &s.meshes[1];
+        CHECK(q->n_positions == 4 && q->n_uvs == 4 && q->n_faces == 1 && q->faces[0].n == 4);
+        CHECK(v3_is(q->positions[2], 1, 0, -1) && q->uvs[2].x == 3 && q->uvs[2].y == 3);
+        CHECK(q->faces[0].v[3] == 3 && q->faces[0].vt[3] == 3 && q->faces[0].vn[0] == -1);
+        CHECK_INT(q->material, mi);
+        CHECK(t->n_positions == 3 && t->n_uvs == 0 && t->uvs == NULL && t->faces[0].n == 3);
+        CHECK(t->faces[0].vt[0] == -1 && t->faces[0].v[2] == 2 && t->faces[0].v[3] == -1);
+        CHECK_INT(t->material, -1);
+    }
+    p[2].y = z / z;
+    CHECK_INT(uvt_scene_add_quad(&s, p, uv, mi, &d), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_quad");
+    CHECK_STR(d.message, "corner 2 is not finite");
+    p[2].y = 0;
+    uv[1].x = 1 / z;
+    CHECK_INT(uvt_scene_add_triangle(&s, p, uv, mi, &d), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_triangle");
+    CHECK_STR(d.message, "the uv of corner 1 is not finite");
+    CHECK_INT(uvt_scene_add_triangle(&s, p, NULL, 3, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "material 3 does not exist (the scene has 1; -1 is the default)");
+    CHECK_INT(uvt_scene_add_quad(&s, NULL, NULL, 0, &d), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_quad(NULL, p, NULL, 0, NULL), UVT_ERR_ARG);
+    CHECK_INT(s.n_meshes, 2);
+
+    /* The renderer checks the same things on a scene edited by hand. */
+    CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_OK);
+    uvt_renderer_free(r);
+    if (s.n_meshes == 2) {
+        s.meshes[0].faces[0].vt[1] = 9;
+        CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_ERR_ARG);
+        CHECK(r == NULL);
+        CHECK_STR(d.file, "uvt_renderer_new");
+        CHECK_STR(d.message, "mesh 0, face 0: uv index of corner 1 is 9, not in 0 .. 3");
+        s.meshes[0].faces[0].vt[1] = 1;
+        s.meshes[1].material = 7;
+        CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_ERR_ARG);
+        CHECK_STR(d.message, "mesh 1: material 7 does not exist (the scene has 1; -1 is the default)");
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_ERR_ARG);
+        s.meshes[1].material = -1;
+        s.meshes[1].faces[0].v[0] = -3;
+        CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_ERR_ARG);
+        CHECK_STR(d.message, "mesh 1, face 0: position index of corner 0 is -3, not in 0 .. 2");
+        s.meshes[1].faces[0].v[0] = 0;
+    }
+    s.materials[0].texture = 2;
+    CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "material 0: texture 2 does not exist (the scene has 0)");
+    s.materials[0].texture = -1;
+    CHECK_INT(uvt_renderer_new_diag(&s, &r, &d), UVT_OK);
+    uvt_renderer_free(r);
+    uvt_scene_free(&s);
 }
 
 /* Arguments documented as allowed that once reached undefined behaviour
@@ -1016,6 +1124,7 @@ int main(void)
     test_build();
     test_hand_built();
     test_null_arguments();
+    test_build_messages();
     test_files();
     test_examples();
     test_mutations();

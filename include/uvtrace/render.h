@@ -200,6 +200,15 @@ typedef struct uvt_renderer uvt_renderer;
  * The scene is borrowed: it must outlive the renderer and stay unchanged. */
 uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out);
 
+/* uvt_renderer_new, and on failure diag (if not NULL) says which object,
+ * face, index or material is wrong, objects counted from 0, e.g.
+ *   "uvt_renderer_new: mesh 0, face 3: uv index of corner 1 is 9, not in 0 .. 3"
+ *   "uvt_renderer_new: sphere 2: material 7 does not exist (the scene has 2;
+ *    -1 is the default)".
+ * A separate name (not a third parameter) so that the many two-argument
+ * calls stay as they are; out-of-memory failures leave diag unfilled. */
+uvt_status uvt_renderer_new_diag(const uvt_scene *scene, uvt_renderer **out, uvt_diag *diag);
+
 /* Frees the renderer (not the scene); NULL is a no-op. */
 void uvt_renderer_free(uvt_renderer *r);
 

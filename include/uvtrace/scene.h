@@ -231,8 +231,30 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
  * uvt_mesh_load_obj leaves) or an existing index; every position, uv and
  * normal finite; a non-zero count needs a non-NULL array; every face has
  * n = 3 or 4, indices in range, vt[] all -1 or all valid (the same for
- * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). */
-uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *mesh);
+ * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h).
+ * On failure diag (if not NULL) names the function as its file and the
+ * first fault, indices counted from 0 as in the arrays, e.g.
+ *   "uvt_scene_add_mesh: face 1: position (v) index of corner 2 is 7, not in 0 .. 3"
+ *   "uvt_scene_add_mesh: material 5 does not exist (the scene has 2; -1 is the default)". */
+uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *mesh, uvt_diag *diag);
+
+/* One triangle (p[0], p[1], p[2]) or one quad, appended as a mesh of one
+ * face, exactly what the file's `triangle` and `quad` statements make
+ * (examples/scenes/README.md). A quad's corners are p[0] = P(0,0),
+ * p[1] = P(1,0), p[2] = P(1,1), p[3] = P(0,1) of the bilinear patch (quad.h),
+ * the order of an OBJ face; it need not be planar. uv gives each corner's
+ * (u, v), or is NULL for none. Corners and uvs must be finite; material as
+ * for uvt_scene_add_mesh; the arrays are copied. Example, a 2 x 2 floor at
+ * y = 0 with the texture repeated 3 times across:
+ *     uvt_vec3 p[4] = {{-1, 0, 1}, {1, 0, 1}, {1, 0, -1}, {-1, 0, -1}};
+ *     uvt_vec2 uv[4] = {{0, 0}, {3, 0}, {3, 3}, {0, 3}};
+ *     st = uvt_scene_add_quad(&scene, p, uv, floor_material, &diag);
+ * A NaN in p[2] fails with UVT_ERR_ARG and the message
+ * "uvt_scene_add_quad: corner 2 is not finite". */
+uvt_status uvt_scene_add_triangle(uvt_scene *scene, const uvt_vec3 p[3], const uvt_vec2 uv[3],
+                                  int material, uvt_diag *diag);
+uvt_status uvt_scene_add_quad(uvt_scene *scene, const uvt_vec3 p[4], const uvt_vec2 uv[4],
+                              int material, uvt_diag *diag);
 
 #ifdef __cplusplus
 }

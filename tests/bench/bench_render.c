@@ -203,7 +203,7 @@ static uvt_status grazing_scene(const char *texdir, uvt_filter filter, uvt_scene
     }
     mesh.faces[0].n = 4;
     mesh.material = m0;
-    if ((s = uvt_scene_add_mesh(sc, &mesh))) return s;
+    if ((s = uvt_scene_add_mesh(sc, &mesh, NULL))) return s;
     so.sphere.center = uvt_v3(8, 4, -60);
     so.sphere.radius = 3;
     so.material = m1;

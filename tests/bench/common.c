@@ -255,5 +255,5 @@ uvt_status bench_scene_of_mesh(uvt_mesh mesh, uvt_scene *scene)
         return st;
     }
     mesh.material = mi;
-    return uvt_scene_add_mesh(scene, &mesh);
+    return uvt_scene_add_mesh(scene, &mesh, NULL);
 }
