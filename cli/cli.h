@@ -252,14 +252,15 @@ int cli_explain_main(int argc, char **argv);
 
 /* ---- Signals (cli/signals.c) --------------------------------------------
  * cli_install_handlers: SIGINT, SIGTERM and SIGHUP set the flag that
- * cli_interrupted() reads and cli_cancel_flag() hands to the renderer (a
+ * cli_interrupted() reads and cli_cancelled (a uvt_render_options.cancelled
+ * callback; its argument is unused) hands to the renderer (a
  * second one exits 1 at once); SIGXFSZ is ignored. False when sigaction
  * fails. cli_save and cli_save_check are uvt_image_save and
  * uvt_image_save_check with those three signals blocked, so none can end
  * the process while a temporary output file exists. */
 bool cli_install_handlers(void);
 bool cli_interrupted(void);
-const volatile int *cli_cancel_flag(void);
+bool cli_cancelled(void *unused);
 uvt_status cli_save(const char *path, const uvt_image *img, unsigned flags, uvt_diag *diag);
 uvt_status cli_save_check(const char *path, int width, int height, int channels, uvt_diag *diag);
 

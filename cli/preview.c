@@ -7,7 +7,7 @@
  * one small struct under a mutex (pv_shared):
  *   - the request: the view (camera, filter and wrap overrides, AOV, target
  *     spp) and a generation number, bumped by every change;
- *   - the cancel flag that uvt_render reads before each 32 x 32 tile
+ *   - the cancel flag that uvt_render asks (pv_cancelled) before each 32 x 32 tile
  *     (render.h), set when the request changes, so work in flight stops
  *     within one tile;
  *   - the newest finished frame, handed over by pointer (the UI frees the
@@ -172,11 +172,23 @@ typedef struct pv_shared {
     unsigned long request_gen;
     bool quit;
     bool in_quick;         /* the render thread is on a step-0 frame */
-    volatile int cancel;   /* read by uvt_render's workers (opt.cancel) */
+    bool cancel;           /* read by uvt_render's workers through pv_cancelled */
     pv_frame *ready;       /* newest finished frame the UI has not taken */
     uvt_status error;      /* a render failure other than cancellation */
     int cancelled;         /* renders stopped by a change, for --verbose */
 } pv_shared;
+
+/* uvt_render_options.cancelled: called from uvt_render's workers, so the
+ * flag (written by the UI thread) is read under the mutex that guards it. */
+static bool pv_cancelled(void *user)
+{
+    pv_shared *sh = (pv_shared *)user;
+    bool c;
+    pthread_mutex_lock(&sh->mutex);
+    c = sh->cancel;
+    pthread_mutex_unlock(&sh->mutex);
+    return c;
+}
 
 /* The render thread's own state. */
 typedef struct pv_worker {
@@ -250,7 +262,7 @@ static void *pv_render_thread(void *arg)
             gen = sh->request_gen;
             step = 0;
             finished = false;
-            sh->cancel = 0;
+            sh->cancel = false;
         }
         quick = step == 0;
         sh->in_quick = quick;
@@ -263,7 +275,8 @@ static void *pv_render_thread(void *arg)
         opt.spp = spp;
         opt.threads = w->threads;
         opt.aov = job.aov;
-        opt.cancel = quick ? NULL : &sh->cancel;
+        opt.cancelled = quick ? NULL : pv_cancelled;
+        opt.cancel_user = sh;
         t0 = pv_now();
         if (st == UVT_OK) st = uvt_render(w->renderer, &cam, &opt, &img);
         secs = pv_now() - t0;
@@ -368,7 +381,7 @@ static void pv_request(pv_ui *ui)
     pthread_mutex_lock(&sh->mutex);
     sh->request = ui->view;
     sh->request_gen = ++ui->gen;
-    if (!sh->in_quick) sh->cancel = 1; /* step 0 finishes: a drag keeps its feedback */
+    if (!sh->in_quick) sh->cancel = true; /* step 0 finishes: a drag keeps its feedback */
     pthread_cond_signal(&sh->wake);
     pthread_mutex_unlock(&sh->mutex);
     ui->done = false;
@@ -1053,7 +1066,7 @@ done:
     if (thread_rc == 0) {
         pthread_mutex_lock(&sh.mutex);
         sh.quit = true;
-        sh.cancel = 1;
+        sh.cancel = true;
         pthread_cond_signal(&sh.wake);
         pthread_mutex_unlock(&sh.mutex);
         pthread_join(thread, NULL);

@@ -16,8 +16,8 @@
  * OUT is checked before the render starts (uvt_image_save_check: the
  * folder, the format, its size limit, an existing read-only file, a
  * directory, FIFO or device), so a bad -o costs nothing. Nothing is written
- * unless the render finished: a SIGINT, SIGTERM or SIGHUP sets the
- * renderer's cancel flag, the render stops at the next tile, and the
+ * unless the render finished: a SIGINT, SIGTERM or SIGHUP sets the flag
+ * that the renderer's cancelled callback reads, the render stops at the next tile, and the
  * command exits 1 with "interrupted", leaving any existing OUT untouched
  * (uvt_image_save itself replaces OUT atomically; signals during the write:
  * cli/signals.c).
@@ -219,7 +219,7 @@ int cli_render_main(int argc, char **argv)
     opt.spp = ra.spp;
     opt.threads = ra.threads;
     opt.aov = ra.aov;
-    opt.cancel = cli_cancel_flag();
+    opt.cancelled = cli_cancelled;
     memset(&prog, 0, sizeof prog);
     prog.last_percent = -1;
     snprintf(prog.label, sizeof prog.label, "rendering");

@@ -14,8 +14,12 @@
  *                            with EFBIG, reported as "File too large", and
  *                            the temporary file is removed.
  *
- * The handler only stores to a volatile sig_atomic_t or calls _exit, both
- * async-signal-safe.
+ * The handler only stores to the flag or calls _exit, both
+ * async-signal-safe. The flag is read by the render's worker threads
+ * (cli_cancelled, uvt_render_options.cancelled), so where the compiler has
+ * them (GCC, Clang) it is accessed with lock-free atomic builtins: a plain
+ * volatile sig_atomic_t is only safe between a handler and ITS thread, and
+ * read from other threads it is a data race.
  */
 #include <pthread.h>
 #include <signal.h>
@@ -24,16 +28,23 @@
 
 #include "cli.h"
 
-/* uvt_render_options.cancel is `const volatile int *`, so sig_atomic_t must
- * be int-sized here (it is int on glibc, musl and the BSDs). */
-typedef char cli_sig_atomic_is_int[sizeof(sig_atomic_t) == sizeof(int) ? 1 : -1];
 static volatile sig_atomic_t interrupted;
+
+#if defined(__GNUC__) && defined(__ATOMIC_SEQ_CST) && defined(__GCC_ATOMIC_INT_LOCK_FREE) && \
+    __GCC_ATOMIC_INT_LOCK_FREE == 2
+typedef char cli_sig_atomic_is_int[sizeof(sig_atomic_t) == sizeof(int) ? 1 : -1];
+#define CLI_FLAG_LOAD() __atomic_load_n((volatile int *)&interrupted, __ATOMIC_SEQ_CST)
+#define CLI_FLAG_SET() __atomic_store_n((volatile int *)&interrupted, 1, __ATOMIC_SEQ_CST)
+#else
+#define CLI_FLAG_LOAD() (interrupted)
+#define CLI_FLAG_SET() (interrupted = 1)
+#endif
 
 static void on_signal(int sig)
 {
     (void)sig;
-    if (interrupted) _exit(CLI_EXIT_FAIL); /* a second Ctrl-C: stop now */
-    interrupted = 1;
+    if (CLI_FLAG_LOAD()) _exit(CLI_EXIT_FAIL); /* a second Ctrl-C: stop now */
+    CLI_FLAG_SET();
 }
 
 static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
@@ -53,9 +64,13 @@ bool cli_install_handlers(void)
            sigaction(SIGTERM, &sa, NULL) == 0;
 }
 
-bool cli_interrupted(void) { return interrupted != 0; }
+bool cli_interrupted(void) { return CLI_FLAG_LOAD() != 0; }
 
-const volatile int *cli_cancel_flag(void) { return (const volatile int *)&interrupted; }
+bool cli_cancelled(void *unused)
+{
+    (void)unused;
+    return cli_interrupted();
+}
 
 /* Runs uvt_image_save (img not NULL) or uvt_image_save_check (img NULL:
  * it too creates and removes a temporary file) with the stop signals

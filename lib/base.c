@@ -1,6 +1,7 @@
 /* base.c - version, status messages and diagnostics formatting. */
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "internal.h"
 #include "uvtrace/base.h"
@@ -62,4 +63,21 @@ uvt_status uvt__fail(uvt_diag *diag, uvt_status status, const char *file, int li
     status = uvt__failv(diag, status, file, line, column, fmt, ap);
     va_end(ap);
     return status;
+}
+
+const char *uvt__errno_text(int e, char *buf, size_t n)
+{
+    if (!buf || n == 0) return "";
+    buf[0] = '\0';
+#if defined(_GNU_SOURCE)
+    {
+        /* glibc's GNU variant returns its string, which may not be buf. */
+        const char *r = strerror_r(e, buf, n);
+        if (r != buf) snprintf(buf, n, "%s", r ? r : "");
+    }
+#else
+    if (strerror_r(e, buf, n) != 0) buf[0] = '\0';
+#endif
+    if (!buf[0]) snprintf(buf, n, "error %d", e);
+    return buf;
 }

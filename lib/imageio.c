@@ -210,7 +210,7 @@ static uvt_status read_whole_file(const char *path, unsigned char **out, size_t 
             e = errno;
             free(buf);
             close(fd);
-            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s", strerror(e));
+            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s", UVT__ERRNO_TEXT(e));
         }
         if (n == 0) break;
         len += (size_t)n;
@@ -402,9 +402,9 @@ static uvt_status create_temp(const char *user, const char *path, const char *ex
     free(tmp);
     if (dir_len)
         return uvt__fail(diag, UVT_ERR_IO, user, 0, 0, "cannot create a file in '%.*s': %s",
-                         (int)(dir_len > 1 ? dir_len - 1 : dir_len), path, strerror(e));
+                         (int)(dir_len > 1 ? dir_len - 1 : dir_len), path, UVT__ERRNO_TEXT(e));
     return uvt__fail(diag, UVT_ERR_IO, user, 0, 0,
-                     "cannot create a file in the current folder: %s", strerror(e));
+                     "cannot create a file in the current folder: %s", UVT__ERRNO_TEXT(e));
 }
 
 /* The image as 8-bit codes for OpenImageIO: colour sRGB-encoded unless
@@ -441,20 +441,20 @@ static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind
         if (!f) {
             e = errno;
             close(fd);
-            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot write: %s", strerror(e));
+            return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot write: %s", UVT__ERRNO_TEXT(e));
         }
         s = uvt__pnm_write(f, path, pk, img, flags, diag);
         if (!s && fflush(f) != 0) {
             e = errno;
-            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "write failed: %s", strerror(e));
+            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "write failed: %s", UVT__ERRNO_TEXT(e));
         }
         if (!s && fsync(fileno(f)) != 0) {
             e = errno;
-            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot flush to disk: %s", strerror(e));
+            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot flush to disk: %s", UVT__ERRNO_TEXT(e));
         }
         if (fclose(f) != 0 && !s) {
             e = errno;
-            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "write failed: %s", strerror(e));
+            s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "write failed: %s", UVT__ERRNO_TEXT(e));
         }
         return s;
     }
@@ -480,7 +480,7 @@ static uvt_status write_temp(const char *path, const char *tmp, int fd, ext_kind
             e = errno;
             if (fd >= 0) close(fd);
             return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot flush to disk: %s",
-                             strerror(e));
+                             UVT__ERRNO_TEXT(e));
         }
         close(fd);
         return UVT_OK;
@@ -554,19 +554,19 @@ static uvt_status plan_output(const char *path, int width, int height, output_pl
             if (!p->target) {
                 e = errno;
                 return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
-                                 "cannot follow the symbolic link: %s", strerror(e));
+                                 "cannot follow the symbolic link: %s", UVT__ERRNO_TEXT(e));
             }
             if (stat(p->target, &st) != 0) {
                 e = errno;
                 plan_free(p);
                 return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot follow the symbolic link: %s",
-                                 strerror(e));
+                                 UVT__ERRNO_TEXT(e));
             }
         }
         if (S_ISDIR(st.st_mode)) {
             plan_free(p);
             return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s (a directory)",
-                             strerror(EISDIR));
+                             UVT__ERRNO_TEXT(EISDIR));
         }
         if (!S_ISREG(st.st_mode)) {
             plan_free(p);
@@ -583,13 +583,13 @@ static uvt_status plan_output(const char *path, int width, int height, output_pl
             e = errno;
             plan_free(p);
             return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s (the file is %s)",
-                             strerror(e), e == EACCES ? "read-only" : "on a read-only file system");
+                             UVT__ERRNO_TEXT(e), e == EACCES ? "read-only" : "on a read-only file system");
         }
         p->exists = true;
         p->mode = st.st_mode & 07777;
     } else if (errno != ENOENT) {
         e = errno;
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot write: %s", strerror(e));
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot write: %s", UVT__ERRNO_TEXT(e));
     }
     if (!p->target) {
         if (!(p->target = (char *)malloc(len + 1)))
@@ -660,7 +660,7 @@ uvt_status uvt_image_save(const char *path, const uvt_image *img, unsigned flags
     if (!s && p.exists) (void)chmod(tmp, p.mode);
     if (!s && rename(tmp, p.target) != 0) {
         e = errno;
-        s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s", strerror(e));
+        s = uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot replace: %s", UVT__ERRNO_TEXT(e));
     }
     if (s) {
         (void)unlink(tmp);

@@ -3,6 +3,7 @@
 #define UVT_INTERNAL_H
 
 #include <stdarg.h>
+#include <stddef.h>
 
 #include "uvtrace/base.h"
 
@@ -19,6 +20,17 @@ uvt_status uvt__fail(uvt_diag *diag, uvt_status status, const char *file, int li
  * printf-style failure function. */
 uvt_status uvt__failv(uvt_diag *diag, uvt_status status, const char *file, int line,
                       int column, const char *fmt, va_list ap);
+
+/* The system's words for errno value e ("No such file or directory"),
+ * written into buf (n bytes, always NUL-terminated) and returned. The
+ * library never calls strerror, which glibc marks MT-unsafe (it may share
+ * one static buffer between threads): this uses the POSIX strerror_r, and
+ * "error E" when the system has no words for e. */
+const char *uvt__errno_text(int e, char *buf, size_t n);
+
+/* uvt__errno_text with a buffer that lives until the end of the enclosing
+ * block (a C99 compound literal), for use as a printf argument. */
+#define UVT__ERRNO_TEXT(e) uvt__errno_text((e), (char[128]){0}, 128)
 
 /* a * b into *out when it fits in size_t; false on overflow. */
 static inline bool uvt__mul_size(size_t a, size_t b, size_t *out)

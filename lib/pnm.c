@@ -485,7 +485,7 @@ uvt_status uvt__pnm_write(FILE *f, const char *name, uvt__pnm_kind kind, const u
     if (ferror(f)) {
         int e = errno;
         return uvt__fail(diag, UVT_ERR_IO, name, 0, 0, "write failed: %s",
-                         e ? strerror(e) : "unknown error");
+                         e ? UVT__ERRNO_TEXT(e) : "unknown error");
     }
     return UVT_OK;
 }

@@ -60,7 +60,8 @@ void uvt_render_options_init(uvt_render_options *opt)
     opt->aov = UVT_AOV_COLOR;
     opt->progress = NULL;
     opt->progress_user = NULL;
-    opt->cancel = NULL;
+    opt->cancelled = NULL;
+    opt->cancel_user = NULL;
     opt->region[0] = opt->region[1] = opt->region[2] = opt->region[3] = 0;
 }
 
@@ -727,7 +728,9 @@ static void *render_worker(void *arg)
     for (;;) {
         int tile;
         pthread_mutex_lock(&job->lock);
-        if (!job->cancelled && job->opt->cancel && *job->opt->cancel) job->cancelled = true;
+        /* Under job->lock, like progress: one call at a time. */
+        if (!job->cancelled && job->opt->cancelled && job->opt->cancelled(job->opt->cancel_user))
+            job->cancelled = true;
         if (job->cancelled || job->next >= job->total) {
             pthread_mutex_unlock(&job->lock);
             break;

@@ -27,7 +27,7 @@ static uvt_status check_regular(const char *path, const struct stat *st, uvt_dia
 {
     if (S_ISDIR(st->st_mode))
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s (a directory, not a file)",
-                         strerror(EISDIR));
+                         UVT__ERRNO_TEXT(EISDIR));
     if (!S_ISREG(st->st_mode))
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0,
                          "cannot read: not a regular file (%s); only regular files are read",
@@ -45,19 +45,19 @@ uvt_status uvt__open_regular(const char *path, int *fd, unsigned long long *size
     *size = 0;
     if (stat(path, &st) != 0) {
         e = errno;
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", strerror(e));
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", UVT__ERRNO_TEXT(e));
     }
     if ((s = check_regular(path, &st, diag))) return s;
     *fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY);
     if (*fd < 0) {
         e = errno;
-        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", strerror(e));
+        return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s", UVT__ERRNO_TEXT(e));
     }
     if (fstat(*fd, &st) != 0 || (s = check_regular(path, &st, diag))) {
         e = errno;
         close(*fd);
         *fd = -1;
-        return s ? s : uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot stat: %s", strerror(e));
+        return s ? s : uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot stat: %s", UVT__ERRNO_TEXT(e));
     }
     flags = fcntl(*fd, F_GETFL);
     if (flags >= 0) (void)fcntl(*fd, F_SETFL, flags & ~O_NONBLOCK);
@@ -106,7 +106,7 @@ uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_
         int e = errno;
         close(fd);
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot open: %s",
-                         e ? strerror(e) : "unknown reason");
+                         e ? UVT__ERRNO_TEXT(e) : "unknown reason");
     }
     /* The size above may be stale (the file can grow while it is read), so
      * the limit is enforced on what is read: up to max_bytes + 1 bytes, the
@@ -145,7 +145,7 @@ uvt_status uvt__read_file(const char *path, size_t max_bytes, char **data, size_
         free(buf);
         fclose(f);
         return uvt__fail(diag, UVT_ERR_IO, path, 0, 0, "cannot read: %s",
-                         err ? strerror(err) : "read error");
+                         err ? UVT__ERRNO_TEXT(err) : "read error");
     }
     fclose(f);
     if (n > max_bytes) {

@@ -154,7 +154,8 @@ static void test_names_options(void)
     CHECK_INT(opt.spp, 1);
     CHECK_INT(opt.threads, 0);
     CHECK_INT(opt.aov, UVT_AOV_COLOR);
-    CHECK(opt.progress == NULL && opt.cancel == NULL && opt.progress_user == NULL);
+    CHECK(opt.progress == NULL && opt.cancelled == NULL && opt.progress_user == NULL);
+    CHECK(opt.cancel_user == NULL);
     CHECK_STR(uvt_aov_name(UVT_AOV_COLOR), "color");
     CHECK_STR(uvt_aov_name(UVT_AOV_UV), "uv");
     CHECK_STR(uvt_aov_name(UVT_AOV_NORMAL), "normal");
@@ -977,6 +978,16 @@ static void on_progress(void *user, int done, int total)
     if (log->cancel_after && done >= log->cancel_after) log->cancel = 1;
 }
 
+/* Called under the same mutex as on_progress (render.h), so log->cancel
+ * needs no lock of its own. */
+static bool log_cancelled(void *user) { return ((progress_log *)user)->cancel != 0; }
+
+static bool always_cancelled(void *user)
+{
+    (*(int *)user)++;
+    return true;
+}
+
 static void test_cancel_and_errors(void)
 {
     static big_scene b;
@@ -984,7 +995,7 @@ static void test_cancel_and_errors(void)
     uvt_render_options opt;
     uvt_image img;
     progress_log log;
-    volatile int cancel = 1;
+    int cancel_calls = 0;
     uvt_camera cam;
 
     make_big(&b);
@@ -1006,15 +1017,18 @@ static void test_cancel_and_errors(void)
     CHECK_INT(log.monotonic, 1);
     uvt_image_free(&img);
 
-    /* Cancelled before the start. */
-    opt.cancel = &cancel;
+    /* Cancelled before the start: each of the 3 workers asks once. */
+    opt.cancelled = always_cancelled;
+    opt.cancel_user = &cancel_calls;
     CHECK_INT(uvt_render(r, &cam, &opt, &img), UVT_ERR_CANCELLED);
     CHECK(img.data == NULL && img.width == 0);
+    CHECK(cancel_calls >= 1 && cancel_calls <= 3);
     /* Cancelled from the progress callback after 3 tiles. */
     memset(&log, 0, sizeof log);
     log.monotonic = 1;
     log.cancel_after = 3;
-    opt.cancel = &log.cancel;
+    opt.cancelled = log_cancelled;
+    opt.cancel_user = &log;
     opt.threads = 2;
     CHECK_INT(uvt_render(r, &cam, &opt, &img), UVT_ERR_CANCELLED);
     CHECK(img.data == NULL);

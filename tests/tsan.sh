@@ -14,7 +14,12 @@
 # render.h and imageio.h promise is safe. The progress callback counts
 # tiles without a lock of its own: render.h says it is called under the
 # renderer's mutex, and TSan checks that claim. Any ThreadSanitizer report
-# is a failure. Prints "tsan: N passed, N failed".
+# is a failure. A render is cancelled from another application thread
+# through uvt_render_options.cancelled, its flag guarded by that thread's
+# mutex, as render.h prescribes. Before running, the library's objects are
+# checked for calls to C library functions that glibc marks MT-unsafe
+# (strerror, strtok, localtime, ...): the library must not call them.
+# Prints "tsan: N passed, N failed".
 set -u
 cd "$(dirname "$0")/.." || exit 1
 CC_TSAN=${CC:-}
@@ -99,6 +104,57 @@ static void *app_thread(void *arg)
 {
     app_job *j = (app_job *)arg;
     j->st = render(j->r, &j->cam, 2, UVT_AOV_COLOR, NULL, &j->img);
+    return NULL;
+}
+
+/* Cancellation from another thread: the render's progress callback, at
+ * the first finished tile, tells the canceller and waits until it has set
+ * the flag, so the render is cancelled deterministically in mid-flight. */
+typedef struct cancel_state {
+    pthread_mutex_t m;
+    pthread_cond_t cv;
+    bool started, cancel;
+    int asked; /* calls of cancel_asked */
+    const uvt_renderer *r;
+    uvt_camera cam;
+    uvt_image img;
+    uvt_status st;
+} cancel_state;
+
+static void cancel_progress(void *user, int done, int total)
+{
+    cancel_state *c = (cancel_state *)user;
+    (void)total;
+    if (done != 1) return;
+    pthread_mutex_lock(&c->m);
+    c->started = true;
+    pthread_cond_broadcast(&c->cv);
+    while (!c->cancel) pthread_cond_wait(&c->cv, &c->m);
+    pthread_mutex_unlock(&c->m);
+}
+
+static bool cancel_asked(void *user)
+{
+    cancel_state *c = (cancel_state *)user;
+    bool v;
+    pthread_mutex_lock(&c->m);
+    v = c->cancel;
+    c->asked++;
+    pthread_mutex_unlock(&c->m);
+    return v;
+}
+
+static void *cancel_render_thread(void *arg)
+{
+    cancel_state *c = (cancel_state *)arg;
+    uvt_render_options opt;
+    uvt_render_options_init(&opt);
+    opt.threads = 3;
+    opt.progress = cancel_progress;
+    opt.progress_user = c;
+    opt.cancelled = cancel_asked;
+    opt.cancel_user = c;
+    c->st = uvt_render(c->r, &c->cam, &opt, &c->img);
     return NULL;
 }
 
@@ -202,6 +258,32 @@ int main(void)
         uvt_image_free(&ref);
     }
 
+    /* a render cancelled from another thread */
+    {
+        cancel_state c;
+        pthread_t tid;
+        memset(&c, 0, sizeof c);
+        CHECK_INT(pthread_mutex_init(&c.m, NULL), 0);
+        CHECK_INT(pthread_cond_init(&c.cv, NULL), 0);
+        c.r = r;
+        c.cam = cam;
+        c.cam.width = 320; /* 10 x 8 tiles */
+        c.cam.height = 256;
+        CHECK_INT(pthread_create(&tid, NULL, cancel_render_thread, &c), 0);
+        pthread_mutex_lock(&c.m);
+        while (!c.started) pthread_cond_wait(&c.cv, &c.m);
+        c.cancel = true;
+        pthread_cond_broadcast(&c.cv);
+        pthread_mutex_unlock(&c.m);
+        pthread_join(tid, NULL);
+        CHECK_INT(c.st, UVT_ERR_CANCELLED);
+        CHECK(c.img.data == NULL);
+        CHECK(c.asked >= 1);
+        uvt_image_free(&c.img);
+        pthread_cond_destroy(&c.cv);
+        pthread_mutex_destroy(&c.m);
+    }
+
     /* image decoding from two threads */
     {
         static const unsigned char ppm[] = "P6\n2 1\n255\n\xff\x00\x00\x00\x80\xff";
@@ -227,9 +309,30 @@ int main(void)
 PROGRAM
 
 # -O1: TSan needs real threads and memory accesses, not a folded program.
-if ! "$CC_TSAN" -std=c99 -g -O1 -fsanitize=thread -fno-omit-frame-pointer -ffp-contract=off \
-        -pthread -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Itests ${REAL_DEF:-} \
-        lib/*.c "$OUT/tsan_render.c" -o "$OUT/tsan_render" -lm; then
+# The library is compiled file by file, so that its objects can be searched
+# for MT-unsafe C library calls before anything is linked.
+TSAN_FLAGS="-std=c99 -g -O1 -fsanitize=thread -fno-omit-frame-pointer -ffp-contract=off -pthread \
+    -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Itests ${REAL_DEF:-}"
+mkdir -p "$OUT/obj" || exit 1
+rm -f "$OUT"/obj/*.o
+for src in lib/*.c; do
+    # shellcheck disable=SC2086
+    if ! "$CC_TSAN" $TSAN_FLAGS -c "$src" -o "$OUT/obj/$(basename "$src" .c).o"; then
+        echo "tsan: 0 passed, 1 failed (build failed; with gcc install libtsan, with clang libclang-rt-dev)"
+        exit 1
+    fi
+done
+unsafe=$(nm -u "$OUT"/obj/*.o 2>/dev/null |
+         grep -wE 'strerror|strtok|localtime|gmtime|ctime|asctime|rand|strsignal|setlocale|readdir' |
+         sort -u)
+mt_failed=0
+if [ -n "$unsafe" ]; then
+    echo "the library calls MT-unsafe C library functions:"
+    echo "$unsafe"
+    mt_failed=1
+fi
+# shellcheck disable=SC2086
+if ! "$CC_TSAN" $TSAN_FLAGS "$OUT"/obj/*.o "$OUT/tsan_render.c" -o "$OUT/tsan_render" -lm; then
     echo "tsan: 0 passed, 1 failed (build failed; with gcc install libtsan, with clang libclang-rt-dev)"
     exit 1
 fi
@@ -242,8 +345,9 @@ line=$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$log" | tail -n 1)
 passed=$(printf '%s' "$line" | sed -n 's/^\([0-9]*\) passed.*/\1/p')
 failed=$(printf '%s' "$line" | sed -n 's/.* \([0-9]*\) failed.*/\1/p')
 passed=${passed:-0}
+passed=$((passed + 1 - mt_failed)) # the MT-unsafe call check
 failed=${failed:-1}
-failed=$((failed + races))
+failed=$((failed + races + mt_failed))
 if [ $rc -ne 0 ] && [ "$failed" -eq 0 ]; then failed=1; fi
 if [ "$failed" -ne 0 ]; then
     cat "$log"

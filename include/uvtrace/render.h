@@ -131,9 +131,17 @@ bool uvt_aov_parse(const char *name, uvt_aov *out);
  *              number of tiles done so far and the total. It is called FROM
  *              THE WORKER THREADS, one call at a time (under a mutex), with
  *              done_tiles increasing by one per call; keep it short.
- *   cancel     if not NULL, read before each tile; once *cancel is non-zero
- *              no new tile is started and uvt_render returns
- *              UVT_ERR_CANCELLED.
+ *   cancelled  if not NULL, called before each tile with cancel_user; once
+ *              it returns true no new tile is started (tiles in flight
+ *              finish) and uvt_render returns UVT_ERR_CANCELLED. Like
+ *              progress it is called FROM THE WORKER THREADS, one call at a
+ *              time under the same mutex as progress, so the two may share
+ *              state without a lock of their own (stopping after N tiles
+ *              needs no atomics). A flag set by ANOTHER thread must be read
+ *              here under that thread's lock or as an atomic: a plain or
+ *              volatile int written by one thread and read by another is a
+ *              data race in C11 (tests/tsan.sh cancels a render from a
+ *              second thread this way, under ThreadSanitizer).
  *   region     a window of the image to render, in pixels, half-open:
  *              {x0, y0, x1, y1} is the columns x0 .. x1 - 1 and the rows
  *              y0 .. y1 - 1 of the camera's width x height image, with
@@ -153,14 +161,15 @@ typedef struct uvt_render_options {
     uvt_aov aov;
     void (*progress)(void *user, int done_tiles, int total_tiles);
     void *progress_user;
-    const volatile int *cancel;
+    bool (*cancelled)(void *cancel_user);
+    void *cancel_user;
     int region[4];
 } uvt_render_options;
 
 #define UVT_RENDER_MAX_SPP 65536
 #define UVT_RENDER_TILE 32 /* tiles are UVT_RENDER_TILE pixels square */
 
-/* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancel, region
+/* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancelled, region
  * {0, 0, 0, 0} (the whole image). */
 void uvt_render_options_init(uvt_render_options *opt);
 
@@ -303,7 +312,7 @@ uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differ
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same
  * float values): the mean of opt->spp samples placed as described in
  * uvt_render_options. opt NULL means the defaults; spp is clamped to
- * 1 .. UVT_RENDER_MAX_SPP; threads, progress, cancel and region are
+ * 1 .. UVT_RENDER_MAX_SPP; threads, progress, cancelled and region are
  * ignored ((x, y) is a pixel of the full image). */
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
@@ -322,7 +331,7 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
  *                      the image;
  *   UVT_ERR_LIMIT      the image exceeds the limits of image.h;
  *   UVT_ERR_NOMEM      allocation failed;
- *   UVT_ERR_CANCELLED  *opt->cancel became non-zero.
+ *   UVT_ERR_CANCELLED  opt->cancelled returned true.
  * On failure *out is {0, 0, 0, NULL} (when out is not NULL). */
 uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
                       const uvt_render_options *opt, uvt_image *out);
