@@ -6,12 +6,14 @@
  * "nan" and "inf" are rejected instead of being half-read.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
+#include "robust.h"
 #include "text.h"
 #include "uvtrace/obj.h"
 
@@ -201,11 +203,130 @@ static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t 
     return UVT_OK;
 }
 
+/* ---- Polygons of 5 or more corners: ear clipping --------------------------
+ *
+ * Meisters' two-ears theorem (G. H. Meisters, "Polygons have ears", Amer.
+ * Math. Monthly 82, 1975): every simple polygon of k >= 4 corners has two
+ * non-overlapping ears, corners b whose triangle (a, b, c) with its two
+ * neighbours is convex and holds no other corner; cutting one off leaves a
+ * simple polygon of k - 1 corners, so k - 2 cuts triangulate it. It
+ * suffices to test the reflex (and straight) corners against the candidate
+ * triangle: if none lies in it, no corner does (D. Eberly, "Triangulation by
+ * Ear Clipping", Geometric Tools, 2002).
+ *
+ * The polygon is cut in 2D: its Newell normal N = sum over corners of
+ * (p_i - p_0) x (p_i+1 - p_0) (twice its vector area; M. Newell, see Sutherland,
+ * Sproull, Schumacker, "A Characterization of Ten Hidden-Surface Algorithms",
+ * 1974) picks the axis along which it is largest, and dropping that
+ * coordinate projects the polygon onto a plane where it keeps its shape up
+ * to an affine map. The projected coordinates are the input numbers
+ * themselves, so every orientation test (uvt__orient2d, exact) is the true
+ * answer for the projected outline: a simple projected outline is always
+ * triangulated exactly, with no triangle outside it and no gap. */
+
+typedef struct obj_ring {
+    double x, y;   /* the projected corner */
+    int prev, next;
+    int convex;    /* sign of the turn at this corner times the winding: 1, 0 or -1 */
+} obj_ring;
+
+static int obj_turn(const obj_ring *r, int i, int s)
+{
+    const obj_ring *a = &r[r[i].prev], *b = &r[i], *c = &r[r[i].next];
+    return s * uvt__orient2d(a->x, a->y, b->x, b->y, c->x, c->y);
+}
+
+static bool obj_same_point(const obj_ring *a, const obj_ring *b)
+{
+    return a->x == b->x && a->y == b->y;
+}
+
+/* Is convex corner i an ear: no reflex or straight corner of the remaining
+ * polygon inside or on its triangle? Corners at the same point as one of
+ * the triangle's (the two ends of a slit or a bridge) do not count. */
+static bool obj_is_ear(const obj_ring *r, int i, int s)
+{
+    const obj_ring *a = &r[r[i].prev], *b = &r[i], *c = &r[r[i].next];
+    int j;
+    for (j = r[c - r].next; j != r[i].prev; j = r[j].next) {
+        const obj_ring *q = &r[j];
+        if (q->convex > 0 || obj_same_point(q, a) || obj_same_point(q, b) || obj_same_point(q, c))
+            continue;
+        if (s * uvt__orient2d(a->x, a->y, b->x, b->y, q->x, q->y) >= 0 &&
+            s * uvt__orient2d(b->x, b->y, c->x, c->y, q->x, q->y) >= 0 &&
+            s * uvt__orient2d(c->x, c->y, a->x, a->y, q->x, q->y) >= 0)
+            return false;
+    }
+    return true;
+}
+
+static uvt_status obj_triangulate(obj_parser *p, size_t nc)
+{
+    const uvt_vec3 *P = p->mesh->positions;
+    const int32_t *C = p->corners;
+    obj_ring *r;
+    double n[3] = {0, 0, 0}, best = -1;
+    int axis = 2, s, cur, left = (int)nc, k;
+    size_t i;
+    uvt_status st = UVT_OK;
+    uvt_vec3 p0 = P[C[0]];
+    for (i = 1; i + 1 < nc; i++) {
+        double ax = (double)P[C[3 * i]].x - p0.x, ay = (double)P[C[3 * i]].y - p0.y,
+               az = (double)P[C[3 * i]].z - p0.z;
+        double bx = (double)P[C[3 * i + 3]].x - p0.x, by = (double)P[C[3 * i + 3]].y - p0.y,
+               bz = (double)P[C[3 * i + 3]].z - p0.z;
+        n[0] += ay * bz - az * by;
+        n[1] += az * bx - ax * bz;
+        n[2] += ax * by - ay * bx;
+    }
+    for (k = 0; k < 3; k++)
+        if (fabs(n[k]) > best) best = fabs(n[k]), axis = k;
+    /* Seen from the side N points to, the outline runs counter-clockwise in
+     * the (x, y), (y, z) or (z, x) plane when N's component is positive. */
+    s = n[axis] < 0 ? -1 : 1;
+    r = malloc(nc * sizeof *r);
+    if (!r) return obj_nomem(p);
+    for (i = 0; i < nc; i++) {
+        uvt_vec3 q = P[C[3 * i]];
+        r[i].x = axis == 0 ? q.y : axis == 1 ? q.z : q.x;
+        r[i].y = axis == 0 ? q.z : axis == 1 ? q.x : q.y;
+        r[i].prev = (int)((i + nc - 1) % nc);
+        r[i].next = (int)((i + 1) % nc);
+    }
+    for (i = 0; i < nc; i++) r[i].convex = obj_turn(r, (int)i, s);
+    cur = 1;
+    while (left > 3 && !st) {
+        int j = cur, pick = -1, steps;
+        /* The first straight corner (its triangle has no area, and cutting
+         * it leaves the same outline) or convex ear from cur on; cur moves
+         * on to the next corner after a cut, so a convex polygon becomes the
+         * fan (1 2 3) (1 3 4) ... of its first corner. */
+        for (steps = 0; steps < left && pick < 0; steps++, j = r[j].next)
+            if (r[j].convex == 0 || (r[j].convex > 0 && obj_is_ear(r, j, s))) pick = j;
+        /* No ear: the outline is not simple (it crosses or overlaps
+         * itself). Cut the first convex corner, else cur; every cut still
+         * uses only the polygon's corners and removes one of them. */
+        for (steps = 0, j = cur; pick < 0 && steps < left; steps++, j = r[j].next)
+            if (r[j].convex > 0) pick = j;
+        if (pick < 0) pick = cur;
+        st = obj_push_face(p, &C[3 * r[pick].prev], &C[3 * pick], &C[3 * r[pick].next], NULL);
+        r[r[pick].prev].next = r[pick].next;
+        r[r[pick].next].prev = r[pick].prev;
+        left--;
+        cur = r[pick].next;
+        r[r[pick].prev].convex = obj_turn(r, r[pick].prev, s);
+        r[cur].convex = obj_turn(r, cur, s);
+    }
+    if (!st) st = obj_push_face(p, &C[3 * r[cur].prev], &C[3 * cur], &C[3 * r[cur].next], NULL);
+    free(r);
+    return st;
+}
+
 static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line, const char *s,
                            const char *e)
 {
     uvt_mesh *m = p->mesh;
-    size_t nc = 0, k;
+    size_t nc = 0;
     bool has_vt = false, has_vn = false;
     uvt_status st;
     for (;;) {
@@ -277,15 +398,13 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
     if (nc < 3)
         return obj_fail(p, UVT_ERR_FORMAT, kw->col, "a face needs at least 3 corners, got %lu",
                         (unsigned long)nc);
+    if (nc > (size_t)UVT_OBJ_MAX_CORNERS)
+        return obj_fail(p, UVT_ERR_LIMIT, kw->col, "a face has more than %d corners",
+                        UVT_OBJ_MAX_CORNERS);
     if (nc <= 4)
         return obj_push_face(p, &p->corners[0], &p->corners[3], &p->corners[6],
                              nc == 4 ? &p->corners[9] : NULL);
-    /* A fan about the first corner: (c1, ck, ck+1), k = 2 .. nc-1. */
-    for (k = 1; k + 1 < nc; k++) {
-        st = obj_push_face(p, &p->corners[0], &p->corners[3 * k], &p->corners[3 * k + 3], NULL);
-        if (st) return st;
-    }
-    return UVT_OK;
+    return obj_triangulate(p, nc);
 }
 
 static bool obj_keyword_char(char c)

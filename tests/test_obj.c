@@ -1,5 +1,6 @@
-/* test_obj.c - the OBJ reader: every face form, relative indices, fan
- * splitting, quads kept as quads, line endings, every error with its
+/* test_obj.c - the OBJ reader: every face form, relative indices, ear
+ * clipping of polygons against an exact point-in-polygon count, quads kept
+ * as quads, line endings, every error with its
  * status, line, column and message, and the two Spot meshes checked against
  * an independent count of their lines; uvt_mesh_compute_normals on a flat
  * grid, a cube, a tessellated sphere, a skew quad and degenerate faces,
@@ -18,6 +19,7 @@
 #include "check.h"
 #include "testutil.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/triangle.h"
 
 static uvt_status parse(const char *text, uvt_mesh *m, uvt_diag *d)
 {
@@ -930,11 +932,331 @@ static void test_mutations(void)
     CHECK(ok > 0 && failed > 0);
 }
 
+/* ---- Polygons: ear clipping against an exact point-in-polygon count ----
+ *
+ * Each polygon is written as one OBJ face "f 1/1 2/2 ... k/k" (so a
+ * triangle corner's vt must equal its v), read back, and checked:
+ *   - k - 2 triangles, each of three distinct corners of the polygon, with
+ *     the corner's own vt;
+ *   - the triangles' areas (binary128, from the positions as read) add up to
+ *     the polygon's shoelace area, and each triangle winds like the polygon,
+ *     so none overlaps another or sticks out;
+ *   - a G x G grid of rays cast straight down with uvt_triangle_hit onto
+ *     the triangles, against the even-odd crossing number of the outline in
+ *     binary128: no point outside the polygon is hit, no point inside is
+ *     missed, no point is hit twice, except within 1e-9 (relative) of an
+ *     edge of the outline or of a triangle. */
+typedef struct poly2 {
+    double x[600], y[600];
+    int k;
+} poly2;
+
+static void poly_add(poly2 *pg, double x, double y)
+{
+    pg->x[pg->k] = x;
+    pg->y[pg->k] = y;
+    pg->k++;
+}
+
+/* Distance from (px, py) to the segment a b (only to keep grid points off
+ * the edges, so double suffices). */
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+{
+    double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy, t = 0, ex, ey;
+    if (l2 > 0) t = ((px - ax) * dx + (py - ay) * dy) / l2;
+    if (t < 0) t = 0;
+    if (t > 1) t = 1;
+    ex = px - (ax + t * dx);
+    ey = py - (ay + t * dy);
+    return sqrt(ex * ex + ey * ey);
+}
+
+/* even-odd crossing number of the outline (qx, qy)[0..k) */
+static bool crossing_inside(const __float128 *qx, const __float128 *qy, int k, __float128 px,
+                            __float128 py)
+{
+    bool in = false;
+    int i, j;
+    for (i = 0, j = k - 1; i < k; j = i++) {
+        if ((qy[i] > py) != (qy[j] > py)) {
+            __float128 c = (qx[j] - qx[i]) * (py - qy[i]) - (px - qx[i]) * (qy[j] - qy[i]);
+            if ((c > 0) == (qy[j] > qy[i])) in = !in;
+        }
+    }
+    return in;
+}
+
+/* How the polygon is placed in 3D: 0 in z = 0; 1 in the plane y = z
+ * (the projection axis is a tie, broken to y, which mirrors the outline);
+ * 2 in z = 0 with every corner lifted by a small pseudo-random amount
+ * (non-planar). The grid test uses (x, y) of the positions as read. */
+static void check_polygon(const char *name, const poly2 *pg, int place, bool reverse)
+{
+    enum { G = 128 };
+    static __float128 qx[600], qy[600];
+    char *text, *s;
+    uvt_mesh m;
+    uvt_diag d;
+    int i, k = pg->k;
+    size_t f;
+    long out_hit = 0, in_missed = 0, twice = 0, near = 0, inside = 0;
+    __float128 area_poly = 0, area_tri = 0, minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30,
+               size;
+    bool faces_ok = true, winding_ok = true;
+    text = malloc((size_t)k * 120 + 64);
+    if (!text) return;
+    s = text;
+    for (i = 0; i < k; i++) {
+        int j = reverse ? k - 1 - i : i;
+        double z = place == 1 ? pg->y[j] : place == 2 ? 1e-3 * sin(7.0 * j) : 0;
+        s += sprintf(s, "v %.17g %.17g %.17g\nvt %d 0\n", pg->x[j], pg->y[j], z, j);
+    }
+    s += sprintf(s, "f");
+    for (i = 0; i < k; i++) s += sprintf(s, " %d/%d", i + 1, i + 1);
+    s += sprintf(s, "\n");
+    CHECK_INT(parse(text, &m, &d), UVT_OK);
+    free(text);
+    CHECK_INT(m.n_faces, k - 2);
+    if (m.n_faces != (size_t)(k - 2)) {
+        uvt_mesh_free(&m);
+        return;
+    }
+    for (i = 0; i < k; i++) {
+        qx[i] = m.positions[i].x;
+        qy[i] = m.positions[i].y;
+        if (qx[i] < minx) minx = qx[i];
+        if (qx[i] > maxx) maxx = qx[i];
+        if (qy[i] < miny) miny = qy[i];
+        if (qy[i] > maxy) maxy = qy[i];
+    }
+    size = maxx - minx > maxy - miny ? maxx - minx : maxy - miny;
+    for (i = 0; i < k; i++) {
+        int j = (i + 1) % k;
+        area_poly += qx[i] * qy[j] - qx[j] * qy[i];
+    }
+    for (f = 0; f < m.n_faces; f++) {
+        const uvt_face *fc = &m.faces[f];
+        int a = fc->v[0], b = fc->v[1], c = fc->v[2];
+        __float128 ar;
+        if (fc->n != 3 || a == b || b == c || a == c || fc->vt[0] != a || fc->vt[1] != b ||
+            fc->vt[2] != c || a < 0 || b < 0 || c < 0 || a >= k || b >= k || c >= k) {
+            faces_ok = false;
+            continue;
+        }
+        ar = (qx[b] - qx[a]) * (qy[c] - qy[a]) - (qx[c] - qx[a]) * (qy[b] - qy[a]);
+        if ((ar < 0 && area_poly > 0) || (ar > 0 && area_poly < 0)) winding_ok = false;
+        area_tri += ar;
+    }
+    CHECK(faces_ok);
+    CHECK(winding_ok);
+    CHECK(fabsq(area_tri - area_poly) <= 1e-24 * size * size);
+    for (i = 0; i < G * G; i++) {
+        __float128 px = minx + (maxx - minx) * ((i % G) + 0.5 + 0.1234567 * sin(i)) / G;
+        __float128 py = miny + (maxy - miny) * ((i / G) + 0.5 + 0.1234567 * cos(i)) / G;
+        double dmin = 1e30;
+        bool in = crossing_inside(qx, qy, k, px, py);
+        int hits = 0, j;
+        uvt_ray ray;
+        for (j = 0; j < k; j++) {
+            double dd = seg_dist((double)px, (double)py, (double)qx[j], (double)qy[j],
+                                 (double)qx[(j + 1) % k], (double)qy[(j + 1) % k]);
+            if (dd < dmin) dmin = dd;
+        }
+        for (f = 0; f < m.n_faces; f++) {
+            const uvt_face *fc = &m.faces[f];
+            uvt_triangle tri;
+            for (j = 0; j < 3; j++) {
+                int a = fc->v[j], b = fc->v[(j + 1) % 3];
+                double dd = seg_dist((double)px, (double)py, (double)qx[a], (double)qy[a],
+                                     (double)qx[b], (double)qy[b]);
+                if (dd < dmin) dmin = dd;
+                /* the triangle flattened into z = 0 (positions as read) */
+                tri.p[j] = uvt_v3(m.positions[a].x, m.positions[a].y, 0);
+            }
+            ray.origin = uvt_v3((uvt_real)px, (uvt_real)py, 1);
+            ray.dir = uvt_v3(0, 0, -1);
+            if (uvt_triangle_hit(tri, ray, 0, 10, NULL)) hits++;
+        }
+        if (dmin <= 1e-9 * (double)size) {
+            near++;
+            continue;
+        }
+        inside += in;
+        if (hits && !in) out_hit++;
+        if (!hits && in) in_missed++;
+        if (hits > 1) twice++;
+    }
+    printf("  %-28s %3d corners: %ld of %d points inside, outside but hit %ld, inside but missed %ld,"
+           " hit twice %ld (%ld on edges)\n",
+           name, k, inside, G * G, out_hit, in_missed, twice, near);
+    CHECK_INT(out_hit, 0);
+    CHECK_INT(in_missed, 0);
+    CHECK_INT(twice, 0);
+    CHECK(inside > G * G / 50);
+    uvt_mesh_free(&m);
+}
+
+static void test_polygons(void)
+{
+    static poly2 pg;
+    int i, place;
+    const double pi = 3.14159265358979323846;
+    printf("polygons (%s):\n", UVT_REAL_NAME);
+    for (place = 0; place < 3; place++) {
+        static const char *const where[3] = {"z = 0", "plane y = z", "non-planar"};
+        char name[80];
+        int rev;
+        for (rev = 0; rev < 2; rev++) {
+            const char *o = rev ? "cw" : "ccw";
+            /* a ring with a slit: 33 corners out, 33 back (66) */
+            pg.k = 0;
+            for (i = 0; i <= 32; i++) {
+                double a = 0.05 + (2 * pi - 0.1) * i / 32;
+                poly_add(&pg, cos(a), sin(a));
+            }
+            for (i = 32; i >= 0; i--) {
+                double a = 0.05 + (2 * pi - 0.1) * i / 32;
+                poly_add(&pg, 0.5 * cos(a), 0.5 * sin(a));
+            }
+            sprintf(name, "ring with slit, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a 12-point star */
+            pg.k = 0;
+            for (i = 0; i < 24; i++) {
+                double a = pi * i / 12, r = i % 2 ? 0.25 : 1;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            sprintf(name, "star, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a comb of 16 teeth on a bar */
+            pg.k = 0;
+            poly_add(&pg, 0, 0);
+            poly_add(&pg, 16, 0);
+            for (i = 15; i >= 0; i--) {
+                poly_add(&pg, i + 1, 3);
+                poly_add(&pg, i + 0.5, 3);
+                poly_add(&pg, i + 0.5, 0.5);
+                poly_add(&pg, i, 0.5);
+            }
+            pg.k--; /* the last (0, 0.5) becomes the bar's corner */
+            poly_add(&pg, 0, 3);
+            sprintf(name, "comb, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a spiral arm two turns long, 0.06 wide */
+            pg.k = 0;
+            for (i = 0; i <= 100; i++) {
+                double a = 4 * pi * i / 100, r = 0.2 + 0.15 * a;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            for (i = 100; i >= 0; i--) {
+                double a = 4 * pi * i / 100, r = 0.14 + 0.15 * a;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            sprintf(name, "spiral, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+        }
+    }
+}
+
+/* Polygons with no simple outline still give k - 2 triangles of their own
+ * corners; collinear and repeated corners give zero-area triangles; a face
+ * of more than UVT_OBJ_MAX_CORNERS corners is refused. */
+static void test_polygons_degenerate(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    size_t f;
+    char *text, *s;
+    int i, n;
+    clock_t t0;
+    /* the pentagram 1 3 5 2 4 of a regular pentagon crosses itself 5 times */
+    const char *star5 = "v 1 0 0\nv 0.309 0.951 0\nv -0.809 0.588 0\nv -0.809 -0.588 0\n"
+                        "v 0.309 -0.951 0\nf 1 3 5 2 4\n";
+    /* five corners on one line, and a square with every corner repeated */
+    const char *line5 = "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nv 4 0 0\nf 1 2 3 4 5\n";
+    const char *rep = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 1 2 2 3 3 4 4\n";
+    /* obj.h's worked example: the square [0,2]^2 with a notch */
+    CHECK_INT(parse("v 2 0 0\nv 1 1 0\nv 2 2 0\nv 0 2 0\nv 0 0 0\nf 1 2 3 4 5\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    if (m.n_faces == 3) {
+        check_face(&m.faces[0], 3, 1, 2, 3, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        check_face(&m.faces[1], 3, 1, 3, 4, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        check_face(&m.faces[2], 3, 1, 4, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse(star5, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    for (f = 0; f < m.n_faces; f++) {
+        CHECK_INT(m.faces[f].n, 3);
+        CHECK(m.faces[f].v[0] != m.faces[f].v[1] && m.faces[f].v[1] != m.faces[f].v[2] &&
+              m.faces[f].v[0] != m.faces[f].v[2]);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse(line5, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    uvt_mesh_free(&m);
+    /* the repeated square: 6 triangles, of which exactly two have area
+     * (together the unit square) */
+    CHECK_INT(parse(rep, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 6);
+    {
+        double area = 0;
+        int with_area = 0;
+        for (f = 0; f < m.n_faces; f++) {
+            uvt_vec3 a = m.positions[m.faces[f].v[0]], b = m.positions[m.faces[f].v[1]],
+                     c = m.positions[m.faces[f].v[2]];
+            double ar = 0.5 * ((double)(b.x - a.x) * (c.y - a.y) - (double)(c.x - a.x) * (b.y - a.y));
+            if (ar != 0) with_area++;
+            area += ar;
+        }
+        CHECK_INT(with_area, 2);
+        CHECK_NEAR(area, 1, 0);
+    }
+    uvt_mesh_free(&m);
+    /* the biggest face allowed: a comb of 1023 teeth, 4094 corners, then
+     * one corner too many */
+    text = malloc(64 * 4200);
+    if (!text) return;
+    for (n = 0; n < 2; n++) {
+        int teeth = 1023, k = 0;
+        s = text;
+        s += sprintf(s, "v 0 0 0\nv %d 0 0\n", teeth);
+        k = 2;
+        for (i = teeth - 1; i >= 0; i--) {
+            s += sprintf(s, "v %d 3 0\nv %d.5 3 0\nv %d.5 0.5 0\nv %d 0.5 0\n", i + 1, i, i, i);
+            k += 4;
+        }
+        s += sprintf(s, "v -1 0.5 0\n");
+        k++;
+        if (n) s += sprintf(s, "v -1 0.25 0\nv -1 0.125 0\n"), k += 2;
+        s += sprintf(s, "f");
+        for (i = 1; i <= k; i++) s += sprintf(s, " %d", i);
+        s += sprintf(s, "\n");
+        t0 = clock();
+        if (!n) {
+            CHECK_INT(k, 4095);
+            CHECK_INT(parse(text, &m, &d), UVT_OK);
+            CHECK_INT(m.n_faces, (size_t)k - 2);
+            printf("  comb of %d corners triangulated in %.1f ms\n", k,
+                   1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
+        } else {
+            CHECK_INT(k, 4097);
+            CHECK_INT(parse(text, &m, &d), UVT_ERR_LIMIT);
+            CHECK(strstr(d.message, "more than 4096 corners") != NULL);
+            CHECK_INT(d.line, k + 1);
+        }
+        uvt_mesh_free(&m);
+    }
+    free(text);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
     test_forms();
     test_relative_and_fan();
+    test_polygons();
+    test_polygons_degenerate();
     test_layout();
     test_numbers();
     test_errors();

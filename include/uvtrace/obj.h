@@ -12,9 +12,38 @@
  * Indices start at 1; a negative index counts back from the newest element
  * defined so far (-1 is the last one). Only elements defined above the face
  * may be referenced. All corners of a face carry a vt, or none does; the
- * same for vn. Triangles and quads are kept as they are (uvt_face.n = 3 or
- * 4; a quad is traced as the bilinear patch p0 p1 p2 p3 in file order);
- * a face of k >= 5 corners becomes the k - 2 triangles (c1, ci, ci+1).
+ * same for vn. Triangles are kept as they are; quads too (uvt_face.n = 4,
+ * traced as the bilinear patch p0 p1 p2 p3 in file order), except planar
+ * quads that are not convex, which are split (uvt_mesh_split_quads below).
+ *
+ * POLYGONS. A face of k >= 5 corners (at most UVT_OBJ_MAX_CORNERS) becomes
+ * k - 2 triangles by ear clipping, each made of three of its corners with
+ * their own vt and vn, wound like the polygon. The polygon is projected
+ * along the largest component of its Newell normal (the sum of
+ * (p_i - p_0) x (p_i+1 - p_0): twice its vector area) by dropping that
+ * coordinate, and every turn is decided by an exact orientation test on the
+ * projected coordinates, so:
+ *   - a simple polygon (planar or not, convex or not) is covered exactly:
+ *     no triangle reaches outside its projected outline, none overlaps
+ *     another, no gap; a ring cut open by a slit, stars, combs and spirals
+ *     are tested against an exact point-in-polygon count
+ *     (tests/test_obj.c). A convex polygon gives the fan of its first
+ *     corner, (c1 c2 c3) (c1 c3 c4) ...;
+ *   - a non-planar polygon is triangulated as its projection is: the
+ *     triangles join its corners, so they follow the surface only as well
+ *     as its corners do;
+ *   - corners on a straight line or repeated give zero-area triangles
+ *     (never hit), so the count stays k - 2;
+ *   - a self-intersecting or self-overlapping outline (a pentagram written
+ *     1 3 5 2 4, a figure eight) has no ear to find at some point; then the
+ *     first convex corner (else any) is cut. The result is still k - 2
+ *     triangles of the polygon's own corners, but which of the overlapping
+ *     regions they cover is not specified.
+ *   v 2 0 0 / v 1 1 0 / v 2 2 0 / v 0 2 0 / v 0 0 0 / f 1 2 3 4 5 (the
+ *   square [0,2]^2 with the notch (2 0) (1 1) (2 2) cut out of it):
+ *   -> (2 3 4) (2 4 5) (2 5 1): three triangles of area 1 about the notch's
+ *   corner (1 1), together the polygon's area 3; a fan about corner 1
+ *   would have begun with (1 2 3), the notch itself.
  *
  *   v 0 0 0 / v 1 0 0 / v 1 1 0 / v 0 1 0 / f 1 2 3 4
  *     -> one face, n = 4, v = {0, 1, 2, 3}, vt = vn = {-1, -1, -1, -1}
@@ -46,6 +75,7 @@ extern "C" {
 /* Limits, checked before memory is allocated. */
 #define UVT_OBJ_MAX_ELEMENTS (1L << 26) /* of each of v, vt, vn, and faces */
 #define UVT_OBJ_MAX_LINE 65536          /* bytes per line, without the EOL */
+#define UVT_OBJ_MAX_CORNERS 4096        /* corners per face */
 #define UVT_OBJ_MAX_FILE 2147483647L    /* bytes per file */
 
 /* Reads the OBJ file at path into *mesh (mesh->material = -1). Status
