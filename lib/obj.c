@@ -16,6 +16,7 @@
 #include "robust.h"
 #include "text.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/quad.h"
 
 typedef struct obj_parser {
     const char *name;
@@ -545,6 +546,12 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
     mesh->uvs = obj_shrink(mesh->uvs, mesh->n_uvs, sizeof *mesh->uvs);
     mesh->normals = obj_shrink(mesh->normals, mesh->n_normals, sizeof *mesh->normals);
     mesh->faces = obj_shrink(mesh->faces, mesh->n_faces, sizeof *mesh->faces);
+    st = uvt_mesh_split_quads(mesh);
+    if (st) {
+        uvt_mesh_free(mesh);
+        return uvt__fail(diag, st, name, 0, 0, "%s while splitting folded quads",
+                         st == UVT_ERR_LIMIT ? "too many faces or vertices" : "out of memory");
+    }
     return UVT_OK;
 }
 
@@ -563,6 +570,143 @@ uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag)
     st = uvt_mesh_parse_obj(buf, len, path, mesh, diag);
     free(buf);
     return st;
+}
+
+/* ---- Folded quads (uvt_quad_classify) become two triangles --------------- */
+
+static bool obj_mesh_valid(const uvt_mesh *m)
+{
+    size_t i;
+    int k;
+    if ((m->n_positions && !m->positions) || (m->n_faces && !m->faces) ||
+        (m->n_uvs && !m->uvs) || (m->n_normals && !m->normals))
+        return false;
+    for (i = 0; i < m->n_faces; i++) {
+        const uvt_face *f = &m->faces[i];
+        if (f->n != 3 && f->n != 4) return false;
+        for (k = 0; k < f->n; k++) {
+            if (f->v[k] < 0 || (size_t)f->v[k] >= m->n_positions) return false;
+            if (f->vt[0] >= 0 && (f->vt[k] < 0 || (size_t)f->vt[k] >= m->n_uvs)) return false;
+            if (f->vn[0] >= 0 && (f->vn[k] < 0 || (size_t)f->vn[k] >= m->n_normals)) return false;
+        }
+    }
+    return true;
+}
+
+static uvt_quad obj_face_quad(const uvt_mesh *m, const uvt_face *f)
+{
+    uvt_quad q;
+    int k;
+    for (k = 0; k < 4; k++) q.p[k] = m->positions[f->v[k]];
+    return q;
+}
+
+/* Grows a copy of arr (count elements) by extra; NULL on failure. */
+static void *obj_copy_grow(const void *arr, size_t count, size_t extra, size_t elem)
+{
+    size_t bytes;
+    void *q;
+    if (!uvt__mul_size(count + extra, elem, &bytes) || bytes == 0) return NULL;
+    q = malloc(bytes);
+    if (q && count) memcpy(q, arr, count * elem);
+    return q;
+}
+
+/* Face f's corners a, b, c (0..3 of the quad, or 4 for the crossing X). */
+static uvt_face obj_tri(const uvt_face *f, const int *c, int32_t xv, int32_t xt, int32_t xn)
+{
+    uvt_face t;
+    int k;
+    t.n = 3;
+    for (k = 0; k < 4; k++) {
+        int j = k < 3 ? c[k] : -1;
+        t.v[k] = j < 0 ? -1 : j == 4 ? xv : f->v[j];
+        t.vt[k] = j < 0 || f->vt[0] < 0 ? -1 : j == 4 ? xt : f->vt[j];
+        t.vn[k] = j < 0 || f->vn[0] < 0 ? -1 : j == 4 ? xn : f->vn[j];
+    }
+    return t;
+}
+
+uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
+{
+    size_t i, nf = 0, nx = 0, nxt = 0, nxn = 0, extra = 0;
+    uvt_face *faces;
+    uvt_vec3 *pos = NULL, *nrm = NULL;
+    uvt_vec2 *uvs = NULL;
+    if (!mesh || !obj_mesh_valid(mesh)) return UVT_ERR_ARG;
+    for (i = 0; i < mesh->n_faces; i++) {
+        const uvt_face *f = &mesh->faces[i];
+        uvt_quad_shape sh;
+        if (f->n != 4) continue;
+        sh = uvt_quad_classify(obj_face_quad(mesh, f), NULL, NULL);
+        if (sh == UVT_QUAD_PATCH) continue;
+        extra++;
+        if (sh == UVT_QUAD_BOWTIE) {
+            nx++;
+            nxt += f->vt[0] >= 0;
+            nxn += f->vn[0] >= 0;
+        }
+    }
+    if (!extra) return UVT_OK;
+    if (mesh->n_faces + extra > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_positions + nx > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_uvs + nxt > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_normals + nxn > (size_t)UVT_OBJ_MAX_ELEMENTS)
+        return UVT_ERR_LIMIT;
+    faces = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *faces);
+    if (nx) pos = obj_copy_grow(mesh->positions, mesh->n_positions, nx, sizeof *pos);
+    if (nxt) uvs = obj_copy_grow(mesh->uvs, mesh->n_uvs, nxt, sizeof *uvs);
+    if (nxn) nrm = obj_copy_grow(mesh->normals, mesh->n_normals, nxn, sizeof *nrm);
+    if (!faces || (nx && !pos) || (nxt && !uvs) || (nxn && !nrm)) {
+        free(faces);
+        free(pos);
+        free(uvs);
+        free(nrm);
+        return UVT_ERR_NOMEM;
+    }
+    /* Nothing fails from here on: the grown copies replace the arrays. */
+    if (pos) free(mesh->positions), mesh->positions = pos;
+    if (uvs) free(mesh->uvs), mesh->uvs = uvs;
+    if (nrm) free(mesh->normals), mesh->normals = nrm;
+    for (i = 0; i < mesh->n_faces; i++) {
+        const uvt_face *f = &mesh->faces[i];
+        uvt_quad_shape sh = UVT_QUAD_PATCH;
+        int k = 0;
+        uvt_real tau = 0;
+        if (f->n == 4) sh = uvt_quad_classify(obj_face_quad(mesh, f), &k, &tau);
+        if (sh == UVT_QUAD_DART) {
+            int c1[3], c2[3];
+            c1[0] = k, c1[1] = (k + 1) & 3, c1[2] = (k + 2) & 3;
+            c2[0] = (k + 2) & 3, c2[1] = (k + 3) & 3, c2[2] = k;
+            faces[nf++] = obj_tri(f, c1, -1, -1, -1);
+            faces[nf++] = obj_tri(f, c2, -1, -1, -1);
+        } else if (sh == UVT_QUAD_BOWTIE) {
+            int a = (k + 1) & 3, b = (k + 2) & 3, c1[3], c2[3];
+            int32_t xv = (int32_t)mesh->n_positions, xt = -1, xn = -1;
+            mesh->positions[mesh->n_positions++] =
+                uvt_v3_lerp(mesh->positions[f->v[a]], mesh->positions[f->v[b]], tau);
+            if (f->vt[0] >= 0) {
+                xt = (int32_t)mesh->n_uvs;
+                mesh->uvs[mesh->n_uvs++] =
+                    uvt_v2_lerp(mesh->uvs[f->vt[a]], mesh->uvs[f->vt[b]], tau);
+            }
+            if (f->vn[0] >= 0) {
+                xn = (int32_t)mesh->n_normals;
+                mesh->normals[mesh->n_normals++] =
+                    uvt_v3_lerp(mesh->normals[f->vn[a]], mesh->normals[f->vn[b]], tau);
+            }
+            c1[0] = k, c1[1] = a, c1[2] = 4;
+            c2[0] = 4, c2[1] = b, c2[2] = (k + 3) & 3;
+            faces[nf++] = obj_tri(f, c1, xv, xt, xn);
+            faces[nf++] = obj_tri(f, c2, xv, xt, xn);
+        } else {
+            faces[nf++] = *f;
+        }
+    }
+    free(mesh->faces);
+    mesh->faces = faces;
+    mesh->n_faces = nf;
+    return UVT_OK;
 }
 
 /* ---- Smooth vertex normals ---------------------------------------------

@@ -8,6 +8,7 @@
  */
 #include <math.h>
 
+#include "robust.h"
 #include "uvtrace/quad.h"
 
 static bool real_is_finite(uvt_real x) { return x - x == 0; }
@@ -341,4 +342,95 @@ uvt_vec2 uvt_quad_interp2(uvt_vec2 ab, const uvt_vec2 v[4])
 uvt_vec3 uvt_quad_interp3(uvt_vec2 ab, const uvt_vec3 v[4])
 {
     return uvt_v3_lerp(uvt_v3_lerp(v[0], v[1], ab.x), uvt_v3_lerp(v[3], v[2], ab.x), ab.y);
+}
+
+/* ---- Which quads are patches (quad.h) ------------------------------------ */
+
+typedef struct quad_d3 {
+    double x, y, z;
+} quad_d3;
+
+static quad_d3 d3_sub(uvt_vec3 a, uvt_vec3 b)
+{
+    quad_d3 r;
+    r.x = (double)a.x - b.x;
+    r.y = (double)a.y - b.y;
+    r.z = (double)a.z - b.z;
+    return r;
+}
+
+static quad_d3 d3_cross(quad_d3 a, quad_d3 b)
+{
+    quad_d3 r;
+    r.x = a.y * b.z - a.z * b.y;
+    r.y = a.z * b.x - a.x * b.z;
+    r.z = a.x * b.y - a.y * b.x;
+    return r;
+}
+
+static double d3_dot(quad_d3 a, quad_d3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+uvt_quad_shape uvt_quad_classify(uvt_quad q, int *corner, uvt_real *tau)
+{
+    double px[4], py[4], big = 0, m = 0, det, len;
+    quad_d3 nrm[5], n;
+    int o[4], pos = 0, neg = 0, k, axis, best = 0;
+    for (k = 0; k < 4; k++) {
+        if (!uvt_v3_is_finite(q.p[k])) return UVT_QUAD_PATCH;
+        if (fabs((double)q.p[k].x) > m) m = fabs((double)q.p[k].x);
+        if (fabs((double)q.p[k].y) > m) m = fabs((double)q.p[k].y);
+        if (fabs((double)q.p[k].z) > m) m = fabs((double)q.p[k].z);
+    }
+    /* The vector area and the four corner normals (next - p) x (prev - p);
+     * the longest stands for the plane's normal. */
+    nrm[4] = d3_cross(d3_sub(q.p[2], q.p[0]), d3_sub(q.p[3], q.p[1]));
+    for (k = 0; k < 4; k++)
+        nrm[k] = d3_cross(d3_sub(q.p[(k + 1) & 3], q.p[k]), d3_sub(q.p[(k + 3) & 3], q.p[k]));
+    for (k = 0; k < 5; k++)
+        if (d3_dot(nrm[k], nrm[k]) > big) big = d3_dot(nrm[k], nrm[k]), best = k;
+    if (!(big > 0)) return UVT_QUAD_PATCH; /* collapsed to a line or a point */
+    n = nrm[best];
+    len = sqrt(big);
+    det = d3_dot(d3_sub(q.p[1], q.p[0]),
+                 d3_cross(d3_sub(q.p[2], q.p[0]), d3_sub(q.p[3], q.p[0])));
+    if (!(fabs(det) <= 64 * (double)UVT_REAL_EPSILON * m * len)) return UVT_QUAD_PATCH;
+    axis = fabs(n.x) >= fabs(n.y) && fabs(n.x) >= fabs(n.z) ? 0 : fabs(n.y) >= fabs(n.z) ? 1 : 2;
+    for (k = 0; k < 4; k++) {
+        uvt_vec3 c = q.p[k];
+        px[k] = axis == 0 ? c.y : axis == 1 ? c.z : c.x;
+        py[k] = axis == 0 ? c.z : axis == 1 ? c.x : c.y;
+    }
+    for (k = 0; k < 4; k++) {
+        int a = (k + 3) & 3, b = (k + 1) & 3;
+        o[k] = uvt__orient2d(px[a], py[a], px[k], py[k], px[b], py[b]);
+        pos += o[k] > 0;
+        neg += o[k] < 0;
+    }
+    if (!pos || !neg) return UVT_QUAD_PATCH;
+    if ((pos == 1 && neg >= 2) || (neg == 1 && pos >= 2)) {
+        int odd = pos == 1 ? 1 : -1;
+        for (k = 0; k < 4 && o[k] != odd; k++) {
+        }
+        if (corner) *corner = k;
+        return UVT_QUAD_DART;
+    }
+    if (pos == 2 && neg == 2) {
+        int a, b, c, d;
+        double ex, ey, fx, fy, den, t;
+        k = o[0] == o[1] ? 0 : o[1] == o[2] ? 1 : -1;
+        if (k < 0) return UVT_QUAD_PATCH;
+        /* X on p_k+1 p_k+2 and on p_k+3 p_k:
+         * tau = cross(p_k+3 - p_k+1, p_k - p_k+3) / cross(p_k+2 - p_k+1, p_k - p_k+3). */
+        a = (k + 1) & 3, b = (k + 2) & 3, c = (k + 3) & 3, d = k;
+        ex = px[b] - px[a], ey = py[b] - py[a];
+        fx = px[d] - px[c], fy = py[d] - py[c];
+        den = ex * fy - ey * fx;
+        t = den != 0 ? ((px[c] - px[a]) * fy - (py[c] - py[a]) * fx) / den : 0.5;
+        if (!(t >= 0)) t = 0;
+        if (t > 1) t = 1;
+        if (corner) *corner = k;
+        if (tau) *tau = (uvt_real)t;
+        return UVT_QUAD_BOWTIE;
+    }
+    return UVT_QUAD_PATCH;
 }

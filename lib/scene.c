@@ -224,6 +224,7 @@ uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh mesh)
         return UVT_ERR_ARG;
     }
     st = sc_check_mesh(scene, &mesh);
+    if (!st) st = uvt_mesh_split_quads(&mesh); /* darts and bow-ties: two triangles */
     if (!st) st = sc_reserve((void **)&scene->meshes, scene->n_meshes, sizeof *scene->meshes);
     if (st) {
         uvt_mesh_free(&mesh);

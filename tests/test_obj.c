@@ -1250,6 +1250,70 @@ static void test_polygons_degenerate(void)
     free(text);
 }
 
+/* Folded quads are split by the reader and by uvt_scene_add_mesh (obj.h's
+ * worked examples); convex ones are kept. */
+static void test_split_quads(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    uvt_scene sc;
+    int mat;
+    CHECK_INT(parse("v 0 0 0\nv 2 1 0\nv 0.5 0.5 0\nv 1 2 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                    "f 1/1 2/2 3/3 4/4\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 2);
+    if (m.n_faces == 2) {
+        check_face(&m.faces[0], 3, 2, 3, 0, -1, 2, 3, 0, -1, -1, -1, -1, -1);
+        check_face(&m.faces[1], 3, 0, 1, 2, -1, 0, 1, 2, -1, -1, -1, -1, -1);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                    "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf 1 2 4 3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    CHECK_INT(m.n_positions, 5);
+    CHECK_INT(m.n_uvs, 5);
+    CHECK_INT(m.n_normals, 2);
+    if (m.n_faces == 3 && m.n_positions == 5 && m.n_uvs == 5) {
+        check_face(&m.faces[0], 3, 0, 1, 4, -1, 0, 1, 4, -1, 0, 0, 1, -1);
+        check_face(&m.faces[1], 3, 4, 2, 3, -1, 4, 2, 3, -1, 1, 0, 0, -1);
+        check_face(&m.faces[2], 4, 0, 1, 3, 2, -1, -1, -1, -1, -1, -1, -1, -1);
+        CHECK(m.positions[4].x == UVT_R(0.5) && m.positions[4].y == UVT_R(0.5) && m.positions[4].z == 0);
+        CHECK(m.uvs[4].x == UVT_R(0.5) && m.uvs[4].y == UVT_R(0.5));
+        CHECK(m.normals[1].z == 1);
+    }
+    /* a second call changes nothing */
+    CHECK_INT(uvt_mesh_split_quads(&m), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    uvt_mesh_free(&m);
+    CHECK_INT(uvt_mesh_split_quads(NULL), UVT_ERR_ARG);
+    /* the C API: a dart handed to uvt_scene_add_mesh */
+    uvt_scene_init(&sc);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &mat), UVT_OK);
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(4 * sizeof *m.positions);
+    m.faces = malloc(sizeof *m.faces);
+    if (m.positions && m.faces) {
+        int k;
+        m.positions[0] = uvt_v3(0, 0, 0);
+        m.positions[1] = uvt_v3(2, 1, 0);
+        m.positions[2] = uvt_v3(UVT_R(0.5), UVT_R(0.5), 0);
+        m.positions[3] = uvt_v3(1, 2, 0);
+        m.n_positions = 4;
+        m.faces[0].n = 4;
+        for (k = 0; k < 4; k++) m.faces[0].v[k] = k, m.faces[0].vt[k] = m.faces[0].vn[k] = -1;
+        m.n_faces = 1;
+        m.material = mat;
+        CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_OK);
+        CHECK_INT(sc.n_meshes, 1);
+        if (sc.n_meshes == 1) {
+            CHECK_INT(sc.meshes[0].n_faces, 2);
+            check_face(&sc.meshes[0].faces[0], 3, 2, 3, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        }
+    } else {
+        uvt_mesh_free(&m);
+    }
+    uvt_scene_free(&sc);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
@@ -1257,6 +1321,7 @@ int main(void)
     test_relative_and_fan();
     test_polygons();
     test_polygons_degenerate();
+    test_split_quads();
     test_layout();
     test_numbers();
     test_errors();

@@ -11,10 +11,14 @@
 #include <quadmath.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "check.h"
 #include "testutil.h"
+#include "uvtrace/obj.h"
 #include "uvtrace/quad.h"
+#include "uvtrace/triangle.h"
 
 typedef __float128 Q;
 typedef struct q3 { Q x, y, z; } q3;
@@ -990,11 +994,188 @@ static void interpolation(void)
     CHECK(worst <= 16 * eps);
 }
 
+/* ---- 4. folded quads: classification and the split, against an exact
+ * point-in-polygon count ----
+ *
+ * A grid of rays straight down onto a planar quad in z = 0: how many hit
+ * outside the outline or miss inside it (the even-odd crossing number of
+ * the four edges, binary128), for the bilinear patch itself and for the
+ * faces uvt_mesh_split_quads makes of it. Points within 1e-9 of an edge
+ * (of the outline or of a triangle) are not counted. */
+static void grid_count(const char *name, uvt_quad q, bool expect_split, bool patch_folds)
+{
+    enum { G = 150 };
+    uvt_mesh m;
+    uvt_face f;
+    long patch_out = 0, patch_in_missed = 0, out = 0, missed = 0, twice = 0, inside = 0;
+    double minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30;
+    int i, k;
+    size_t j;
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(4 * sizeof *m.positions);
+    m.faces = malloc(sizeof *m.faces);
+    if (!m.positions || !m.faces) return;
+    for (k = 0; k < 4; k++) {
+        m.positions[k] = q.p[k];
+        f.v[k] = k;
+        f.vt[k] = f.vn[k] = -1;
+        if (q.p[k].x < minx) minx = q.p[k].x;
+        if (q.p[k].x > maxx) maxx = q.p[k].x;
+        if (q.p[k].y < miny) miny = q.p[k].y;
+        if (q.p[k].y > maxy) maxy = q.p[k].y;
+    }
+    f.n = 4;
+    m.faces[0] = f;
+    m.n_positions = 4;
+    m.n_faces = 1;
+    m.material = -1;
+    CHECK_INT(uvt_mesh_split_quads(&m), UVT_OK);
+    CHECK_INT(m.n_faces, expect_split ? 2 : 1);
+    for (i = 0; i < G * G; i++) {
+        double px = minx - 0.05 + (maxx - minx + 0.1) * ((i % G) + 0.5) / G;
+        double py = miny - 0.05 + (maxy - miny + 0.1) * ((i / G) + 0.5) / G;
+        uvt_ray ray;
+        bool in = false, near = false;
+        int hits = 0, a, b;
+        for (a = 0, b = 3; a < 4; b = a++) {
+            Q ax = q.p[a].x, ay = q.p[a].y, bx = q.p[b].x, by = q.p[b].y;
+            Q ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+            Q t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0, dx, dy;
+            if ((ay > py) != (by > py)) {
+                Q c = (bx - ax) * (py - ay) - (px - ax) * (by - ay);
+                if ((c > 0) == (by > ay)) in = !in;
+            }
+            t = t < 0 ? 0 : t > 1 ? 1 : t;
+            dx = px - (ax + t * ex), dy = py - (ay + t * ey);
+            if (dx * dx + dy * dy < (Q)1e-18) near = true;
+        }
+        ray.origin = uvt_v3(to_real(px), to_real(py), 1);
+        ray.dir = uvt_v3(0, 0, -1);
+        for (j = 0; j < m.n_faces; j++) {
+            const uvt_face *g = &m.faces[j];
+            if (g->n == 4) {
+                uvt_quad gq;
+                for (k = 0; k < 4; k++) gq.p[k] = m.positions[g->v[k]];
+                hits += uvt_quad_hit(gq, ray, 0, 10, NULL);
+            } else {
+                uvt_triangle tri;
+                for (k = 0; k < 3; k++) {
+                    int c0 = g->v[k], c1 = g->v[(k + 1) % 3];
+                    double ex = (double)m.positions[c1].x - m.positions[c0].x;
+                    double ey = (double)m.positions[c1].y - m.positions[c0].y;
+                    double l2 = ex * ex + ey * ey;
+                    double t = l2 > 0 ? ((px - m.positions[c0].x) * ex + (py - m.positions[c0].y) * ey) / l2 : 0;
+                    double dx, dy;
+                    t = t < 0 ? 0 : t > 1 ? 1 : t;
+                    dx = px - (m.positions[c0].x + t * ex), dy = py - (m.positions[c0].y + t * ey);
+                    if (dx * dx + dy * dy < 1e-14) near = true;
+                    tri.p[k] = m.positions[g->v[k]];
+                }
+                hits += uvt_triangle_hit(tri, ray, 0, 10, NULL);
+            }
+        }
+        if (near) continue;
+        inside += in;
+        if (uvt_quad_hit(q, ray, 0, 10, NULL) != in) {
+            if (in) patch_in_missed++;
+            else patch_out++;
+        }
+        if (hits && !in) out++;
+        if (!hits && in) missed++;
+        if (hits > 1) twice++;
+    }
+    printf("  %-24s %ld of %d points inside; as a patch: %ld outside hit, %ld inside missed;"
+           " as built: %ld, %ld, hit twice %ld\n",
+           name, inside, G * G, patch_out, patch_in_missed, out, missed, twice);
+    if (expect_split) {
+        CHECK_INT(out, 0);
+        CHECK_INT(missed, 0);
+        CHECK_INT(twice, 0);
+        if (patch_folds) CHECK(patch_out + patch_in_missed > 0); /* it does fold out */
+    }
+    CHECK(inside > G * G / 20);
+    uvt_mesh_free(&m);
+}
+
+static void folded_quads(void)
+{
+    uvt_quad q;
+    int corner = -7, k;
+    uvt_real tau = -7;
+    printf("folded quads (%s):\n", UVT_REAL_NAME);
+    /* the worked examples of quad.h */
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(1, 1, 0), uvt_v3(0, 1, 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_PATCH);
+    CHECK_INT(corner, -7);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(2, 0, 0), uvt_v3(3, 2, 0), uvt_v3(0, 1, 0));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 1), uvt_v3(1, 1, 0), uvt_v3(0, 1, 1));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(2, 1, 0), uvt_v3(UVT_R(0.5), UVT_R(0.5), 0), uvt_v3(1, 2, 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_DART);
+    CHECK_INT(corner, 2);
+    CHECK(tau == -7);
+    grid_count("dart", q, true, true);
+    /* every corner as the reflex one, both windings */
+    for (k = 0; k < 8; k++) {
+        uvt_quad r;
+        int j;
+        for (j = 0; j < 4; j++) r.p[j] = k < 4 ? q.p[(j + 4 - k) % 4] : q.p[(k - j + 8) % 4];
+        corner = -7;
+        CHECK_INT(uvt_quad_classify(r, &corner, NULL), UVT_QUAD_DART);
+        CHECK_INT(corner, k < 4 ? (2 + k) % 4 : (k - 2 + 8) % 4);
+    }
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(0, 1, 0), uvt_v3(1, 1, 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_BOWTIE);
+    CHECK_INT(corner, 0);
+    CHECK(tau == UVT_R(0.5));
+    /* (its patch x = a (1 - b) + (1 - a) b, y = b covers the outline
+     * |x - 1/2| <= |y - 1/2| exactly, folded along b = 1/2) */
+    grid_count("bow-tie", q, true, false);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(UVT_R(0.25), 1, 0), uvt_v3(1, 0, 0), uvt_v3(UVT_R(0.75), 1, 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_BOWTIE);
+    CHECK_INT(corner, 0); /* p1 p2 crosses p3 p0 */
+    grid_count("bow-tie, uneven", q, true, true);
+    q = quad_make(uvt_v3(UVT_R(0.25), 1, 0), uvt_v3(1, 0, 0), uvt_v3(UVT_R(0.75), 1, 0), uvt_v3(0, 0, 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_BOWTIE);
+    CHECK_INT(corner, 1); /* p2 p3 crosses p0 p1 */
+    grid_count("bow-tie, uneven, k = 1", q, true, true);
+    /* far from the origin, written in decimals (rounded): still planar */
+    q = quad_make(uvt_v3(UVT_R(1000.1), UVT_R(2000.3), 0), uvt_v3(UVT_R(1002.1), UVT_R(2001.3), 0),
+                  uvt_v3(UVT_R(1000.6), UVT_R(2000.8), 0), uvt_v3(UVT_R(1001.1), UVT_R(2002.3), 0));
+    CHECK_INT(uvt_quad_classify(q, &corner, NULL), UVT_QUAD_DART);
+    grid_count("dart, far, decimals", q, true, true);
+    /* the same dart tilted out of z = 0 exactly by z = x - y: still a dart */
+    {
+        uvt_quad t = q;
+        for (k = 0; k < 4; k++) t.p[k].z = UVT_R(0.125) * (t.p[k].x - t.p[k].y);
+        CHECK_INT(uvt_quad_classify(t, &corner, NULL), UVT_QUAD_DART);
+    }
+    /* curved: a bow-tie with p3 lifted, a dart with its reflex corner lifted */
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(0, 1, 0), uvt_v3(1, 1, UVT_R(0.25)));
+    CHECK_INT(uvt_quad_classify(q, &corner, &tau), UVT_QUAD_PATCH);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(2, 1, 0), uvt_v3(UVT_R(0.5), UVT_R(0.5), UVT_R(1e-3)), uvt_v3(1, 2, 0));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    /* convex quads stay patches, also with a straight corner or a collapsed edge */
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(2, 0, 0), uvt_v3(1, 1, 0));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(1, 1, 0), uvt_v3(0, 0, 0));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(3, 0, 0), uvt_v3(2, 2, 0), uvt_v3(UVT_R(0.5), 1, 0));
+    grid_count("convex", q, false, false);
+    /* degenerate and bad input */
+    q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(2, 0, 0), uvt_v3(3, 0, 0));
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+    q.p[2].x = (uvt_real)NAN;
+    CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
+}
+
 int main(void)
 {
     worked_numbers();
     ray_patch_random();
     ray_patch_degenerate();
+    folded_quads();
     two_triangles();
     inverse_bilinear();
     inverse_degenerate();

@@ -91,6 +91,32 @@ uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag);
 uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uvt_mesh *mesh,
                               uvt_diag *diag);
 
+/* Splits every quad face that would fold as a bilinear patch into two
+ * triangles, by the rule of uvt_quad_classify (uvtrace/quad.h): a planar
+ * quad with one reflex corner k (a dart) becomes (k, k+1, k+2) and
+ * (k+2, k+3, k), cut along the diagonal that lies inside; a planar quad
+ * whose edges p_k+1 p_k+2 and p_k+3 p_k cross (a bow-tie) becomes
+ * (k, k+1, X) and (X, k+2, k+3), where X is a new position at the crossing,
+ * lerp(p_k+1, p_k+2, tau), with a new vt (and vn) interpolated along the
+ * same edge when the face has them. Convex and curved quads, triangles and
+ * the order of the faces are kept; the two halves of a split quad replace
+ * it in place (so face numbers after it shift by one per split).
+ *
+ *   v 0 0 0 / v 2 1 0 / v 0.5 0.5 0 / v 1 2 0 / f 1 2 3 4  (a dart)
+ *     -> 2 faces: v = {2, 3, 0}, {0, 1, 2}
+ *   v 0 0 0 / v 1 0 0 / v 0 1 0 / v 1 1 0 / f 1 2 3 4      (a bow-tie)
+ *     -> position 4 = (0.5 0.5 0); faces {0, 1, 4}, {4, 2, 3}
+ *
+ * The OBJ reader applies it to every mesh it returns, and uvt_scene_add_mesh
+ * to every mesh added to a scene (after the scene reader's transform, which
+ * keeps planarity and convexity), so quads from files and from the C API
+ * are treated alike. Idempotent: a second call changes nothing.
+ * Returns UVT_OK; UVT_ERR_ARG for a NULL mesh or an invalid one (a face
+ * with n other than 3 or 4, an index out of range, a NULL array with a
+ * nonzero count); UVT_ERR_LIMIT when a count would pass
+ * UVT_OBJ_MAX_ELEMENTS; UVT_ERR_NOMEM. On failure the mesh is unchanged. */
+uvt_status uvt_mesh_split_quads(uvt_mesh *mesh);
+
 /* Smooth shading for a mesh without (or with unwanted) normals: replaces
  * mesh->normals by one unit normal per position (n_normals = n_positions,
  * normal i belongs to position i) and points every face corner's vn[k] at

@@ -112,6 +112,52 @@ typedef struct uvt_quad {
  */
 bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit *hit);
 
+/* WHICH QUADS ARE PATCHES. A planar quad that is not convex is not a good
+ * patch: for a dart (one reflex corner) or a bow-tie (two opposite edges
+ * crossing) the normal dP/da x dP/db changes sign inside [0,1]^2, and the
+ * patch folds over itself and out of its outline (a dart of 0.3 size
+ * spilled 302 pixels in a small render). Meshes therefore trace such quads
+ * as two triangles (uvt_mesh_split_quads in obj.h, applied by the OBJ reader
+ * and by uvt_scene_add_mesh, so files and the C API alike); this function is
+ * the rule:
+ *
+ *   PLANAR means every corner lies within 64 eps (UVT_REAL_EPSILON) times
+ *   the largest corner coordinate of the plane of the others, i.e. planar
+ *   up to the rounding of the coordinates: |det(p1-p0, p2-p0, p3-p0)| <=
+ *   64 eps max|p_ij| |n|, n the longest of the vector area (p2-p0) x (p3-p1)
+ *   and the four corner normals. A curved quad (a corner lifted by more
+ *   than that) stays a patch, convex or not: its normal does not vanish
+ *   on a generic curved patch, so it does not fold flat.
+ *   In the plane (the coordinate along n's largest component dropped),
+ *   the turn at each corner, orient(p_k-1, p_k, p_k+1), is taken exactly.
+ *   All turns of one sign (zeros allowed: a straight corner or a collapsed
+ *   edge) -> UVT_QUAD_PATCH.
+ *   One turn against at least two of the other sign -> UVT_QUAD_DART,
+ *   *corner = k, the reflex corner; the diagonal from p_k to p_k+2 lies
+ *   inside, and the triangles are (p_k, p_k+1, p_k+2), (p_k+2, p_k+3, p_k).
+ *   Two and two -> UVT_QUAD_BOWTIE: corners k and k+1 turn alike, so the
+ *   edges p_k+1 p_k+2 and p_k+3 p_k cross, at X = lerp(p_k+1, p_k+2, *tau);
+ *   neither diagonal lies inside, and the outline is the two triangles
+ *   (p_k, p_k+1, X), (X, p_k+2, p_k+3); *corner = k (0 or 1).
+ *   Anything else (a NaN, a degenerate quad, one turn against one) ->
+ *   UVT_QUAD_PATCH.
+ * corner and tau may be NULL; they are written only for DART (corner) and
+ * BOWTIE (both; tau in [0, 1]). Indices are mod 4.
+ *
+ *   S (unit square), K, D (saddle)             -> PATCH
+ *   (0,0,0) (2,1,0) (0.5,0.5,0) (1,2,0): corner 2 turns clockwise, the
+ *      others counter-clockwise -> DART, corner 2: (p2 p3 p0) (p0 p1 p2)
+ *   (0,0,0) (1,0,0) (0,1,0) (1,1,0): the edges p1p2 and p3p0 cross at
+ *      (0.5, 0.5, 0) -> BOWTIE, corner 0, tau 0.5: (p0 p1 X) (X p2 p3)
+ *   the same with p3 lifted to (1,1,0.25)       -> PATCH (curved) */
+typedef enum uvt_quad_shape {
+    UVT_QUAD_PATCH = 0, /* traced as the bilinear patch */
+    UVT_QUAD_DART,      /* planar, one reflex corner: two triangles */
+    UVT_QUAD_BOWTIE     /* planar, two edges crossing: two triangles at X */
+} uvt_quad_shape;
+
+uvt_quad_shape uvt_quad_classify(uvt_quad q, int *corner, uvt_real *tau);
+
 /* P(alpha, beta) = lerp(lerp(p0, p1, alpha), lerp(p3, p2, alpha), beta):
  * exact at the four corners. Any (alpha, beta) works (outside [0,1]^2 it
  * extrapolates). S at (0.25, 0.5) -> (0.25, 0.5, 0); K at (0.5, 0.5) ->

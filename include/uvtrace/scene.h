@@ -179,7 +179,9 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
  * existing index; every position, uv and normal finite; a non-zero count
  * needs a non-NULL array; every face has n = 3 or 4, indices in range, vt[] all
  * -1 or all valid (the same for vn[]); counts at most 2^26
- * (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). */
+ * (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). Planar quads that are not convex
+ * (darts, bow-ties) are then split into two triangles each
+ * (uvt_mesh_split_quads, uvtrace/obj.h). */
 uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh mesh);
 
 #ifdef __cplusplus
