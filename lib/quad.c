@@ -77,12 +77,31 @@ bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit
     uvt_real a, b, c, roots[2];
     uvt_real best_t = 0, best_u = 0, best_v = 0;
     uvt_vec3 best_n = uvt_v3(0, 0, 0);
-    bool found = false;
+    bool found = false, mirror;
     int i, n;
 
     for (i = 0; i < 4; i++)
         if (!uvt_v3_is_finite(q.p[i])) return false;
     if (!uvt_v3_is_finite(o) || !uvt_v3_is_finite(d)) return false;
+
+    /* The quadratic below always has a root where the ruling E(u) vanishes.
+     * At u = 0 (p3 = p0) that root is a = f(0) = 0 exactly and costs
+     * nothing; at u = 1 (p2 = p1) it is a + b + c = 0 only up to the
+     * rounding of b, and near that edge the true root and the spurious one
+     * u = 1 coalesce: the hit lost about half its digits there (float:
+     * residual 1e-5 relative). So the shorter end ruling is put at u = 0:
+     * when |p2 - p1| < |p3 - p0| the patch is traced as P'(a', b) =
+     * P(1 - a', b), corners p1 p0 p3 p2, and alpha = 1 - a', with the
+     * normal negated (dP/da' = -dP/da). */
+    mirror = uvt_v3_length2(uvt_v3_sub(q.p[2], q.p[1])) < uvt_v3_length2(uvt_v3_sub(q.p[3], q.p[0]));
+    if (mirror) {
+        uvt_vec3 tmp = q.p[0];
+        q.p[0] = q.p[1];
+        q.p[1] = tmp;
+        tmp = q.p[2];
+        q.p[2] = q.p[3];
+        q.p[3] = tmp;
+    }
 
     /* Edges: e10 runs along alpha at beta = 0, e23 along alpha at beta = 1,
      * e00 along beta at alpha = 0, e11 along beta at alpha = 1. */
@@ -142,8 +161,8 @@ bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit
     if (hit) {
         hit->t = best_t;
         hit->point = uvt_ray_at(ray, best_t);
-        hit->normal = best_n;
-        hit->coords = uvt_v3(best_u, best_v, 0);
+        hit->normal = mirror ? uvt_v3_neg(best_n) : best_n;
+        hit->coords = uvt_v3(mirror ? 1 - best_u : best_u, best_v, 0);
     }
     return true;
 }

@@ -512,6 +512,31 @@ static void ray_patch_random(void)
     /* a collapsed edge (p3 = p0): a triangle-shaped patch still gets hit */
     q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, 0), uvt_v3(1, 1, UVT_R(0.25)), uvt_v3(0, 0, 0));
     ray_family("collapsed edge (p3 = p0)", q, 6000, false);
+    /* The same triangle-shaped surface with each of the four edges
+     * collapsed (the corners relabelled), in the plane and curved, and far
+     * from the origin: accuracy must not depend on which edge it is. */
+    {
+        static const char *const names[4] = {"collapsed edge (p0 = p1)", "collapsed edge (p1 = p2)",
+                                             "collapsed edge (p2 = p3)", "collapsed edge (p3 = p0)"};
+        uvt_vec3 a = uvt_v3(0, 0, 0), b = uvt_v3(1, 0, 0), c = uvt_v3(1, 1, UVT_R(0.25)),
+                 e = uvt_v3(UVT_R(0.25), 1, 0);
+        int k, j;
+        for (j = 0; j < 3; j++) {
+            for (k = 0; k < 4; k++) {
+                uvt_vec3 p[4], off = j == 2 ? uvt_v3(100, -50, 25) : uvt_v3(0, 0, 0);
+                char name[80];
+                int i;
+                /* corners k and k+1 coincide; the others go round a, b, c */
+                p[k] = p[(k + 1) % 4] = a;
+                p[(k + 2) % 4] = b;
+                p[(k + 3) % 4] = j == 1 ? e : c;
+                for (i = 0; i < 4; i++) p[i] = uvt_v3_add(p[i], off);
+                q = quad_make(p[0], p[1], p[2], p[3]);
+                sprintf(name, "%s%s", names[k], j == 1 ? ", planar" : j == 2 ? ", far" : "");
+                ray_family(name, q, 6000, false);
+            }
+        }
+    }
 }
 
 /* ---- 3. degenerate patches, bad input, the open interval ---- */

@@ -87,6 +87,16 @@ typedef struct uvt_quad {
  *     t = m . ((Pa - o) x E) / |m|^2,    v = m . ((Pa - o) x d) / |m|^2,
  * and the nearest valid (t, u, v) wins.
  *
+ * COLLAPSED EDGES. f has a root wherever the ruling E(u) vanishes. With
+ * p3 = p0 that root is u = 0 and a = 0 exactly; with p2 = p1 it is u = 1,
+ * a + b + c = 0 only up to rounding, and a hit near that edge has two
+ * nearly equal roots: it kept only about half its digits (residual up to
+ * 195 eps x cond in double, 445 far from the origin). So the shorter end
+ * ruling always goes to u = 0: when |p2 - p1| < |p3 - p0| the patch is
+ * traced as P(1 - a', b) (corners p1 p0 p3 p2), alpha = 1 - a', the normal
+ * negated back. Every collapse position (p0 = p1, p1 = p2, p2 = p3,
+ * p3 = p0) then meets the bounds below.
+ *
  * Worked numbers:
  *   S, ray (0.25, 0.5, 1) + t (0, 0, -2):  t = 0.5, (alpha, beta) = (0.25, 0.5),
  *      normal (0, 0, 1); from below, (0.25, 0.5, -1) + t (0, 0, 1): t = 1 and
@@ -100,7 +110,8 @@ typedef struct uvt_quad {
  *
  * ACCURACY (tests/test_quad.c, against a binary128 reference, random rays at
  * planar, nearly planar (a corner lifted by 1e-6), saddle, skewed and
- * collapsed-edge patches, at scales 1e-2 to 1e2 and far from the origin):
+ * collapsed-edge patches (each of the four edges, planar and curved, also
+ * far from the origin; hits up to the collapsed edge), at scales 1e-2 to 1e2 and far from the origin):
  * t, alpha, beta and the normal within 1.2 eps x cond and the point within
  * 1.8 eps x cond of P(alpha, beta), where eps = UVT_REAL_EPSILON and cond =
  * (distance + size) / (size |cos incidence|), times |J| size / |dP/da x dP/db|
