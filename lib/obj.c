@@ -26,6 +26,13 @@ typedef struct obj_parser {
     int32_t *corners; /* 3 per corner of the current face: v, vt, vn */
     size_t cap_corners;
     int line;
+    /* A line continued with '\': its physical lines joined in join[], the
+     * k-th starting at byte seg_off[k] with line number seg_line[k]. */
+    char *join;
+    size_t join_len, join_cap;
+    size_t *seg_off;
+    int *seg_line;
+    size_t n_segs, cap_segs;
 } obj_parser;
 
 typedef struct obj_token {
@@ -43,8 +50,15 @@ static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fm
 static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fmt, ...)
 {
     va_list ap;
+    int line = p->line;
+    if (p->n_segs && col > 0) { /* a joined line: back to the physical one */
+        size_t off = (size_t)col - 1, k = p->n_segs - 1;
+        while (k > 0 && p->seg_off[k] > off) k--;
+        line = p->seg_line[k];
+        col = (int)(off - p->seg_off[k]) + 1;
+    }
     va_start(ap, fmt);
-    st = uvt__failv(p->diag, st, p->name, p->line, col, fmt, ap);
+    st = uvt__failv(p->diag, st, p->name, line, col, fmt, ap);
     va_end(ap);
     return st;
 }
@@ -469,6 +483,43 @@ static uvt_status obj_line(obj_parser *p, const char *line, const char *e)
     return UVT_OK;
 }
 
+/* Appends the physical line [b, e) to the joined line, its final '\'
+ * (when cont) turned into a space. */
+static uvt_status obj_join(obj_parser *p, const char *b, const char *e, bool cont)
+{
+    size_t n = (size_t)(e - b);
+    if (p->join_len + n > (size_t)UVT_OBJ_MAX_LINE) {
+        p->n_segs = 0;
+        return obj_fail(p, UVT_ERR_LIMIT, 0, "continued line is longer than %d bytes in all",
+                        UVT_OBJ_MAX_LINE);
+    }
+    if (p->n_segs == p->cap_segs) {
+        size_t ncap = p->cap_segs ? 2 * p->cap_segs : 8;
+        size_t *off = realloc(p->seg_off, ncap * sizeof *off);
+        int *ln;
+        if (!off) return obj_nomem(p);
+        p->seg_off = off;
+        ln = realloc(p->seg_line, ncap * sizeof *ln);
+        if (!ln) return obj_nomem(p);
+        p->seg_line = ln;
+        p->cap_segs = ncap;
+    }
+    if (p->join_len + n + 1 > p->join_cap) {
+        size_t ncap = 2 * (p->join_len + n + 1);
+        char *q = realloc(p->join, ncap);
+        if (!q) return obj_nomem(p);
+        p->join = q;
+        p->join_cap = ncap;
+    }
+    p->seg_off[p->n_segs] = p->join_len;
+    p->seg_line[p->n_segs] = p->line;
+    p->n_segs++;
+    memcpy(p->join + p->join_len, b, n);
+    if (cont) p->join[p->join_len + n - 1] = ' ';
+    p->join_len += n;
+    return UVT_OK;
+}
+
 /* Gives back the unused tail of a growable array (a failed shrink keeps
  * the larger block, which is harmless). */
 static void *obj_shrink(void *arr, size_t count, size_t elem)
@@ -517,26 +568,51 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
                          (long)UVT_OBJ_MAX_FILE);
     memset(&p, 0, sizeof p);
     p.corners = NULL;
+    p.join = NULL;
+    p.seg_off = NULL;
+    p.seg_line = NULL;
     p.name = name;
     p.diag = diag;
     p.mesh = mesh;
     s = text;
     end = text + len;
     if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3; /* UTF-8 byte-order mark */
-    while (s < end) {
-        const char *nl = memchr(s, '\n', (size_t)(end - s));
+    {
+        const char *kind = uvt__utf16_kind(s, (size_t)(end - s));
+        if (kind)
+            return uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1,
+                             "the file is %s text; save it as UTF-8 (or ASCII)", kind);
+    }
+    while (s < end && !st) {
+        const char *b = s, *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;
+        bool cont;
         p.line++;
-        if (e > s && e[-1] == '\r') e--;
-        if (e - s > UVT_OBJ_MAX_LINE) {
+        s = nl ? nl + 1 : end;
+        if (e > b && e[-1] == '\r') e--;
+        if (e - b > UVT_OBJ_MAX_LINE) {
+            p.n_segs = 0;
             st = obj_fail(&p, UVT_ERR_LIMIT, UVT_OBJ_MAX_LINE + 1, "line is longer than %d bytes",
                           UVT_OBJ_MAX_LINE);
             break;
         }
-        st = obj_line(&p, s, e);
-        if (st) break;
-        s = nl ? nl + 1 : end;
+        /* '\' as the last byte continues the line onto the next one (but
+         * not at the end of a comment, where it is the comment's own) */
+        cont = e > b && e[-1] == '\\' && !memchr(b, '#', (size_t)(e - b));
+        if (!cont && !p.n_segs) {
+            st = obj_line(&p, b, e);
+            continue;
+        }
+        st = obj_join(&p, b, e, cont);
+        if (!st && (!cont || s == end)) {
+            st = obj_line(&p, p.join, p.join + p.join_len);
+            p.n_segs = 0;
+            p.join_len = 0;
+        }
     }
+    free(p.join);
+    free(p.seg_off);
+    free(p.seg_line);
     free(p.corners);
     if (st) {
         uvt_mesh_free(mesh);

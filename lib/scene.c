@@ -1257,6 +1257,11 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
     s = text;
     end = text + len;
     if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3; /* UTF-8 byte-order mark */
+    if (uvt__utf16_kind(s, (size_t)(end - s))) {
+        st = uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1, "the file is %s text; save it as UTF-8",
+                       uvt__utf16_kind(s, (size_t)(end - s)));
+        s = end;
+    }
     while (s < end) {
         const char *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;

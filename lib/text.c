@@ -127,3 +127,23 @@ uvt__number uvt__parse_real(const char *s, size_t n, uvt_real *out)
     *out = x;
     return UVT__NUMBER_OK;
 }
+
+const char *uvt__utf16_kind(const char *s, size_t n)
+{
+    const unsigned char *u = (const unsigned char *)s;
+    size_t i, m = n < 64 ? n : 64, zero_even = 0, zero_odd = 0, pairs = 0;
+    if (n >= 2 && u[0] == 0xFF && u[1] == 0xFE) return "UTF-16LE";
+    if (n >= 2 && u[0] == 0xFE && u[1] == 0xFF) return "UTF-16BE";
+    /* ASCII text in UTF-16: each character's high byte is 0. Count pairs up
+     * to the first newline (a UTF-16 newline is 0A 00 or 00 0A). */
+    for (i = 0; i + 1 < m; i += 2) {
+        if (u[i] == 0 && u[i + 1] == 0) break;
+        zero_even += u[i] == 0;
+        zero_odd += u[i + 1] == 0;
+        pairs++;
+        if (u[i] == '\n' || u[i + 1] == '\n') break;
+    }
+    if (pairs >= 2 && zero_odd == pairs && zero_even == 0) return "UTF-16LE";
+    if (pairs >= 2 && zero_even == pairs && zero_odd == 0) return "UTF-16BE";
+    return NULL;
+}

@@ -30,4 +30,11 @@ typedef enum uvt__number {
  * kept. *out is written only on UVT__NUMBER_OK. */
 uvt__number uvt__parse_real(const char *s, size_t n, uvt_real *out);
 
+/* Does the text look like UTF-16 rather than ASCII or UTF-8? Returns
+ * "UTF-16LE" or "UTF-16BE" for a byte-order mark (FF FE, FE FF) or, without
+ * one, for NUL bytes in every other position of the first line (up to 64
+ * bytes: "v\0 \0" is UTF-16LE, "\0v\0 " UTF-16BE), else NULL. The readers
+ * report it as such instead of as "control character 0x00". */
+const char *uvt__utf16_kind(const char *s, size_t n);
+
 #endif

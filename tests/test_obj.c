@@ -1314,6 +1314,77 @@ static void test_split_quads(void)
     uvt_scene_free(&sc);
 }
 
+/* Line continuations: '\' at the end of a line joins the next one; errors
+ * in a joined line name the physical line and column, and later lines keep
+ * their numbers. UTF-16 files are named as such. */
+static void test_continuation(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    static const char le[] = "v\0 \0\x31\0 \0\x32\0 \0\x33\0\n\0";
+    static const char be[] = "\0v\0 \0\x31\0 \0\x32\0 \0\x33\0\n";
+    CHECK_INT(parse(TRI "f 1 2 \\\n3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 1);
+    uvt_mesh_free(&m);
+    CHECK_INT(parse("v 1 \\\n 2\\\r\n 3\nv 4 5 6 \\", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 2);
+    if (m.n_positions == 2) {
+        CHECK(m.positions[0].x == 1 && m.positions[0].y == 2 && m.positions[0].z == 3);
+        CHECK(m.positions[1].z == 6);
+    }
+    uvt_mesh_free(&m);
+    /* "1\" followed by "5" is two numbers, 1 and 5: the '\' separates */
+    CHECK_INT(parse("v 1\\\n5 2\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 1);
+    if (m.n_positions == 1) CHECK(m.positions[0].x == 1 && m.positions[0].y == 5);
+    uvt_mesh_free(&m);
+    /* a comment's trailing '\' is its own (a Windows path), not a join */
+    CHECK_INT(parse("# C:\\models\\\nv 1 2 3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 1);
+    uvt_mesh_free(&m);
+    /* an error on the third physical line of a joined face */
+    CHECK_INT(parse(TRI "f 1 \\\n2 \\\n  9\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 6);
+    CHECK_INT(d.column, 3);
+    CHECK(strstr(d.message, "vertex index 9 is out of range") != NULL);
+    /* ... on the first */
+    CHECK_INT(parse(TRI "f 1 x \\\n2 3\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 4);
+    CHECK_INT(d.column, 5);
+    /* ... and on a line after a join */
+    CHECK_INT(parse("v 1 \\\n2 3\n\nv 1 2\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 4);
+    CHECK_INT(d.column, 1);
+    CHECK(strstr(d.message, "expected 3 numbers after 'v', got 2") != NULL);
+    /* UTF-16, with and without a byte-order mark */
+    CHECK_INT(uvt_mesh_parse_obj("\xFF\xFEv\0 \0", 6, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(d.line, 1);
+    CHECK_INT(uvt_mesh_parse_obj("\xFE\xFF\0v\0 ", 6, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16BE") != NULL);
+    CHECK_INT(uvt_mesh_parse_obj(le, sizeof le - 1, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(uvt_mesh_parse_obj(be, sizeof be - 1, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16BE") != NULL);
+    CHECK(m.n_positions == 0 && m.positions == NULL);
+    /* the scene reader shares the test */
+    {
+        uvt_scene sc;
+        static const char sle[] = "\xFF\xFE" "c\0a\0m\0";
+        CHECK_INT(uvt_scene_parse(sle, sizeof sle - 1, "t.scene", NULL, UVT_SCENE_NO_FILES, &sc, &d),
+                  UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "UTF-16LE") != NULL);
+        CHECK_INT(d.line, 1);
+        CHECK_INT(uvt_scene_parse(be, sizeof be - 1, "t.scene", NULL, UVT_SCENE_NO_FILES, &sc, &d),
+                  UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "UTF-16BE") != NULL);
+        CHECK(sc.n_meshes == 0 && sc.meshes == NULL);
+    }
+    /* a lone NUL is still binary data, not UTF-16 */
+    CHECK_INT(uvt_mesh_parse_obj("v 1 2 3\0\n", 9, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "0x00") != NULL);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
@@ -1322,6 +1393,7 @@ int main(void)
     test_polygons();
     test_polygons_degenerate();
     test_split_quads();
+    test_continuation();
     test_layout();
     test_numbers();
     test_errors();

@@ -55,9 +55,15 @@
  * extensions), and '#' comments. Rejected: a keyword with any other byte,
  * NUL and control characters anywhere (binary data), malformed numbers
  * ("1.0abc", "nan", "inf", "1e999"), index 0, out-of-range or forward
- * indices, faces of fewer than 3 corners, mixed corner forms. Lines end in
- * LF or CR LF; the last one may lack it. Line continuation ('\') is not
- * supported.
+ * indices, faces of fewer than 3 corners, mixed corner forms, UTF-16 text
+ * (a byte-order mark FF FE or FE FF, or NULs in every other byte of the
+ * first line: "the file is UTF-16LE text; save it as UTF-8"). Lines end in
+ * LF or CR LF; the last one may lack it. A '\' as the last byte of a line
+ * (before the CR LF) continues it on the next line, the '\' counting as a
+ * space ("v 1\" + "5 2" is v 1 5 2), except on a line with a '#' comment,
+ * whose '\' is part of the comment; the joined line obeys the same length
+ * limit, and errors in it name the physical line and column of the token
+ * ("f 1 \" / "2 \" / "  9" on lines 4-6: 6:3, vertex index 9 ...).
  *
  * Errors fill the uvt_diag with the OBJ's name, the line and the column of
  * the offending token: "spot.obj:12:7: vertex index 9 is out of range (8
