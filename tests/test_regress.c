@@ -202,6 +202,8 @@ static const bad_case scene_cases[] = {
         CAM "# caf\xc3\xa9 \xf0\x9f\x98\x80\ntexture t \"caf\xc3\xa9.ppm\"\n", UVT_OK, 0, 0, NULL),
     BAD("PNG signature as a scene", "\x89PNG\r\n\x1a\n", UVT_ERR_FORMAT, 1, 1,
         "invalid UTF-8 byte 0x89 (save the file as UTF-8)"),
+    BAD("UTF-16LE scene", "\xff\xfe" "c\0a\0m\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8"),
 };
 
 static const bad_case obj_cases[] = {
@@ -215,6 +217,16 @@ static const bad_case obj_cases[] = {
      * but NUL and control characters is accepted there (Latin-1 exports). */
     BAD("Latin-1 in a comment", "v 1 2 3\n# caf\xe9\n", UVT_OK, 0, 0, NULL),
     BAD("Latin-1 in a group name", "v 1 2 3\ng caf\xe9\n", UVT_OK, 0, 0, NULL),
+    BAD("UTF-16LE with a byte-order mark", "\xff\xfev\0 \0\x31\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8 (or ASCII)"),
+    BAD("UTF-16BE without one", "\0v\0 \0\x31\0 \0\x32", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16BE text; save it as UTF-8 (or ASCII)"),
+    BAD("a continued face, error on its second line", "v 1 2 3\nf 1 \\\n 1 7\n", UVT_ERR_FORMAT, 3,
+        4, "vertex index 7 is out of range (1 defined so far)"),
+    BAD("a continued line followed by a bad one", "v 1 \\\n2 3\nv 1\n", UVT_ERR_FORMAT, 3, 1,
+        "expected 3 numbers after 'v', got 1"),
+    BAD("a comment's trailing backslash", "# C:\\obj\\\nv 1 2\n", UVT_ERR_FORMAT, 2, 1,
+        "expected 3 numbers after 'v', got 2"),
 };
 
 static const bad_case pnm_cases[] = {
