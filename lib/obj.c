@@ -33,6 +33,10 @@ typedef struct obj_parser {
     size_t *seg_off;
     int *seg_line;
     size_t n_segs, cap_segs;
+    /* mtllib / usemtl, when asked for (refs not NULL) */
+    uvt_obj_refs *refs;
+    int32_t cur_mtl;
+    size_t cap_libs, cap_names, cap_fmat;
 } obj_parser;
 
 typedef struct obj_token {
@@ -207,6 +211,11 @@ static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t 
         return obj_fail(p, UVT_ERR_LIMIT, 1, "more than %ld faces", (long)UVT_OBJ_MAX_ELEMENTS);
     if (obj_grow((void **)&m->faces, &p->cap_face, m->n_faces, sizeof *m->faces))
         return obj_nomem(p);
+    if (p->refs) {
+        if (obj_grow((void **)&m->face_materials, &p->cap_fmat, m->n_faces, sizeof *m->face_materials))
+            return obj_nomem(p);
+        m->face_materials[m->n_faces] = p->cur_mtl;
+    }
     f = &m->faces[m->n_faces++];
     c[0] = c0, c[1] = c1, c[2] = c2, c[3] = c3;
     f->n = c3 ? 4 : 3;
@@ -422,6 +431,76 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
     return obj_triangulate(p, nc);
 }
 
+/* A name as a uvt_obj_name (copied); the name's bytes must be printable
+ * (no control characters: checked for the whole line already). */
+static uvt_status obj_add_name(obj_parser *p, uvt_obj_name **arr, size_t *n, size_t *cap,
+                               const obj_token *t)
+{
+    uvt_obj_name *e;
+    if (t->n > (size_t)UVT_OBJ_MAX_NAME)
+        return obj_fail(p, UVT_ERR_LIMIT, t->col, "name is longer than %d bytes", UVT_OBJ_MAX_NAME);
+    if (*n >= (size_t)UVT_OBJ_MAX_NAMES)
+        return obj_fail(p, UVT_ERR_LIMIT, t->col, "more than %d material names or libraries",
+                        UVT_OBJ_MAX_NAMES);
+    if (obj_grow((void **)arr, cap, *n, sizeof **arr)) return obj_nomem(p);
+    e = &(*arr)[*n];
+    e->name = malloc(t->n + 1);
+    if (!e->name) return obj_nomem(p);
+    memcpy(e->name, t->s, t->n);
+    e->name[t->n] = '\0';
+    e->line = p->n_segs ? p->seg_line[0] : p->line;
+    e->column = t->col;
+    if (p->n_segs) { /* report where the token is (see obj_fail) */
+        size_t off = (size_t)t->col - 1, k = p->n_segs - 1;
+        while (k > 0 && p->seg_off[k] > off) k--;
+        e->line = p->seg_line[k];
+        e->column = (int)(off - p->seg_off[k]) + 1;
+    }
+    (*n)++;
+    return UVT_OK;
+}
+
+/* usemtl name: the faces that follow have this material. */
+static uvt_status obj_usemtl(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+                             const char *e)
+{
+    obj_token t[2];
+    bool more;
+    size_t n = obj_tokens(line, s, e, t, 2, &more), i;
+    uvt_obj_refs *r = p->refs;
+    if (n == 0) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected a material name after 'usemtl'");
+    if (n > 1)
+        return obj_fail(p, UVT_ERR_FORMAT, t[1].col,
+                        "'usemtl' takes one material name (names with spaces are not supported)");
+    for (i = 0; i < r->n_materials; i++)
+        if (strlen(r->materials[i].name) == t[0].n && memcmp(r->materials[i].name, t[0].s, t[0].n) == 0)
+            break;
+    if (i == r->n_materials) {
+        uvt_status st = obj_add_name(p, &r->materials, &r->n_materials, &p->cap_names, &t[0]);
+        if (st) return st;
+    }
+    p->cur_mtl = (int32_t)i;
+    return UVT_OK;
+}
+
+/* mtllib file [file ...] */
+static uvt_status obj_mtllib(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+                             const char *e)
+{
+    obj_token t;
+    bool more;
+    size_t got = 0;
+    uvt_obj_refs *r = p->refs;
+    while (obj_tokens(line, s, e, &t, 1, &more) == 1) {
+        uvt_status st = obj_add_name(p, &r->mtllibs, &r->n_mtllibs, &p->cap_libs, &t);
+        if (st) return st;
+        s = t.s + t.n;
+        got++;
+    }
+    if (!got) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected an MTL file name after 'mtllib'");
+    return UVT_OK;
+}
+
 static bool obj_keyword_char(char c)
 {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
@@ -477,9 +556,13 @@ static uvt_status obj_line(obj_parser *p, const char *line, const char *e)
         m->normals[m->n_normals++] = uvt_v3(x[0], x[1], x[2]);
     } else if (kw.n == 1 && kw.s[0] == 'f') {
         return obj_face(p, &kw, line, s, e);
+    } else if (p->refs && kw.n == 6 && memcmp(kw.s, "usemtl", 6) == 0) {
+        return obj_usemtl(p, &kw, line, s, e);
+    } else if (p->refs && kw.n == 6 && memcmp(kw.s, "mtllib", 6) == 0) {
+        return obj_mtllib(p, &kw, line, s, e);
     }
-    /* Everything else (g, o, s, usemtl, mtllib, l, p, vp, extensions) is
-     * ignored. */
+    /* Everything else (g, o, s, l, p, vp, extensions; usemtl and mtllib
+     * unless asked for) is ignored. */
     return UVT_OK;
 }
 
@@ -540,6 +623,7 @@ static void obj_mesh_zero(uvt_mesh *mesh)
     mesh->uvs = NULL;
     mesh->normals = NULL;
     mesh->faces = NULL;
+    mesh->face_materials = NULL;
     mesh->material = -1;
 }
 
@@ -550,11 +634,48 @@ void uvt_mesh_free(uvt_mesh *mesh)
     free(mesh->uvs);
     free(mesh->normals);
     free(mesh->faces);
+    free(mesh->face_materials);
     obj_mesh_zero(mesh);
 }
 
+void uvt_obj_refs_free(uvt_obj_refs *refs)
+{
+    size_t i;
+    if (!refs) return;
+    for (i = 0; i < refs->n_mtllibs; i++) free(refs->mtllibs[i].name);
+    for (i = 0; i < refs->n_materials; i++) free(refs->materials[i].name);
+    free(refs->mtllibs);
+    free(refs->materials);
+    memset(refs, 0, sizeof *refs);
+    refs->mtllibs = refs->materials = NULL;
+}
+
+static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                            uvt_obj_refs *refs, uvt_diag *diag);
+
 uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uvt_mesh *mesh,
                               uvt_diag *diag)
+{
+    return obj_parse(text, len, name, mesh, NULL, diag);
+}
+
+uvt_status uvt_mesh_parse_obj_refs(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                                   uvt_obj_refs *refs, uvt_diag *diag)
+{
+    uvt_status st;
+    if (!refs) {
+        if (mesh) obj_mesh_zero(mesh);
+        return uvt__fail(diag, UVT_ERR_ARG, name ? name : "<obj>", 0, 0, "no refs to fill");
+    }
+    memset(refs, 0, sizeof *refs);
+    refs->mtllibs = refs->materials = NULL;
+    st = obj_parse(text, len, name, mesh, refs, diag);
+    if (st) uvt_obj_refs_free(refs);
+    return st;
+}
+
+static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                            uvt_obj_refs *refs, uvt_diag *diag)
 {
     obj_parser p;
     const char *s, *end;
@@ -571,6 +692,8 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
     p.join = NULL;
     p.seg_off = NULL;
     p.seg_line = NULL;
+    p.refs = refs;
+    p.cur_mtl = -1;
     p.name = name;
     p.diag = diag;
     p.mesh = mesh;
@@ -622,6 +745,9 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
     mesh->uvs = obj_shrink(mesh->uvs, mesh->n_uvs, sizeof *mesh->uvs);
     mesh->normals = obj_shrink(mesh->normals, mesh->n_normals, sizeof *mesh->normals);
     mesh->faces = obj_shrink(mesh->faces, mesh->n_faces, sizeof *mesh->faces);
+    if (mesh->face_materials)
+        mesh->face_materials = obj_shrink(mesh->face_materials, mesh->n_faces,
+                                          sizeof *mesh->face_materials);
     st = uvt_mesh_split_quads(mesh);
     if (st) {
         uvt_mesh_free(mesh);
@@ -629,6 +755,25 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
                          st == UVT_ERR_LIMIT ? "too many faces or vertices" : "out of memory");
     }
     return UVT_OK;
+}
+
+uvt_status uvt_mesh_load_obj_refs(const char *path, uvt_mesh *mesh, uvt_obj_refs *refs,
+                                  uvt_diag *diag)
+{
+    char *buf;
+    size_t len;
+    uvt_status st;
+    if (refs) memset(refs, 0, sizeof *refs), refs->mtllibs = refs->materials = NULL;
+    if (!path || !mesh || !refs) {
+        if (mesh) obj_mesh_zero(mesh);
+        return uvt__fail(diag, UVT_ERR_ARG, path ? path : "", 0, 0, "no path, mesh or refs given");
+    }
+    obj_mesh_zero(mesh);
+    st = uvt__read_file(path, (size_t)UVT_OBJ_MAX_FILE, &buf, &len, diag);
+    if (st) return st;
+    st = uvt_mesh_parse_obj_refs(buf, len, path, mesh, refs, diag);
+    free(buf);
+    return st;
 }
 
 uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag)
@@ -709,6 +854,7 @@ uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
     uvt_face *faces;
     uvt_vec3 *pos = NULL, *nrm = NULL;
     uvt_vec2 *uvs = NULL;
+    int32_t *fm = NULL;
     if (!mesh || !obj_mesh_valid(mesh)) return UVT_ERR_ARG;
     for (i = 0; i < mesh->n_faces; i++) {
         const uvt_face *f = &mesh->faces[i];
@@ -733,7 +879,9 @@ uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
     if (nx) pos = obj_copy_grow(mesh->positions, mesh->n_positions, nx, sizeof *pos);
     if (nxt) uvs = obj_copy_grow(mesh->uvs, mesh->n_uvs, nxt, sizeof *uvs);
     if (nxn) nrm = obj_copy_grow(mesh->normals, mesh->n_normals, nxn, sizeof *nrm);
-    if (!faces || (nx && !pos) || (nxt && !uvs) || (nxn && !nrm)) {
+    if (mesh->face_materials) fm = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *fm);
+    if (!faces || (nx && !pos) || (nxt && !uvs) || (nxn && !nrm) || (mesh->face_materials && !fm)) {
+        free(fm);
         free(faces);
         free(pos);
         free(uvs);
@@ -750,6 +898,10 @@ uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
         int k = 0;
         uvt_real tau = 0;
         if (f->n == 4) sh = uvt_quad_classify(obj_face_quad(mesh, f), &k, &tau);
+        if (fm) {
+            fm[nf] = mesh->face_materials[i];
+            if (sh != UVT_QUAD_PATCH) fm[nf + 1] = mesh->face_materials[i];
+        }
         if (sh == UVT_QUAD_DART) {
             int c1[3], c2[3];
             c1[0] = k, c1[1] = (k + 1) & 3, c1[2] = (k + 2) & 3;
@@ -782,6 +934,10 @@ uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
     free(mesh->faces);
     mesh->faces = faces;
     mesh->n_faces = nf;
+    if (fm) {
+        free(mesh->face_materials);
+        mesh->face_materials = fm;
+    }
     return UVT_OK;
 }
 

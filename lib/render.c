@@ -109,6 +109,8 @@ static uvt_status check_scene(const uvt_scene *scene, uvt_real *size)
     for (i = 0; i < scene->n_meshes; i++) {
         const uvt_mesh *mesh = &scene->meshes[i];
         if (!material_index_ok(scene, mesh->material)) return UVT_ERR_ARG;
+        for (f = 0; mesh->face_materials && f < mesh->n_faces; f++)
+            if (!material_index_ok(scene, mesh->face_materials[f])) return UVT_ERR_ARG;
         if (mesh->n_faces && !mesh->faces) return UVT_ERR_ARG;
         for (f = 0; f < mesh->n_faces; f++) {
             const uvt_face *face = &mesh->faces[f];
@@ -246,7 +248,9 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scen
         }
     }
     sh->shading_normal = uvt_v3_is_zero(n) ? sh->hit.normal : n;
-    sh->material = mesh->material;
+    sh->material = mesh->face_materials && mesh->face_materials[face - mesh->faces] >= 0
+                       ? mesh->face_materials[face - mesh->faces]
+                       : mesh->material;
 }
 
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,

@@ -207,6 +207,10 @@ static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m)
         if (!sc_finite(m->uvs[i].x) || !sc_finite(m->uvs[i].y)) return UVT_ERR_ARG;
     for (i = 0; i < m->n_faces; i++) {
         const uvt_face *f = &m->faces[i];
+        if (m->face_materials && (m->face_materials[i] < -1 ||
+                                  (m->face_materials[i] >= 0 &&
+                                   (size_t)m->face_materials[i] >= scene->n_materials)))
+            return UVT_ERR_ARG;
         if (f->n != 3 && f->n != 4) return UVT_ERR_ARG;
         if (!sc_face_indices_ok(f->v, f->n, m->n_positions, false) ||
             !sc_face_indices_ok(f->vt, f->n, m->n_uvs, true) ||
@@ -1085,6 +1089,150 @@ static void sc_cos_sin_deg(uvt_real deg, uvt_real *c, uvt_real *s)
     }
 }
 
+/* A mesh without 'material': its OBJ's usemtl names, looked up in its
+ * mtllib files (read relative to the OBJ's folder), become scene materials
+ * (examples/scenes/README.md, uvtrace/obj.h); faces before any usemtl get
+ * the default material. Errors inside the OBJ or an MTL carry that file's
+ * own file:line:column. */
+static uvt_status sc_mesh_mtl(sc_parser *p, const sc_token *kw, const sc_token *pt,
+                              const char *path, uvt_mesh *m, int *material)
+{
+    uvt_obj_refs refs;
+    uvt_mtl *libs = NULL;
+    char **lib_paths = NULL;
+    int *index = NULL, fallback = -1;
+    uvt_diag odiag;
+    uvt_status st;
+    size_t i, j, n_dir;
+    const char *slash = strrchr(path, '/');
+    memset(&odiag, 0, sizeof odiag);
+    st = uvt_mesh_load_obj_refs(path, m, &refs, &odiag);
+    if (st) {
+        if (odiag.line > 0) {
+            if (p->diag) *p->diag = odiag;
+            return st;
+        }
+        return sc_fail(p, st, pt->col, "OBJ file \"%s\": %s", path, odiag.message);
+    }
+    if (m->n_faces == 0) {
+        st = sc_fail(p, UVT_ERR_FORMAT, pt->col, "OBJ file \"%s\" has no faces", path);
+        goto done;
+    }
+    if (refs.n_materials == 0) {
+        st = sc_fail(p, UVT_ERR_FORMAT, kw->col,
+                     "mesh needs 'material name' (its OBJ file names no usemtl material)");
+        goto done;
+    }
+    n_dir = slash ? (size_t)(slash - path) + 1 : 0;
+    libs = calloc(refs.n_mtllibs ? refs.n_mtllibs : 1, sizeof *libs);
+    lib_paths = calloc(refs.n_mtllibs ? refs.n_mtllibs : 1, sizeof *lib_paths);
+    index = malloc(refs.n_materials * sizeof *index);
+    if (!libs || !lib_paths || !index) {
+        st = sc_fail(p, UVT_ERR_NOMEM, kw->col, "out of memory");
+        goto done;
+    }
+    for (i = 0; i < refs.n_mtllibs; i++) {
+        const uvt_obj_name *ln = &refs.mtllibs[i];
+        size_t nl = strlen(ln->name);
+        char *mp = malloc(n_dir + nl + 1);
+        uvt_diag mdiag;
+        if (!mp) {
+            st = sc_fail(p, UVT_ERR_NOMEM, kw->col, "out of memory");
+            goto done;
+        }
+        if (ln->name[0] == '/') n_dir = 0;
+        memcpy(mp, path, n_dir);
+        memcpy(mp + n_dir, ln->name, nl + 1);
+        memset(&mdiag, 0, sizeof mdiag);
+        st = uvt_mtl_load(mp, &libs[i], &mdiag);
+        if (st) {
+            if (mdiag.line > 0) {
+                if (p->diag) *p->diag = mdiag;
+            } else {
+                uvt__fail(p->diag, st, path, ln->line, ln->column, "MTL file \"%s\": %s", mp,
+                          mdiag.message);
+            }
+            free(mp);
+            goto done;
+        }
+        lib_paths[i] = mp;
+        n_dir = slash ? (size_t)(slash - path) + 1 : 0;
+    }
+    for (j = 0; j < refs.n_materials; j++) {
+        const uvt_obj_name *un = &refs.materials[j];
+        const uvt_mtl_material *mm = NULL;
+        const char *in_lib = "";
+        uvt_material mat = uvt_material_default();
+        for (i = 0; i < refs.n_mtllibs && !mm; i++) {
+            size_t k;
+            for (k = 0; k < libs[i].n && !mm; k++)
+                if (strcmp(libs[i].items[k].name, un->name) == 0)
+                    mm = &libs[i].items[k], in_lib = lib_paths[i];
+        }
+        if (!mm) {
+            st = uvt__fail(p->diag, UVT_ERR_FORMAT, path, un->line, un->column,
+                           "material '%s' is not defined in %s", un->name,
+                           refs.n_mtllibs ? "the OBJ's mtllib files" : "any MTL file (no mtllib)");
+            goto done;
+        }
+        mat.color = mm->map_kd && !mm->has_kd ? uvt_v3(1, 1, 1) : mm->kd;
+        mat.specular = (mm->ks.x + mm->ks.y + mm->ks.z) / 3;
+        mat.shininess = mm->ns;
+        if (mm->map_kd) {
+            uvt_image img;
+            uvt_diag idiag;
+            char *tp = malloc(strlen(mm->map_kd) + 1);
+            memset(&idiag, 0, sizeof idiag);
+            if (!tp) {
+                st = sc_fail(p, UVT_ERR_NOMEM, kw->col, "out of memory");
+                goto done;
+            }
+            strcpy(tp, mm->map_kd);
+            st = uvt_image_load(tp, 0, &img, &idiag);
+            if (st) {
+                uvt__fail(p->diag, st, in_lib, mm->map_line, mm->map_column,
+                          "cannot load texture \"%s\": %s", tp,
+                          idiag.message[0] ? idiag.message : uvt_strerror(st));
+                free(tp);
+                goto done;
+            }
+            st = sc_push_texture(p->scene, img, tp, &mat.texture);
+            if (st) {
+                st = sc_item_fail(p, st, kw->col, "textures");
+                goto done;
+            }
+            if (mm->clamp) mat.sampler.wrap_u = mat.sampler.wrap_v = UVT_WRAP_CLAMP;
+        }
+        st = uvt_scene_add_material(p->scene, mat, &index[j]);
+        if (st) {
+            st = sc_item_fail(p, st, kw->col, "materials");
+            goto done;
+        }
+    }
+    for (i = 0; i < m->n_faces; i++) {
+        int32_t f = m->face_materials[i];
+        if (f < 0 && fallback < 0) {
+            st = uvt_scene_add_material(p->scene, uvt_material_default(), &fallback);
+            if (st) {
+                st = sc_item_fail(p, st, kw->col, "materials");
+                goto done;
+            }
+        }
+        m->face_materials[i] = f < 0 ? fallback : index[f];
+    }
+    *material = fallback >= 0 ? fallback : index[0];
+    st = UVT_OK;
+done:
+    if (st) uvt_mesh_free(m);
+    for (i = 0; libs && i < refs.n_mtllibs; i++) uvt_mtl_free(&libs[i]);
+    for (i = 0; lib_paths && i < refs.n_mtllibs; i++) free(lib_paths[i]);
+    free(lib_paths);
+    free(libs);
+    free(index);
+    uvt_obj_refs_free(&refs);
+    return st;
+}
+
 static uvt_status sc_mesh(sc_parser *p, const sc_token *kw)
 {
     static const char *const keys[] = {"material", "scale", "rotate_y", "translate", "smooth"};
@@ -1130,16 +1278,26 @@ static uvt_status sc_mesh(sc_parser *p, const sc_token *kw)
             return st;
         }
     }
-    if (!seen[0]) {
-        free(path);
-        return sc_fail(p, UVT_ERR_FORMAT, kw->col, "mesh needs 'material name'");
-    }
     memset(&m, 0, sizeof m);
     m.positions = NULL;
     m.uvs = NULL;
     m.normals = NULL;
     m.faces = NULL;
-    if (!(p->flags & UVT_SCENE_NO_FILES)) {
+    m.face_materials = NULL;
+    if (!seen[0] && (p->flags & UVT_SCENE_NO_FILES)) {
+        /* the MTL is not read: a default material stands in */
+        st = uvt_scene_add_material(p->scene, uvt_material_default(), &material);
+        if (st) {
+            free(path);
+            return sc_item_fail(p, st, kw->col, "materials");
+        }
+    }
+    if (!seen[0] && !(p->flags & UVT_SCENE_NO_FILES)) {
+        st = sc_mesh_mtl(p, kw, pt, path, &m, &material);
+        free(path);
+        path = NULL;
+        if (st) return st;
+    } else if (!(p->flags & UVT_SCENE_NO_FILES)) {
         uvt_diag odiag;
         FILE *f;
         errno = 0;

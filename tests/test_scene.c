@@ -340,7 +340,6 @@ static const bad_case bad_cases[] = {
      "scale factors must not be zero"},
     {MAT "mesh \"spot.obj\" material m scale 1 2\n", UVT_ERR_FORMAT, 3, "scale", 0,
      "expected 1 or 3 numbers after 'scale', got 2"},
-    {MAT "mesh \"spot.obj\" scale 2\n", UVT_ERR_FORMAT, 3, "mesh", 0, "mesh needs 'material name'"},
     {MAT "mesh \"spot.obj\" material m rotate 90\n", UVT_ERR_FORMAT, 3, "rotate", 0,
      "unknown mesh parameter 'rotate'"},
     {MAT "mesh \"spot.obj\" material m smoth\n", UVT_ERR_FORMAT, 3, "smoth", 0,

@@ -50,7 +50,8 @@
  *   ... / f -4 -3 -2     (after the 4 vertices above)
  *     -> n = 3, v = {0, 1, 2}
  *
- * Ignored without an error: g, o, s, usemtl, mtllib, l, p, vp and any
+ * Ignored without an error: g, o, s, l, p, vp, usemtl and mtllib (read by
+ * uvt_mesh_load_obj_refs below, and by the scene reader) and any
  * other statement whose keyword is ASCII letters, digits and '_' (vendor
  * extensions), and '#' comments. Rejected: a keyword with any other byte,
  * NUL and control characters anywhere (binary data), malformed numbers
@@ -122,6 +123,87 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
  * nonzero count); UVT_ERR_LIMIT when a count would pass
  * UVT_OBJ_MAX_ELEMENTS; UVT_ERR_NOMEM. On failure the mesh is unchanged. */
 uvt_status uvt_mesh_split_quads(uvt_mesh *mesh);
+
+/* ---- Materials: mtllib, usemtl and the MTL files they name ------------- */
+
+#define UVT_OBJ_MAX_NAME 63      /* bytes per usemtl / newmtl name and per mtllib file name */
+#define UVT_OBJ_MAX_NAMES 65536  /* distinct usemtl names, mtllib files, newmtl entries: each */
+
+/* A name from the OBJ file and where it was written (for messages). */
+typedef struct uvt_obj_name {
+    char *name; /* owned, NUL-terminated */
+    int line, column;
+} uvt_obj_name;
+
+/* What an OBJ says about its materials: every mtllib file name in file
+ * order, and the distinct usemtl names in order of first use. */
+typedef struct uvt_obj_refs {
+    uvt_obj_name *mtllibs;
+    size_t n_mtllibs;
+    uvt_obj_name *materials;
+    size_t n_materials;
+} uvt_obj_refs;
+
+/* uvt_mesh_parse_obj / uvt_mesh_load_obj that also read "mtllib f1 [f2
+ * ...]" and "usemtl name" (one name, no spaces, at most UVT_OBJ_MAX_NAME
+ * bytes) into *refs, and give the mesh face_materials: for each face the
+ * index of its usemtl name in refs->materials, or -1 for faces before any
+ * usemtl. (The plain readers ignore both statements and leave
+ * face_materials NULL.) The faces a polygon or a folded quad becomes share
+ * its entry. On failure *refs is empty too. Free with uvt_obj_refs_free.
+ *   mtllib m.mtl / f 1 2 3 / usemtl red / f 1 2 3 / usemtl blue / f 1 2 3 /
+ *   usemtl red / f 1 2 3  -> materials {red, blue}, face_materials
+ *   {-1, 0, 1, 0}, mtllibs {m.mtl at 1:8} */
+uvt_status uvt_mesh_parse_obj_refs(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                                   uvt_obj_refs *refs, uvt_diag *diag);
+uvt_status uvt_mesh_load_obj_refs(const char *path, uvt_mesh *mesh, uvt_obj_refs *refs,
+                                  uvt_diag *diag);
+void uvt_obj_refs_free(uvt_obj_refs *refs); /* NULL is a no-op */
+
+/* One MTL material (newmtl), the parts uvtrace reads:
+ *   Kd r g b        diffuse colour (one number r means r r r), linear RGB,
+ *                   default 0.8 0.8 0.8, or 1 1 1 when map_Kd is given and Kd
+ *                   is not (an exporter's Kd multiplies its map_Kd)
+ *   Ks r g b        specular colour, default 0 0 0: its mean becomes the
+ *                   Blinn-Phong weight (uvt_material.specular)
+ *   Ns x            specular exponent (uvt_material.shininess), default 32;
+ *                   Ns <= 0 (Blender writes 0 for no highlight) reads as 1
+ *   map_Kd [-clamp on|off] file   the diffuse texture, relative to the MTL
+ *                   file's folder, sRGB-decoded like a scene texture;
+ *                   -clamp on clamps (u, v) to the edge (wrap clamp),
+ *                   otherwise it repeats
+ * Ignored without an error: Ka, Ke, Tf, Ni, d, Tr, illum, sharpness, map_Ka,
+ * map_Ks, map_Ns, map_d, map_Bump, bump, disp, decal, refl, the PBR
+ * extensions (Pr, Pm, Ps, Pc, Pcr, aniso, anisor, norm, map_Pr, ...) and any
+ * other keyword of letters, digits and '_'; '#' comments. Errors (with the
+ * MTL's file:line:column): a statement before the first newmtl, a newmtl
+ * name given twice, malformed or negative numbers, Kd/Ks "spectral" or
+ * "xyz" forms, a map_Kd option other than -clamp (-blendu, -o, -s, -mm ...)
+ * or without a file name, binary data, lines past UVT_OBJ_MAX_LINE. */
+typedef struct uvt_mtl_material {
+    char name[UVT_OBJ_MAX_NAME + 1];
+    uvt_vec3 kd, ks;
+    uvt_real ns;
+    bool has_kd;
+    char *map_kd; /* resolved path (owned) or NULL */
+    bool clamp;   /* map_Kd -clamp on */
+    int line;     /* of its newmtl */
+    int map_line, map_column; /* of the map_Kd file name */
+} uvt_mtl_material;
+
+typedef struct uvt_mtl {
+    uvt_mtl_material *items;
+    size_t n;
+} uvt_mtl;
+
+/* Reads an MTL file's text; name is for messages (NULL = "<mtl>"), base_dir
+ * the folder map_Kd paths are resolved against (NULL or "" = as written).
+ * Statuses and diag as for the OBJ reader; on failure *mtl is empty. */
+uvt_status uvt_mtl_parse(const char *text, size_t len, const char *name, const char *base_dir,
+                         uvt_mtl *mtl, uvt_diag *diag);
+/* The same from a file; paths resolve against the file's folder. */
+uvt_status uvt_mtl_load(const char *path, uvt_mtl *mtl, uvt_diag *diag);
+void uvt_mtl_free(uvt_mtl *mtl); /* NULL is a no-op */
 
 /* Smooth shading for a mesh without (or with unwanted) normals: replaces
  * mesh->normals by one unit normal per position (n_normals = n_positions,

@@ -75,6 +75,11 @@ typedef struct uvt_mesh {
     uvt_face *faces;
     size_t n_faces;
     int material;
+    /* NULL (every face has `material`), or n_faces entries, one per face: in
+     * a scene, an index into scene->materials, or -1 for `material`. From
+     * uvt_mesh_load_obj_refs (obj.h), an index into the OBJ's usemtl names.
+     * Owned by the mesh (uvt_mesh_free). */
+    int32_t *face_materials;
 } uvt_mesh;
 
 typedef struct uvt_scene {
@@ -177,7 +182,8 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
 /* Appends a mesh; ownership of its arrays passes to the scene, also on
  * failure (then they are freed with uvt_mesh_free). Checked: material an
  * existing index; every position, uv and normal finite; a non-zero count
- * needs a non-NULL array; every face has n = 3 or 4, indices in range, vt[] all
+ * needs a non-NULL array; face_materials NULL or each entry -1 or an existing
+ * material index; every face has n = 3 or 4, indices in range, vt[] all
  * -1 or all valid (the same for vn[]); counts at most 2^26
  * (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). Planar quads that are not convex
  * (darts, bow-ties) are then split into two triangles each
