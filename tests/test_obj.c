@@ -10,6 +10,8 @@
  * text itself, never copied from the reader's output.
  */
 #include <float.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <quadmath.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1385,6 +1387,233 @@ static void test_continuation(void)
     CHECK(strstr(d.message, "0x00") != NULL);
 }
 
+/* ---- MTL materials --------------------------------------------------- */
+
+typedef struct mtl_bad {
+    const char *text;
+    uvt_status status;
+    int line;
+    const char *needle; /* the token the column points at */
+    const char *message;
+} mtl_bad;
+
+static const mtl_bad mtl_bad_cases[] = {
+    {"Kd 1 1 1\n", UVT_ERR_FORMAT, 1, "Kd", "'Kd' before the first 'newmtl'"},
+    {"newmtl a\nKd 1 x 1\n", UVT_ERR_FORMAT, 2, "x", "malformed number 'x'"},
+    {"newmtl a\nKd 1 -1 1\n", UVT_ERR_FORMAT, 2, "-1", "'-1' must not be negative"},
+    {"newmtl a\nKs 1 1 inf\n", UVT_ERR_FORMAT, 2, "inf", "'inf' is not a finite number"},
+    {"newmtl a\nKd spectral f.spd\n", UVT_ERR_FORMAT, 2, "spectral",
+     "'Kd spectral' colours are not supported"},
+    {"newmtl a\nKd 1 1\n", UVT_ERR_FORMAT, 2, "Kd", "expected 1 or 3 numbers after 'Kd', got 2"},
+    {"newmtl a\nNs\n", UVT_ERR_FORMAT, 2, "Ns", "expected 1 number after 'Ns', got 0"},
+    {"newmtl a\nKd 1 1 1\nnewmtl a\n", UVT_ERR_FORMAT, 3, "a", "material 'a' is already defined (line 1)"},
+    {"newmtl\n", UVT_ERR_FORMAT, 1, "newmtl", "expected a material name after 'newmtl'"},
+    {"newmtl a b\n", UVT_ERR_FORMAT, 1, "b", "'newmtl' takes one name"},
+    {"newmtl a\nmap_Kd -s 2 2 1 t.png\n", UVT_ERR_FORMAT, 2, "-s", "map_Kd option '-s' is not supported"},
+    {"newmtl a\nmap_Kd\n", UVT_ERR_FORMAT, 2, "map_Kd", "expected a file name after 'map_Kd'"},
+    {"newmtl a\nmap_Kd -clamp t.png\n", UVT_ERR_FORMAT, 2, "t.png", "expected 'on' or 'off' after '-clamp'"},
+    {"newmtl a\nmap_Kd my tex.png\n", UVT_ERR_FORMAT, 2, "tex.png", "names with spaces are not supported"},
+    {"newmtl a\n# \x01\n", UVT_ERR_FORMAT, 2, "\x01", "control character 0x01"},
+    {"newmtl a\nK\xe9 1\n", UVT_ERR_FORMAT, 2, "\xe9", "byte 0xe9 where an MTL keyword was expected"},
+};
+
+static void test_mtl(void)
+{
+    uvt_mtl mt;
+    uvt_diag d;
+    uvt_mesh m;
+    uvt_obj_refs refs;
+    size_t i;
+    const char *good = "# exported\nnewmtl a\nKa 0 0 0\nKd 0.5 0.25 1\nKs 0.3\nNs 10\n"
+                       "map_Kd -clamp on tex/a.ppm\nillum 2\n\nnewmtl b\r\nmap_Kd b.png\r\nNs 0\n"
+                       "d 0.5\nmap_Bump -bm 1 n.png\nPr 0.5\n";
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_mtl_parse(good, strlen(good), "t.mtl", "dir", &mt, &d), UVT_OK);
+    CHECK_INT(mt.n, 2);
+    if (mt.n == 2) {
+        const uvt_mtl_material *a = &mt.items[0], *b = &mt.items[1];
+        CHECK_STR(a->name, "a");
+        CHECK(a->has_kd && a->kd.x == UVT_R(0.5) && a->kd.y == UVT_R(0.25) && a->kd.z == 1);
+        CHECK(a->ks.x == UVT_R(0.3) && a->ks.y == UVT_R(0.3) && a->ks.z == UVT_R(0.3));
+        CHECK(a->ns == 10);
+        CHECK_STR(a->map_kd, "dir/tex/a.ppm");
+        CHECK(a->clamp);
+        CHECK_INT(a->line, 2);
+        CHECK_INT(a->map_line, 7);
+        CHECK_STR(b->name, "b");
+        CHECK(!b->has_kd && b->kd.x == UVT_R(0.8));
+        CHECK_STR(b->map_kd, "dir/b.png");
+        CHECK(!b->clamp);
+        CHECK(b->ns == 1); /* Ns 0 reads as 1 */
+        CHECK(b->ks.x == 0);
+    }
+    uvt_mtl_free(&mt);
+    uvt_mtl_free(NULL);
+    for (i = 0; i < sizeof mtl_bad_cases / sizeof mtl_bad_cases[0]; i++) {
+        const mtl_bad *c = &mtl_bad_cases[i];
+        int col = test_column_of(c->text, c->line, c->needle);
+        uvt_status st = uvt_mtl_parse(c->text, strlen(c->text), "t.mtl", NULL, &mt, &d);
+        CHECK_INT(st, c->status);
+        CHECK_INT(d.line, c->line);
+        CHECK_INT(d.column, col);
+        CHECK(strstr(d.message, c->message) != NULL);
+        CHECK(mt.n == 0 && mt.items == NULL);
+        if (st != c->status || d.line != c->line || d.column != col || !strstr(d.message, c->message))
+            fprintf(stderr, "    MTL case %lu: got %d at %d:%d \"%s\"\n", (unsigned long)i, (int)st,
+                    d.line, d.column, d.message);
+    }
+    CHECK_INT(uvt_mtl_parse("\xff\xfen\0", 4, "t.mtl", NULL, &mt, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(uvt_mtl_load("/nonexistent/x.mtl", &mt, &d), UVT_ERR_IO);
+
+    /* obj.h's worked example of the refs */
+    {
+        const char *t = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl red\nf 1 2 3\n"
+                        "usemtl blue\nf 1 2 3\nusemtl red\nf 1 2 3\nv 1 1 0\nusemtl blue\nf 1 2 4 3\n"
+                        "v 0.5 0.5 0\nf 1 2 4 5 3\n";
+        CHECK_INT(uvt_mesh_parse_obj_refs(t, strlen(t), "t.obj", &m, &refs, &d), UVT_OK);
+        CHECK_INT(refs.n_mtllibs, 1);
+        CHECK_INT(refs.n_materials, 2);
+        CHECK_INT(m.n_faces, 4 + 1 + 3);
+        if (refs.n_mtllibs == 1 && refs.n_materials == 2 && m.n_faces == 8 && m.face_materials) {
+            static const int want[8] = {-1, 0, 1, 0, 1, 1, 1, 1};
+            int k;
+            CHECK_STR(refs.mtllibs[0].name, "m.mtl");
+            CHECK_INT(refs.mtllibs[0].line, 1);
+            CHECK_INT(refs.mtllibs[0].column, 8);
+            CHECK_STR(refs.materials[0].name, "red");
+            CHECK_STR(refs.materials[1].name, "blue");
+            CHECK_INT(refs.materials[1].line, 8);
+            for (k = 0; k < 8; k++) CHECK_INT(m.face_materials[k], want[k]);
+        }
+        uvt_mesh_free(&m);
+        uvt_obj_refs_free(&refs);
+        /* the plain reader ignores both */
+        CHECK_INT(parse(t, &m, &d), UVT_OK);
+        CHECK(m.face_materials == NULL);
+        uvt_mesh_free(&m);
+        CHECK_INT(uvt_mesh_parse_obj_refs("usemtl\n", 7, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "expected a material name after 'usemtl'") != NULL);
+        CHECK(refs.n_materials == 0 && refs.materials == NULL);
+        CHECK_INT(uvt_mesh_parse_obj_refs("usemtl a b\n", 11, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK_INT(d.column, 10);
+        CHECK_INT(uvt_mesh_parse_obj_refs("mtllib\n", 7, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "MTL file name after 'mtllib'") != NULL);
+        CHECK_INT(uvt_mesh_parse_obj_refs("v 1 2 3\n", 8, "t.obj", &m, NULL, &d), UVT_ERR_ARG);
+    }
+}
+
+static bool write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    bool ok;
+    if (!f) return false;
+    ok = fwrite(text, 1, strlen(text), f) == strlen(text);
+    return fclose(f) == 0 && ok;
+}
+
+/* A scene whose mesh takes its materials from the OBJ's MTL file, the
+ * override, and the MTL errors with their file:line:column. */
+static void test_mtl_scene(void)
+{
+    char dir[] = "/tmp/uvt_test_mtl_XXXXXX";
+    char p_obj[256], p_mtl[256], p_tex[256], p_scn[256], p_sub[256], want[300];
+    const char *obj = "mtllib sub/m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                      "f 1 2 3\nusemtl tex\nf 1/1 2/2 3/3\nusemtl shiny\nf 1 3 4\nf 1 2 3 4\n";
+    const char *mtl = "newmtl shiny\nKd 0.2 0.4 0.6\nKs 0.3 0.6 0.9\nNs 50\n"
+                      "newmtl tex\nmap_Kd -clamp on t.ppm\nnewmtl unused\nKd 1 0 0\n";
+    static const char ppm[] = "P6\n2 1\n255\n\xff\x00\x80\x00\x00\x00";
+    uvt_scene s;
+    uvt_diag d;
+    FILE *f;
+    if (!mkdtemp(dir)) {
+        printf("SKIP MTL scene: mkdtemp failed\n");
+        return;
+    }
+    snprintf(p_sub, sizeof p_sub, "%s/sub", dir);
+    snprintf(p_obj, sizeof p_obj, "%s/m.obj", dir);
+    snprintf(p_mtl, sizeof p_mtl, "%s/sub/m.mtl", dir);
+    snprintf(p_tex, sizeof p_tex, "%s/sub/t.ppm", dir);
+    snprintf(p_scn, sizeof p_scn, "%s/t.scene", dir);
+    if (mkdir(p_sub, 0700) != 0 || !write_text(p_obj, obj) || !write_text(p_mtl, mtl) ||
+        !(f = fopen(p_tex, "wb"))) {
+        printf("SKIP MTL scene: cannot write files\n");
+        return;
+    }
+    fwrite(ppm, 1, sizeof ppm - 1, f);
+    fclose(f);
+    /* no 'material': the MTL's */
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmesh \"m.obj\"\n");
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_OK);
+    if (d.message[0]) fprintf(stderr, "    %s:%d:%d: %s\n", d.file, d.line, d.column, d.message);
+    CHECK_INT(s.n_meshes, 1);
+    CHECK_INT(s.n_materials, 3); /* tex, shiny, and the default for the first face */
+    CHECK_INT(s.n_textures, 1);
+    if (s.n_meshes == 1 && s.n_materials == 3 && s.meshes[0].face_materials && s.meshes[0].n_faces == 4) {
+        const uvt_mesh *me = &s.meshes[0];
+        const uvt_material *tx = &s.materials[me->face_materials[1]];
+        const uvt_material *sh = &s.materials[me->face_materials[2]];
+        const uvt_material *df = &s.materials[me->face_materials[0]];
+        CHECK_INT(me->face_materials[3], me->face_materials[2]);
+        CHECK_INT(me->material, me->face_materials[0]);
+        CHECK(tx->texture == 0 && tx->color.x == 1 && tx->sampler.wrap_u == UVT_WRAP_CLAMP &&
+              tx->sampler.wrap_v == UVT_WRAP_CLAMP);
+        CHECK(sh->texture == -1 && sh->color.x == UVT_R(0.2) && sh->color.z == UVT_R(0.6));
+        CHECK_NEAR(sh->specular, 0.6, 1e-6);
+        CHECK(sh->shininess == 50);
+        CHECK(df->texture == -1 && df->color.x == UVT_R(0.8));
+        /* sRGB-decoded as a scene texture: 0xff -> 1, 0x80 -> 0.2158 */
+        if (s.n_textures == 1) CHECK_NEAR(s.textures[0].image.data[2], 0.21586, 1e-4);
+    }
+    uvt_scene_free(&s);
+    /* 'material' on the mesh line overrides the MTL, which is then not read */
+    write_text(p_mtl, "this is not an MTL file\n");
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmaterial g\nmesh \"m.obj\" material g\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_OK);
+    CHECK(s.n_meshes == 1 && s.n_materials == 1 && s.meshes[0].face_materials == NULL);
+    uvt_scene_free(&s);
+    /* a malformed MTL: its own file:line:column */
+    write_text(p_mtl, "newmtl tex\nKd 1 1\n");
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmesh \"m.obj\"\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK_STR(d.file, p_mtl);
+    CHECK_INT(d.line, 2);
+    CHECK_INT(d.column, 1);
+    CHECK(s.n_meshes == 0 && s.n_materials == 0);
+    /* a usemtl name the MTL does not define: the OBJ's file:line:column */
+    write_text(p_mtl, "newmtl tex\nKd 1 1 1\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK_STR(d.file, p_obj);
+    CHECK_INT(d.line, 12);
+    CHECK_INT(d.column, 8);
+    CHECK(strstr(d.message, "material 'shiny' is not defined") != NULL);
+    /* a missing texture: the MTL's map_Kd line */
+    write_text(p_mtl, "newmtl tex\nmap_Kd nothere.ppm\nnewmtl shiny\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_IO);
+    CHECK_STR(d.file, p_mtl);
+    CHECK_INT(d.line, 2);
+    CHECK_INT(d.column, 8);
+    /* a missing MTL: the OBJ's mtllib token */
+    remove(p_mtl);
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_IO);
+    CHECK_STR(d.file, p_obj);
+    CHECK_INT(d.line, 1);
+    CHECK_INT(d.column, 8);
+    snprintf(want, sizeof want, "MTL file \"%s\"", p_mtl);
+    CHECK(strstr(d.message, want) != NULL);
+    /* no usemtl at all and no 'material': the old message */
+    write_text(p_obj, "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "mesh needs 'material name'") != NULL);
+    CHECK_INT(d.line, 2);
+    remove(p_obj);
+    remove(p_tex);
+    remove(p_scn);
+    rmdir(p_sub);
+    rmdir(dir);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
@@ -1394,6 +1623,8 @@ int main(void)
     test_polygons_degenerate();
     test_split_quads();
     test_continuation();
+    test_mtl();
+    test_mtl_scene();
     test_layout();
     test_numbers();
     test_errors();

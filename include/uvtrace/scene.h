@@ -135,7 +135,9 @@ void uvt_scene_free(uvt_scene *scene);
  * empty (as after uvt_scene_init) and diag (if not NULL) holds
  * file:line:column of the offending token and the reason, e.g.
  *   "demo.scene:1:8: expected 3 numbers after 'eye', got 2".
- * Errors inside an OBJ file carry the OBJ's own file:line:column.
+ * Errors inside an OBJ file carry the OBJ's own file:line:column (and
+ * inside an MTL file, the MTL's: a mesh without 'material' takes its
+ * faces' materials from the OBJ's mtllib files, see the format README).
  * On success free the scene with uvt_scene_free. */
 uvt_status uvt_scene_load(const char *path, uvt_scene *scene, uvt_diag *diag);
 
