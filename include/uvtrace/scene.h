@@ -121,7 +121,8 @@ void uvt_scene_free(uvt_scene *scene);
 /* Flag for uvt_scene_parse: parse and validate only, open no file. Each
  * texture is then recorded with its resolved path and an EMPTY image
  * (0 x 0, data NULL), each mesh statement becomes an empty mesh (no
- * positions, no faces) with its material. For tests and fuzzing; such a
+ * positions, no faces) with its material (without one, a default material
+ * added for it: the MTL is not read). For tests and fuzzing; such a
  * scene cannot be rendered. */
 #define UVT_SCENE_NO_FILES 1u
 
