@@ -229,6 +229,19 @@ static const bad_case obj_cases[] = {
         "expected 3 numbers after 'v', got 2"),
 };
 
+static const bad_case mtl_cases[] = {
+    BAD("NUL inside a colour", "newmtl a\nKd 1 1\0 1\n", UVT_ERR_FORMAT, 2, 7,
+        "control character 0x00 (binary data?)"),
+    BAD("UTF-16LE MTL", "\xff\xfen\0e\0w\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8 (or ASCII)"),
+    BAD("CR LF: the error's column ignores the CR", "newmtl a\r\nNs\r\n", UVT_ERR_FORMAT, 2, 1,
+        "expected 1 number after 'Ns', got 0"),
+    BAD("a texture option uvtrace does not apply", "newmtl a\nmap_Kd -o 0.5 0.5 t.png\n",
+        UVT_ERR_FORMAT, 2, 8, "map_Kd option '-o' is not supported (only -clamp on|off)"),
+    BAD("Latin-1 in a comment, PBR extensions", "# caf\xe9\nnewmtl a\nPr 0.5\nmap_Pr r.png\n", UVT_OK,
+        0, 0, NULL),
+};
+
 static const bad_case pnm_cases[] = {
     BAD("NUL in the header", "P5\n1\0 1 255\n\x10", UVT_ERR_FORMAT, 2, 2,
         "expected whitespace after the width, found byte 0x00"),
@@ -270,6 +283,16 @@ static void test_catalogue(void)
         check_case("obj", &obj_cases[k], st, &d);
         if (st == UVT_OK) CHECK_INT(m.n_positions, 1);
         uvt_mesh_free(&m);
+    }
+    for (k = 0; k < sizeof mtl_cases / sizeof mtl_cases[0]; k++) {
+        uvt_mtl mt;
+        uvt_diag d;
+        uvt_status st;
+        memset(&d, 0, sizeof d);
+        st = uvt_mtl_parse(mtl_cases[k].text, mtl_cases[k].len, "t.mtl", "", &mt, &d);
+        check_case("mtl", &mtl_cases[k], st, &d);
+        if (st == UVT_OK) CHECK_INT(mt.n, 1);
+        uvt_mtl_free(&mt);
     }
     for (k = 0; k < sizeof pnm_cases / sizeof pnm_cases[0]; k++) {
         uvt_image img;
