@@ -21,6 +21,7 @@
 #include "check.h"
 #include "testutil.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
 
 static uvt_status parse(const char *text, uvt_mesh *m, uvt_diag *d)
@@ -1614,6 +1615,69 @@ static void test_mtl_scene(void)
     rmdir(dir);
 }
 
+/* The renderer takes each face's material from face_materials. */
+static void test_face_materials_render(void)
+{
+    uvt_scene sc;
+    uvt_mesh m;
+    uvt_renderer *r = NULL;
+    int a, b, k;
+    uvt_scene_init(&sc);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &a), UVT_OK);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &b), UVT_OK);
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(4 * sizeof *m.positions);
+    m.faces = malloc(2 * sizeof *m.faces);
+    m.face_materials = malloc(2 * sizeof *m.face_materials);
+    if (!m.positions || !m.faces || !m.face_materials) {
+        uvt_mesh_free(&m);
+        return;
+    }
+    m.positions[0] = uvt_v3(0, 0, 0);
+    m.positions[1] = uvt_v3(1, 0, 0);
+    m.positions[2] = uvt_v3(1, 1, 0);
+    m.positions[3] = uvt_v3(0, 1, 0);
+    m.n_positions = 4;
+    for (k = 0; k < 4; k++) m.faces[0].vt[k] = m.faces[0].vn[k] = m.faces[1].vt[k] = m.faces[1].vn[k] = -1;
+    m.faces[0].n = m.faces[1].n = 3;
+    m.faces[0].v[0] = 0, m.faces[0].v[1] = 1, m.faces[0].v[2] = 2, m.faces[0].v[3] = -1;
+    m.faces[1].v[0] = 0, m.faces[1].v[1] = 2, m.faces[1].v[2] = 3, m.faces[1].v[3] = -1;
+    m.n_faces = 2;
+    m.material = a;
+    m.face_materials[0] = -1; /* the mesh's */
+    m.face_materials[1] = b;
+    CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_OK);
+    CHECK_INT(uvt_renderer_new(&sc, &r), UVT_OK);
+    if (r) {
+        uvt_scene_hit h;
+        uvt_ray ray;
+        ray.dir = uvt_v3(0, 0, -1);
+        ray.origin = uvt_v3(UVT_R(0.75), UVT_R(0.25), 1);
+        CHECK(uvt_renderer_intersect(r, ray, 0, 10, &h) && h.material == a);
+        ray.origin = uvt_v3(UVT_R(0.25), UVT_R(0.75), 1);
+        CHECK(uvt_renderer_intersect(r, ray, 0, 10, &h) && h.material == b);
+        uvt_renderer_free(r);
+    }
+    /* an entry out of range is refused by uvt_scene_add_mesh */
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(3 * sizeof *m.positions);
+    m.faces = malloc(sizeof *m.faces);
+    m.face_materials = malloc(sizeof *m.face_materials);
+    if (m.positions && m.faces && m.face_materials) {
+        for (k = 0; k < 3; k++) m.positions[k] = uvt_v3((uvt_real)(k == 1), (uvt_real)(k == 2), 0);
+        m.n_positions = 3;
+        m.faces[0] = sc.meshes[0].faces[0];
+        m.n_faces = 1;
+        m.material = a;
+        m.face_materials[0] = 2;
+        CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_ERR_ARG);
+        CHECK_INT(sc.n_meshes, 1);
+    } else {
+        uvt_mesh_free(&m);
+    }
+    uvt_scene_free(&sc);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
@@ -1625,6 +1689,7 @@ int main(void)
     test_continuation();
     test_mtl();
     test_mtl_scene();
+    test_face_materials_render();
     test_layout();
     test_numbers();
     test_errors();

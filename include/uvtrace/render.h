@@ -183,7 +183,8 @@ enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };
  *                   vertex normals, normalized; otherwise (and if that
  *                   interpolation is zero) the geometric normal. Neither
  *                   normal is flipped toward the ray.
- *   material        the object's material index (-1 = default). */
+ *   material        the material index (-1 = default): a mesh face's entry
+ *                   in face_materials when it has one, else the object's. */
 typedef struct uvt_scene_hit {
     uvt_hit hit;
     int kind;
