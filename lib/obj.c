@@ -6,14 +6,17 @@
  * "nan" and "inf" are rejected instead of being half-read.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
+#include "robust.h"
 #include "text.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/quad.h"
 
 typedef struct obj_parser {
     const char *name;
@@ -23,6 +26,17 @@ typedef struct obj_parser {
     int32_t *corners; /* 3 per corner of the current face: v, vt, vn */
     size_t cap_corners;
     int line;
+    /* A line continued with '\': its physical lines joined in join[], the
+     * k-th starting at byte seg_off[k] with line number seg_line[k]. */
+    char *join;
+    size_t join_len, join_cap;
+    size_t *seg_off;
+    int *seg_line;
+    size_t n_segs, cap_segs;
+    /* mtllib / usemtl, when asked for (refs not NULL) */
+    uvt_obj_refs *refs;
+    int32_t cur_mtl;
+    size_t cap_libs, cap_names, cap_fmat;
 } obj_parser;
 
 typedef struct obj_token {
@@ -40,8 +54,15 @@ static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fm
 static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fmt, ...)
 {
     va_list ap;
+    int line = p->line;
+    if (p->n_segs && col > 0) { /* a joined line: back to the physical one */
+        size_t off = (size_t)col - 1, k = p->n_segs - 1;
+        while (k > 0 && p->seg_off[k] > off) k--;
+        line = p->seg_line[k];
+        col = (int)(off - p->seg_off[k]) + 1;
+    }
     va_start(ap, fmt);
-    st = uvt__failv(p->diag, st, p->name, p->line, col, fmt, ap);
+    st = uvt__failv(p->diag, st, p->name, line, col, fmt, ap);
     va_end(ap);
     return st;
 }
@@ -190,6 +211,11 @@ static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t 
         return obj_fail(p, UVT_ERR_LIMIT, 1, "more than %ld faces", (long)UVT_OBJ_MAX_ELEMENTS);
     if (obj_grow((void **)&m->faces, &p->cap_face, m->n_faces, sizeof *m->faces))
         return obj_nomem(p);
+    if (p->refs) {
+        if (obj_grow((void **)&m->face_materials, &p->cap_fmat, m->n_faces, sizeof *m->face_materials))
+            return obj_nomem(p);
+        m->face_materials[m->n_faces] = p->cur_mtl;
+    }
     f = &m->faces[m->n_faces++];
     c[0] = c0, c[1] = c1, c[2] = c2, c[3] = c3;
     f->n = c3 ? 4 : 3;
@@ -201,11 +227,130 @@ static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t 
     return UVT_OK;
 }
 
+/* ---- Polygons of 5 or more corners: ear clipping --------------------------
+ *
+ * Meisters' two-ears theorem (G. H. Meisters, "Polygons have ears", Amer.
+ * Math. Monthly 82, 1975): every simple polygon of k >= 4 corners has two
+ * non-overlapping ears, corners b whose triangle (a, b, c) with its two
+ * neighbours is convex and holds no other corner; cutting one off leaves a
+ * simple polygon of k - 1 corners, so k - 2 cuts triangulate it. It
+ * suffices to test the reflex (and straight) corners against the candidate
+ * triangle: if none lies in it, no corner does (D. Eberly, "Triangulation by
+ * Ear Clipping", Geometric Tools, 2002).
+ *
+ * The polygon is cut in 2D: its Newell normal N = sum over corners of
+ * (p_i - p_0) x (p_i+1 - p_0) (twice its vector area; M. Newell, see Sutherland,
+ * Sproull, Schumacker, "A Characterization of Ten Hidden-Surface Algorithms",
+ * 1974) picks the axis along which it is largest, and dropping that
+ * coordinate projects the polygon onto a plane where it keeps its shape up
+ * to an affine map. The projected coordinates are the input numbers
+ * themselves, so every orientation test (uvt__orient2d, exact) is the true
+ * answer for the projected outline: a simple projected outline is always
+ * triangulated exactly, with no triangle outside it and no gap. */
+
+typedef struct obj_ring {
+    double x, y;   /* the projected corner */
+    int prev, next;
+    int convex;    /* sign of the turn at this corner times the winding: 1, 0 or -1 */
+} obj_ring;
+
+static int obj_turn(const obj_ring *r, int i, int s)
+{
+    const obj_ring *a = &r[r[i].prev], *b = &r[i], *c = &r[r[i].next];
+    return s * uvt__orient2d(a->x, a->y, b->x, b->y, c->x, c->y);
+}
+
+static bool obj_same_point(const obj_ring *a, const obj_ring *b)
+{
+    return a->x == b->x && a->y == b->y;
+}
+
+/* Is convex corner i an ear: no reflex or straight corner of the remaining
+ * polygon inside or on its triangle? Corners at the same point as one of
+ * the triangle's (the two ends of a slit or a bridge) do not count. */
+static bool obj_is_ear(const obj_ring *r, int i, int s)
+{
+    const obj_ring *a = &r[r[i].prev], *b = &r[i], *c = &r[r[i].next];
+    int j;
+    for (j = r[c - r].next; j != r[i].prev; j = r[j].next) {
+        const obj_ring *q = &r[j];
+        if (q->convex > 0 || obj_same_point(q, a) || obj_same_point(q, b) || obj_same_point(q, c))
+            continue;
+        if (s * uvt__orient2d(a->x, a->y, b->x, b->y, q->x, q->y) >= 0 &&
+            s * uvt__orient2d(b->x, b->y, c->x, c->y, q->x, q->y) >= 0 &&
+            s * uvt__orient2d(c->x, c->y, a->x, a->y, q->x, q->y) >= 0)
+            return false;
+    }
+    return true;
+}
+
+static uvt_status obj_triangulate(obj_parser *p, size_t nc)
+{
+    const uvt_vec3 *P = p->mesh->positions;
+    const int32_t *C = p->corners;
+    obj_ring *r;
+    double n[3] = {0, 0, 0}, best = -1;
+    int axis = 2, s, cur, left = (int)nc, k;
+    size_t i;
+    uvt_status st = UVT_OK;
+    uvt_vec3 p0 = P[C[0]];
+    for (i = 1; i + 1 < nc; i++) {
+        double ax = (double)P[C[3 * i]].x - p0.x, ay = (double)P[C[3 * i]].y - p0.y,
+               az = (double)P[C[3 * i]].z - p0.z;
+        double bx = (double)P[C[3 * i + 3]].x - p0.x, by = (double)P[C[3 * i + 3]].y - p0.y,
+               bz = (double)P[C[3 * i + 3]].z - p0.z;
+        n[0] += ay * bz - az * by;
+        n[1] += az * bx - ax * bz;
+        n[2] += ax * by - ay * bx;
+    }
+    for (k = 0; k < 3; k++)
+        if (fabs(n[k]) > best) best = fabs(n[k]), axis = k;
+    /* Seen from the side N points to, the outline runs counter-clockwise in
+     * the (x, y), (y, z) or (z, x) plane when N's component is positive. */
+    s = n[axis] < 0 ? -1 : 1;
+    r = malloc(nc * sizeof *r);
+    if (!r) return obj_nomem(p);
+    for (i = 0; i < nc; i++) {
+        uvt_vec3 q = P[C[3 * i]];
+        r[i].x = axis == 0 ? q.y : axis == 1 ? q.z : q.x;
+        r[i].y = axis == 0 ? q.z : axis == 1 ? q.x : q.y;
+        r[i].prev = (int)((i + nc - 1) % nc);
+        r[i].next = (int)((i + 1) % nc);
+    }
+    for (i = 0; i < nc; i++) r[i].convex = obj_turn(r, (int)i, s);
+    cur = 1;
+    while (left > 3 && !st) {
+        int j = cur, pick = -1, steps;
+        /* The first straight corner (its triangle has no area, and cutting
+         * it leaves the same outline) or convex ear from cur on; cur moves
+         * on to the next corner after a cut, so a convex polygon becomes the
+         * fan (1 2 3) (1 3 4) ... of its first corner. */
+        for (steps = 0; steps < left && pick < 0; steps++, j = r[j].next)
+            if (r[j].convex == 0 || (r[j].convex > 0 && obj_is_ear(r, j, s))) pick = j;
+        /* No ear: the outline is not simple (it crosses or overlaps
+         * itself). Cut the first convex corner, else cur; every cut still
+         * uses only the polygon's corners and removes one of them. */
+        for (steps = 0, j = cur; pick < 0 && steps < left; steps++, j = r[j].next)
+            if (r[j].convex > 0) pick = j;
+        if (pick < 0) pick = cur;
+        st = obj_push_face(p, &C[3 * r[pick].prev], &C[3 * pick], &C[3 * r[pick].next], NULL);
+        r[r[pick].prev].next = r[pick].next;
+        r[r[pick].next].prev = r[pick].prev;
+        left--;
+        cur = r[pick].next;
+        r[r[pick].prev].convex = obj_turn(r, r[pick].prev, s);
+        r[cur].convex = obj_turn(r, cur, s);
+    }
+    if (!st) st = obj_push_face(p, &C[3 * r[cur].prev], &C[3 * cur], &C[3 * r[cur].next], NULL);
+    free(r);
+    return st;
+}
+
 static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line, const char *s,
                            const char *e)
 {
     uvt_mesh *m = p->mesh;
-    size_t nc = 0, k;
+    size_t nc = 0;
     bool has_vt = false, has_vn = false;
     uvt_status st;
     for (;;) {
@@ -277,14 +422,82 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
     if (nc < 3)
         return obj_fail(p, UVT_ERR_FORMAT, kw->col, "a face needs at least 3 corners, got %lu",
                         (unsigned long)nc);
+    if (nc > (size_t)UVT_OBJ_MAX_CORNERS)
+        return obj_fail(p, UVT_ERR_LIMIT, kw->col, "a face has more than %d corners",
+                        UVT_OBJ_MAX_CORNERS);
     if (nc <= 4)
         return obj_push_face(p, &p->corners[0], &p->corners[3], &p->corners[6],
                              nc == 4 ? &p->corners[9] : NULL);
-    /* A fan about the first corner: (c1, ck, ck+1), k = 2 .. nc-1. */
-    for (k = 1; k + 1 < nc; k++) {
-        st = obj_push_face(p, &p->corners[0], &p->corners[3 * k], &p->corners[3 * k + 3], NULL);
+    return obj_triangulate(p, nc);
+}
+
+/* A name as a uvt_obj_name (copied); the name's bytes must be printable
+ * (no control characters: checked for the whole line already). */
+static uvt_status obj_add_name(obj_parser *p, uvt_obj_name **arr, size_t *n, size_t *cap,
+                               const obj_token *t)
+{
+    uvt_obj_name *e;
+    if (t->n > (size_t)UVT_OBJ_MAX_NAME)
+        return obj_fail(p, UVT_ERR_LIMIT, t->col, "name is longer than %d bytes", UVT_OBJ_MAX_NAME);
+    if (*n >= (size_t)UVT_OBJ_MAX_NAMES)
+        return obj_fail(p, UVT_ERR_LIMIT, t->col, "more than %d material names or libraries",
+                        UVT_OBJ_MAX_NAMES);
+    if (obj_grow((void **)arr, cap, *n, sizeof **arr)) return obj_nomem(p);
+    e = &(*arr)[*n];
+    e->name = malloc(t->n + 1);
+    if (!e->name) return obj_nomem(p);
+    memcpy(e->name, t->s, t->n);
+    e->name[t->n] = '\0';
+    e->line = p->n_segs ? p->seg_line[0] : p->line;
+    e->column = t->col;
+    if (p->n_segs) { /* report where the token is (see obj_fail) */
+        size_t off = (size_t)t->col - 1, k = p->n_segs - 1;
+        while (k > 0 && p->seg_off[k] > off) k--;
+        e->line = p->seg_line[k];
+        e->column = (int)(off - p->seg_off[k]) + 1;
+    }
+    (*n)++;
+    return UVT_OK;
+}
+
+/* usemtl name: the faces that follow have this material. */
+static uvt_status obj_usemtl(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+                             const char *e)
+{
+    obj_token t[2];
+    bool more;
+    size_t n = obj_tokens(line, s, e, t, 2, &more), i;
+    uvt_obj_refs *r = p->refs;
+    if (n == 0) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected a material name after 'usemtl'");
+    if (n > 1)
+        return obj_fail(p, UVT_ERR_FORMAT, t[1].col,
+                        "'usemtl' takes one material name (names with spaces are not supported)");
+    for (i = 0; i < r->n_materials; i++)
+        if (strlen(r->materials[i].name) == t[0].n && memcmp(r->materials[i].name, t[0].s, t[0].n) == 0)
+            break;
+    if (i == r->n_materials) {
+        uvt_status st = obj_add_name(p, &r->materials, &r->n_materials, &p->cap_names, &t[0]);
         if (st) return st;
     }
+    p->cur_mtl = (int32_t)i;
+    return UVT_OK;
+}
+
+/* mtllib file [file ...] */
+static uvt_status obj_mtllib(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+                             const char *e)
+{
+    obj_token t;
+    bool more;
+    size_t got = 0;
+    uvt_obj_refs *r = p->refs;
+    while (obj_tokens(line, s, e, &t, 1, &more) == 1) {
+        uvt_status st = obj_add_name(p, &r->mtllibs, &r->n_mtllibs, &p->cap_libs, &t);
+        if (st) return st;
+        s = t.s + t.n;
+        got++;
+    }
+    if (!got) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected an MTL file name after 'mtllib'");
     return UVT_OK;
 }
 
@@ -343,9 +556,50 @@ static uvt_status obj_line(obj_parser *p, const char *line, const char *e)
         m->normals[m->n_normals++] = uvt_v3(x[0], x[1], x[2]);
     } else if (kw.n == 1 && kw.s[0] == 'f') {
         return obj_face(p, &kw, line, s, e);
+    } else if (p->refs && kw.n == 6 && memcmp(kw.s, "usemtl", 6) == 0) {
+        return obj_usemtl(p, &kw, line, s, e);
+    } else if (p->refs && kw.n == 6 && memcmp(kw.s, "mtllib", 6) == 0) {
+        return obj_mtllib(p, &kw, line, s, e);
     }
-    /* Everything else (g, o, s, usemtl, mtllib, l, p, vp, extensions) is
-     * ignored. */
+    /* Everything else (g, o, s, l, p, vp, extensions; usemtl and mtllib
+     * unless asked for) is ignored. */
+    return UVT_OK;
+}
+
+/* Appends the physical line [b, e) to the joined line, its final '\'
+ * (when cont) turned into a space. */
+static uvt_status obj_join(obj_parser *p, const char *b, const char *e, bool cont)
+{
+    size_t n = (size_t)(e - b);
+    if (p->join_len + n > (size_t)UVT_OBJ_MAX_LINE) {
+        p->n_segs = 0;
+        return obj_fail(p, UVT_ERR_LIMIT, 0, "continued line is longer than %d bytes in all",
+                        UVT_OBJ_MAX_LINE);
+    }
+    if (p->n_segs == p->cap_segs) {
+        size_t ncap = p->cap_segs ? 2 * p->cap_segs : 8;
+        size_t *off = realloc(p->seg_off, ncap * sizeof *off);
+        int *ln;
+        if (!off) return obj_nomem(p);
+        p->seg_off = off;
+        ln = realloc(p->seg_line, ncap * sizeof *ln);
+        if (!ln) return obj_nomem(p);
+        p->seg_line = ln;
+        p->cap_segs = ncap;
+    }
+    if (p->join_len + n + 1 > p->join_cap) {
+        size_t ncap = 2 * (p->join_len + n + 1);
+        char *q = realloc(p->join, ncap);
+        if (!q) return obj_nomem(p);
+        p->join = q;
+        p->join_cap = ncap;
+    }
+    p->seg_off[p->n_segs] = p->join_len;
+    p->seg_line[p->n_segs] = p->line;
+    p->n_segs++;
+    memcpy(p->join + p->join_len, b, n);
+    if (cont) p->join[p->join_len + n - 1] = ' ';
+    p->join_len += n;
     return UVT_OK;
 }
 
@@ -369,6 +623,7 @@ static void obj_mesh_zero(uvt_mesh *mesh)
     mesh->uvs = NULL;
     mesh->normals = NULL;
     mesh->faces = NULL;
+    mesh->face_materials = NULL;
     mesh->material = -1;
 }
 
@@ -379,11 +634,48 @@ void uvt_mesh_free(uvt_mesh *mesh)
     free(mesh->uvs);
     free(mesh->normals);
     free(mesh->faces);
+    free(mesh->face_materials);
     obj_mesh_zero(mesh);
 }
 
+void uvt_obj_refs_free(uvt_obj_refs *refs)
+{
+    size_t i;
+    if (!refs) return;
+    for (i = 0; i < refs->n_mtllibs; i++) free(refs->mtllibs[i].name);
+    for (i = 0; i < refs->n_materials; i++) free(refs->materials[i].name);
+    free(refs->mtllibs);
+    free(refs->materials);
+    memset(refs, 0, sizeof *refs);
+    refs->mtllibs = refs->materials = NULL;
+}
+
+static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                            uvt_obj_refs *refs, uvt_diag *diag);
+
 uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uvt_mesh *mesh,
                               uvt_diag *diag)
+{
+    return obj_parse(text, len, name, mesh, NULL, diag);
+}
+
+uvt_status uvt_mesh_parse_obj_refs(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                                   uvt_obj_refs *refs, uvt_diag *diag)
+{
+    uvt_status st;
+    if (!refs) {
+        if (mesh) obj_mesh_zero(mesh);
+        return uvt__fail(diag, UVT_ERR_ARG, name ? name : "<obj>", 0, 0, "no refs to fill");
+    }
+    memset(refs, 0, sizeof *refs);
+    refs->mtllibs = refs->materials = NULL;
+    st = obj_parse(text, len, name, mesh, refs, diag);
+    if (st) uvt_obj_refs_free(refs);
+    return st;
+}
+
+static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_mesh *mesh,
+                            uvt_obj_refs *refs, uvt_diag *diag)
 {
     obj_parser p;
     const char *s, *end;
@@ -397,26 +689,53 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
                          (long)UVT_OBJ_MAX_FILE);
     memset(&p, 0, sizeof p);
     p.corners = NULL;
+    p.join = NULL;
+    p.seg_off = NULL;
+    p.seg_line = NULL;
+    p.refs = refs;
+    p.cur_mtl = -1;
     p.name = name;
     p.diag = diag;
     p.mesh = mesh;
     s = text;
     end = text + len;
     if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3; /* UTF-8 byte-order mark */
-    while (s < end) {
-        const char *nl = memchr(s, '\n', (size_t)(end - s));
+    {
+        const char *kind = uvt__utf16_kind(s, (size_t)(end - s));
+        if (kind)
+            return uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1,
+                             "the file is %s text; save it as UTF-8 (or ASCII)", kind);
+    }
+    while (s < end && !st) {
+        const char *b = s, *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;
+        bool cont;
         p.line++;
-        if (e > s && e[-1] == '\r') e--;
-        if (e - s > UVT_OBJ_MAX_LINE) {
+        s = nl ? nl + 1 : end;
+        if (e > b && e[-1] == '\r') e--;
+        if (e - b > UVT_OBJ_MAX_LINE) {
+            p.n_segs = 0;
             st = obj_fail(&p, UVT_ERR_LIMIT, UVT_OBJ_MAX_LINE + 1, "line is longer than %d bytes",
                           UVT_OBJ_MAX_LINE);
             break;
         }
-        st = obj_line(&p, s, e);
-        if (st) break;
-        s = nl ? nl + 1 : end;
+        /* '\' as the last byte continues the line onto the next one (but
+         * not at the end of a comment, where it is the comment's own) */
+        cont = e > b && e[-1] == '\\' && !memchr(b, '#', (size_t)(e - b));
+        if (!cont && !p.n_segs) {
+            st = obj_line(&p, b, e);
+            continue;
+        }
+        st = obj_join(&p, b, e, cont);
+        if (!st && (!cont || s == end)) {
+            st = obj_line(&p, p.join, p.join + p.join_len);
+            p.n_segs = 0;
+            p.join_len = 0;
+        }
     }
+    free(p.join);
+    free(p.seg_off);
+    free(p.seg_line);
     free(p.corners);
     if (st) {
         uvt_mesh_free(mesh);
@@ -426,7 +745,35 @@ uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uv
     mesh->uvs = obj_shrink(mesh->uvs, mesh->n_uvs, sizeof *mesh->uvs);
     mesh->normals = obj_shrink(mesh->normals, mesh->n_normals, sizeof *mesh->normals);
     mesh->faces = obj_shrink(mesh->faces, mesh->n_faces, sizeof *mesh->faces);
+    if (mesh->face_materials)
+        mesh->face_materials = obj_shrink(mesh->face_materials, mesh->n_faces,
+                                          sizeof *mesh->face_materials);
+    st = uvt_mesh_split_quads(mesh);
+    if (st) {
+        uvt_mesh_free(mesh);
+        return uvt__fail(diag, st, name, 0, 0, "%s while splitting folded quads",
+                         st == UVT_ERR_LIMIT ? "too many faces or vertices" : "out of memory");
+    }
     return UVT_OK;
+}
+
+uvt_status uvt_mesh_load_obj_refs(const char *path, uvt_mesh *mesh, uvt_obj_refs *refs,
+                                  uvt_diag *diag)
+{
+    char *buf;
+    size_t len;
+    uvt_status st;
+    if (refs) memset(refs, 0, sizeof *refs), refs->mtllibs = refs->materials = NULL;
+    if (!path || !mesh || !refs) {
+        if (mesh) obj_mesh_zero(mesh);
+        return uvt__fail(diag, UVT_ERR_ARG, path ? path : "", 0, 0, "no path, mesh or refs given");
+    }
+    obj_mesh_zero(mesh);
+    st = uvt__read_file(path, (size_t)UVT_OBJ_MAX_FILE, &buf, &len, diag);
+    if (st) return st;
+    st = uvt_mesh_parse_obj_refs(buf, len, path, mesh, refs, diag);
+    free(buf);
+    return st;
 }
 
 uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag)
@@ -444,6 +791,154 @@ uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag)
     st = uvt_mesh_parse_obj(buf, len, path, mesh, diag);
     free(buf);
     return st;
+}
+
+/* ---- Folded quads (uvt_quad_classify) become two triangles --------------- */
+
+static bool obj_mesh_valid(const uvt_mesh *m)
+{
+    size_t i;
+    int k;
+    if ((m->n_positions && !m->positions) || (m->n_faces && !m->faces) ||
+        (m->n_uvs && !m->uvs) || (m->n_normals && !m->normals))
+        return false;
+    for (i = 0; i < m->n_faces; i++) {
+        const uvt_face *f = &m->faces[i];
+        if (f->n != 3 && f->n != 4) return false;
+        for (k = 0; k < f->n; k++) {
+            if (f->v[k] < 0 || (size_t)f->v[k] >= m->n_positions) return false;
+            if (f->vt[0] >= 0 && (f->vt[k] < 0 || (size_t)f->vt[k] >= m->n_uvs)) return false;
+            if (f->vn[0] >= 0 && (f->vn[k] < 0 || (size_t)f->vn[k] >= m->n_normals)) return false;
+        }
+    }
+    return true;
+}
+
+static uvt_quad obj_face_quad(const uvt_mesh *m, const uvt_face *f)
+{
+    uvt_quad q;
+    int k;
+    for (k = 0; k < 4; k++) q.p[k] = m->positions[f->v[k]];
+    return q;
+}
+
+/* Grows a copy of arr (count elements) by extra; NULL on failure. */
+static void *obj_copy_grow(const void *arr, size_t count, size_t extra, size_t elem)
+{
+    size_t bytes;
+    void *q;
+    if (!uvt__mul_size(count + extra, elem, &bytes) || bytes == 0) return NULL;
+    q = malloc(bytes);
+    if (q && count) memcpy(q, arr, count * elem);
+    return q;
+}
+
+/* Face f's corners a, b, c (0..3 of the quad, or 4 for the crossing X). */
+static uvt_face obj_tri(const uvt_face *f, const int *c, int32_t xv, int32_t xt, int32_t xn)
+{
+    uvt_face t;
+    int k;
+    t.n = 3;
+    for (k = 0; k < 4; k++) {
+        int j = k < 3 ? c[k] : -1;
+        t.v[k] = j < 0 ? -1 : j == 4 ? xv : f->v[j];
+        t.vt[k] = j < 0 || f->vt[0] < 0 ? -1 : j == 4 ? xt : f->vt[j];
+        t.vn[k] = j < 0 || f->vn[0] < 0 ? -1 : j == 4 ? xn : f->vn[j];
+    }
+    return t;
+}
+
+uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
+{
+    size_t i, nf = 0, nx = 0, nxt = 0, nxn = 0, extra = 0;
+    uvt_face *faces;
+    uvt_vec3 *pos = NULL, *nrm = NULL;
+    uvt_vec2 *uvs = NULL;
+    int32_t *fm = NULL;
+    if (!mesh || !obj_mesh_valid(mesh)) return UVT_ERR_ARG;
+    for (i = 0; i < mesh->n_faces; i++) {
+        const uvt_face *f = &mesh->faces[i];
+        uvt_quad_shape sh;
+        if (f->n != 4) continue;
+        sh = uvt_quad_classify(obj_face_quad(mesh, f), NULL, NULL);
+        if (sh == UVT_QUAD_PATCH) continue;
+        extra++;
+        if (sh == UVT_QUAD_BOWTIE) {
+            nx++;
+            nxt += f->vt[0] >= 0;
+            nxn += f->vn[0] >= 0;
+        }
+    }
+    if (!extra) return UVT_OK;
+    if (mesh->n_faces + extra > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_positions + nx > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_uvs + nxt > (size_t)UVT_OBJ_MAX_ELEMENTS ||
+        mesh->n_normals + nxn > (size_t)UVT_OBJ_MAX_ELEMENTS)
+        return UVT_ERR_LIMIT;
+    faces = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *faces);
+    if (nx) pos = obj_copy_grow(mesh->positions, mesh->n_positions, nx, sizeof *pos);
+    if (nxt) uvs = obj_copy_grow(mesh->uvs, mesh->n_uvs, nxt, sizeof *uvs);
+    if (nxn) nrm = obj_copy_grow(mesh->normals, mesh->n_normals, nxn, sizeof *nrm);
+    if (mesh->face_materials) fm = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *fm);
+    if (!faces || (nx && !pos) || (nxt && !uvs) || (nxn && !nrm) || (mesh->face_materials && !fm)) {
+        free(fm);
+        free(faces);
+        free(pos);
+        free(uvs);
+        free(nrm);
+        return UVT_ERR_NOMEM;
+    }
+    /* Nothing fails from here on: the grown copies replace the arrays. */
+    if (pos) free(mesh->positions), mesh->positions = pos;
+    if (uvs) free(mesh->uvs), mesh->uvs = uvs;
+    if (nrm) free(mesh->normals), mesh->normals = nrm;
+    for (i = 0; i < mesh->n_faces; i++) {
+        const uvt_face *f = &mesh->faces[i];
+        uvt_quad_shape sh = UVT_QUAD_PATCH;
+        int k = 0;
+        uvt_real tau = 0;
+        if (f->n == 4) sh = uvt_quad_classify(obj_face_quad(mesh, f), &k, &tau);
+        if (fm) {
+            fm[nf] = mesh->face_materials[i];
+            if (sh != UVT_QUAD_PATCH) fm[nf + 1] = mesh->face_materials[i];
+        }
+        if (sh == UVT_QUAD_DART) {
+            int c1[3], c2[3];
+            c1[0] = k, c1[1] = (k + 1) & 3, c1[2] = (k + 2) & 3;
+            c2[0] = (k + 2) & 3, c2[1] = (k + 3) & 3, c2[2] = k;
+            faces[nf++] = obj_tri(f, c1, -1, -1, -1);
+            faces[nf++] = obj_tri(f, c2, -1, -1, -1);
+        } else if (sh == UVT_QUAD_BOWTIE) {
+            int a = (k + 1) & 3, b = (k + 2) & 3, c1[3], c2[3];
+            int32_t xv = (int32_t)mesh->n_positions, xt = -1, xn = -1;
+            mesh->positions[mesh->n_positions++] =
+                uvt_v3_lerp(mesh->positions[f->v[a]], mesh->positions[f->v[b]], tau);
+            if (f->vt[0] >= 0) {
+                xt = (int32_t)mesh->n_uvs;
+                mesh->uvs[mesh->n_uvs++] =
+                    uvt_v2_lerp(mesh->uvs[f->vt[a]], mesh->uvs[f->vt[b]], tau);
+            }
+            if (f->vn[0] >= 0) {
+                xn = (int32_t)mesh->n_normals;
+                mesh->normals[mesh->n_normals++] =
+                    uvt_v3_lerp(mesh->normals[f->vn[a]], mesh->normals[f->vn[b]], tau);
+            }
+            c1[0] = k, c1[1] = a, c1[2] = 4;
+            c2[0] = 4, c2[1] = b, c2[2] = (k + 3) & 3;
+            faces[nf++] = obj_tri(f, c1, xv, xt, xn);
+            faces[nf++] = obj_tri(f, c2, xv, xt, xn);
+        } else {
+            faces[nf++] = *f;
+        }
+    }
+    free(mesh->faces);
+    mesh->faces = faces;
+    mesh->n_faces = nf;
+    if (fm) {
+        free(mesh->face_materials);
+        mesh->face_materials = fm;
+    }
+    return UVT_OK;
 }
 
 /* ---- Smooth vertex normals ---------------------------------------------

@@ -1,5 +1,6 @@
-/* test_obj.c - the OBJ reader: every face form, relative indices, fan
- * splitting, quads kept as quads, line endings, every error with its
+/* test_obj.c - the OBJ reader: every face form, relative indices, ear
+ * clipping of polygons against an exact point-in-polygon count, quads kept
+ * as quads, line endings, every error with its
  * status, line, column and message, and the two Spot meshes checked against
  * an independent count of their lines; uvt_mesh_compute_normals on a flat
  * grid, a cube, a tessellated sphere, a skew quad and degenerate faces,
@@ -9,6 +10,8 @@
  * text itself, never copied from the reader's output.
  */
 #include <float.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <quadmath.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +21,8 @@
 #include "check.h"
 #include "testutil.h"
 #include "uvtrace/obj.h"
+#include "uvtrace/render.h"
+#include "uvtrace/triangle.h"
 
 static uvt_status parse(const char *text, uvt_mesh *m, uvt_diag *d)
 {
@@ -930,11 +935,761 @@ static void test_mutations(void)
     CHECK(ok > 0 && failed > 0);
 }
 
+/* ---- Polygons: ear clipping against an exact point-in-polygon count ----
+ *
+ * Each polygon is written as one OBJ face "f 1/1 2/2 ... k/k" (so a
+ * triangle corner's vt must equal its v), read back, and checked:
+ *   - k - 2 triangles, each of three distinct corners of the polygon, with
+ *     the corner's own vt;
+ *   - the triangles' areas (binary128, from the positions as read) add up to
+ *     the polygon's shoelace area, and each triangle winds like the polygon,
+ *     so none overlaps another or sticks out;
+ *   - a G x G grid of rays cast straight down with uvt_triangle_hit onto
+ *     the triangles, against the even-odd crossing number of the outline in
+ *     binary128: no point outside the polygon is hit, no point inside is
+ *     missed, no point is hit twice, except within 1e-9 (relative) of an
+ *     edge of the outline or of a triangle. */
+typedef struct poly2 {
+    double x[600], y[600];
+    int k;
+} poly2;
+
+static void poly_add(poly2 *pg, double x, double y)
+{
+    pg->x[pg->k] = x;
+    pg->y[pg->k] = y;
+    pg->k++;
+}
+
+/* Distance from (px, py) to the segment a b (only to keep grid points off
+ * the edges, so double suffices). */
+static double seg_dist(double px, double py, double ax, double ay, double bx, double by)
+{
+    double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy, t = 0, ex, ey;
+    if (l2 > 0) t = ((px - ax) * dx + (py - ay) * dy) / l2;
+    if (t < 0) t = 0;
+    if (t > 1) t = 1;
+    ex = px - (ax + t * dx);
+    ey = py - (ay + t * dy);
+    return sqrt(ex * ex + ey * ey);
+}
+
+/* even-odd crossing number of the outline (qx, qy)[0..k) */
+static bool crossing_inside(const __float128 *qx, const __float128 *qy, int k, __float128 px,
+                            __float128 py)
+{
+    bool in = false;
+    int i, j;
+    for (i = 0, j = k - 1; i < k; j = i++) {
+        if ((qy[i] > py) != (qy[j] > py)) {
+            __float128 c = (qx[j] - qx[i]) * (py - qy[i]) - (px - qx[i]) * (qy[j] - qy[i]);
+            if ((c > 0) == (qy[j] > qy[i])) in = !in;
+        }
+    }
+    return in;
+}
+
+/* How the polygon is placed in 3D: 0 in z = 0; 1 in the plane y = z
+ * (the projection axis is a tie, broken to y, which mirrors the outline);
+ * 2 in z = 0 with every corner lifted by a small pseudo-random amount
+ * (non-planar). The grid test uses (x, y) of the positions as read. */
+static void check_polygon(const char *name, const poly2 *pg, int place, bool reverse)
+{
+    enum { G = 128 };
+    static __float128 qx[600], qy[600];
+    char *text, *s;
+    uvt_mesh m;
+    uvt_diag d;
+    int i, k = pg->k;
+    size_t f;
+    long out_hit = 0, in_missed = 0, twice = 0, near = 0, inside = 0;
+    __float128 area_poly = 0, area_tri = 0, minx = 1e30, maxx = -1e30, miny = 1e30, maxy = -1e30,
+               size;
+    bool faces_ok = true, winding_ok = true;
+    text = malloc((size_t)k * 120 + 64);
+    if (!text) return;
+    s = text;
+    for (i = 0; i < k; i++) {
+        int j = reverse ? k - 1 - i : i;
+        double z = place == 1 ? pg->y[j] : place == 2 ? 1e-3 * sin(7.0 * j) : 0;
+        s += sprintf(s, "v %.17g %.17g %.17g\nvt %d 0\n", pg->x[j], pg->y[j], z, j);
+    }
+    s += sprintf(s, "f");
+    for (i = 0; i < k; i++) s += sprintf(s, " %d/%d", i + 1, i + 1);
+    s += sprintf(s, "\n");
+    CHECK_INT(parse(text, &m, &d), UVT_OK);
+    free(text);
+    CHECK_INT(m.n_faces, k - 2);
+    if (m.n_faces != (size_t)(k - 2)) {
+        uvt_mesh_free(&m);
+        return;
+    }
+    for (i = 0; i < k; i++) {
+        qx[i] = m.positions[i].x;
+        qy[i] = m.positions[i].y;
+        if (qx[i] < minx) minx = qx[i];
+        if (qx[i] > maxx) maxx = qx[i];
+        if (qy[i] < miny) miny = qy[i];
+        if (qy[i] > maxy) maxy = qy[i];
+    }
+    size = maxx - minx > maxy - miny ? maxx - minx : maxy - miny;
+    for (i = 0; i < k; i++) {
+        int j = (i + 1) % k;
+        area_poly += qx[i] * qy[j] - qx[j] * qy[i];
+    }
+    for (f = 0; f < m.n_faces; f++) {
+        const uvt_face *fc = &m.faces[f];
+        int a = fc->v[0], b = fc->v[1], c = fc->v[2];
+        __float128 ar;
+        if (fc->n != 3 || a == b || b == c || a == c || fc->vt[0] != a || fc->vt[1] != b ||
+            fc->vt[2] != c || a < 0 || b < 0 || c < 0 || a >= k || b >= k || c >= k) {
+            faces_ok = false;
+            continue;
+        }
+        ar = (qx[b] - qx[a]) * (qy[c] - qy[a]) - (qx[c] - qx[a]) * (qy[b] - qy[a]);
+        if ((ar < 0 && area_poly > 0) || (ar > 0 && area_poly < 0)) winding_ok = false;
+        area_tri += ar;
+    }
+    CHECK(faces_ok);
+    CHECK(winding_ok);
+    CHECK(fabsq(area_tri - area_poly) <= 1e-24 * size * size);
+    for (i = 0; i < G * G; i++) {
+        __float128 px = minx + (maxx - minx) * ((i % G) + 0.5 + 0.1234567 * sin(i)) / G;
+        __float128 py = miny + (maxy - miny) * ((i / G) + 0.5 + 0.1234567 * cos(i)) / G;
+        double dmin = 1e30;
+        bool in = crossing_inside(qx, qy, k, px, py);
+        int hits = 0, j;
+        uvt_ray ray;
+        for (j = 0; j < k; j++) {
+            double dd = seg_dist((double)px, (double)py, (double)qx[j], (double)qy[j],
+                                 (double)qx[(j + 1) % k], (double)qy[(j + 1) % k]);
+            if (dd < dmin) dmin = dd;
+        }
+        for (f = 0; f < m.n_faces; f++) {
+            const uvt_face *fc = &m.faces[f];
+            uvt_triangle tri;
+            for (j = 0; j < 3; j++) {
+                int a = fc->v[j], b = fc->v[(j + 1) % 3];
+                double dd = seg_dist((double)px, (double)py, (double)qx[a], (double)qy[a],
+                                     (double)qx[b], (double)qy[b]);
+                if (dd < dmin) dmin = dd;
+                /* the triangle flattened into z = 0 (positions as read) */
+                tri.p[j] = uvt_v3(m.positions[a].x, m.positions[a].y, 0);
+            }
+            ray.origin = uvt_v3((uvt_real)px, (uvt_real)py, 1);
+            ray.dir = uvt_v3(0, 0, -1);
+            if (uvt_triangle_hit(tri, ray, 0, 10, NULL)) hits++;
+        }
+        if (dmin <= 1e-9 * (double)size) {
+            near++;
+            continue;
+        }
+        inside += in;
+        if (hits && !in) out_hit++;
+        if (!hits && in) in_missed++;
+        if (hits > 1) twice++;
+    }
+    printf("  %-28s %3d corners: %ld of %d points inside, outside but hit %ld, inside but missed %ld,"
+           " hit twice %ld (%ld on edges)\n",
+           name, k, inside, G * G, out_hit, in_missed, twice, near);
+    CHECK_INT(out_hit, 0);
+    CHECK_INT(in_missed, 0);
+    CHECK_INT(twice, 0);
+    CHECK(inside > G * G / 50);
+    uvt_mesh_free(&m);
+}
+
+static void test_polygons(void)
+{
+    static poly2 pg;
+    int i, place;
+    const double pi = 3.14159265358979323846;
+    printf("polygons (%s):\n", UVT_REAL_NAME);
+    for (place = 0; place < 3; place++) {
+        static const char *const where[3] = {"z = 0", "plane y = z", "non-planar"};
+        char name[80];
+        int rev;
+        for (rev = 0; rev < 2; rev++) {
+            const char *o = rev ? "cw" : "ccw";
+            /* a ring with a slit: 33 corners out, 33 back (66) */
+            pg.k = 0;
+            for (i = 0; i <= 32; i++) {
+                double a = 0.05 + (2 * pi - 0.1) * i / 32;
+                poly_add(&pg, cos(a), sin(a));
+            }
+            for (i = 32; i >= 0; i--) {
+                double a = 0.05 + (2 * pi - 0.1) * i / 32;
+                poly_add(&pg, 0.5 * cos(a), 0.5 * sin(a));
+            }
+            sprintf(name, "ring with slit, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a 12-point star */
+            pg.k = 0;
+            for (i = 0; i < 24; i++) {
+                double a = pi * i / 12, r = i % 2 ? 0.25 : 1;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            sprintf(name, "star, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a comb of 16 teeth on a bar */
+            pg.k = 0;
+            poly_add(&pg, 0, 0);
+            poly_add(&pg, 16, 0);
+            for (i = 15; i >= 0; i--) {
+                poly_add(&pg, i + 1, 3);
+                poly_add(&pg, i + 0.5, 3);
+                poly_add(&pg, i + 0.5, 0.5);
+                poly_add(&pg, i, 0.5);
+            }
+            pg.k--; /* the last (0, 0.5) becomes the bar's corner */
+            poly_add(&pg, 0, 3);
+            sprintf(name, "comb, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+            /* a spiral arm two turns long, 0.06 wide */
+            pg.k = 0;
+            for (i = 0; i <= 100; i++) {
+                double a = 4 * pi * i / 100, r = 0.2 + 0.15 * a;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            for (i = 100; i >= 0; i--) {
+                double a = 4 * pi * i / 100, r = 0.14 + 0.15 * a;
+                poly_add(&pg, r * cos(a), r * sin(a));
+            }
+            sprintf(name, "spiral, %s, %s", where[place], o);
+            check_polygon(name, &pg, place, rev);
+        }
+    }
+}
+
+/* Polygons with no simple outline still give k - 2 triangles of their own
+ * corners; collinear and repeated corners give zero-area triangles; a face
+ * of more than UVT_OBJ_MAX_CORNERS corners is refused. */
+static void test_polygons_degenerate(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    size_t f;
+    char *text, *s;
+    int i, n;
+    clock_t t0;
+    /* the pentagram 1 3 5 2 4 of a regular pentagon crosses itself 5 times */
+    const char *star5 = "v 1 0 0\nv 0.309 0.951 0\nv -0.809 0.588 0\nv -0.809 -0.588 0\n"
+                        "v 0.309 -0.951 0\nf 1 3 5 2 4\n";
+    /* five corners on one line, and a square with every corner repeated */
+    const char *line5 = "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nv 4 0 0\nf 1 2 3 4 5\n";
+    const char *rep = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 1 2 2 3 3 4 4\n";
+    /* obj.h's worked example: the square [0,2]^2 with a notch */
+    CHECK_INT(parse("v 2 0 0\nv 1 1 0\nv 2 2 0\nv 0 2 0\nv 0 0 0\nf 1 2 3 4 5\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    if (m.n_faces == 3) {
+        check_face(&m.faces[0], 3, 1, 2, 3, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        check_face(&m.faces[1], 3, 1, 3, 4, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        check_face(&m.faces[2], 3, 1, 4, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse(star5, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    for (f = 0; f < m.n_faces; f++) {
+        CHECK_INT(m.faces[f].n, 3);
+        CHECK(m.faces[f].v[0] != m.faces[f].v[1] && m.faces[f].v[1] != m.faces[f].v[2] &&
+              m.faces[f].v[0] != m.faces[f].v[2]);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse(line5, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    uvt_mesh_free(&m);
+    /* the repeated square: 6 triangles, of which exactly two have area
+     * (together the unit square) */
+    CHECK_INT(parse(rep, &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 6);
+    {
+        double area = 0;
+        int with_area = 0;
+        for (f = 0; f < m.n_faces; f++) {
+            uvt_vec3 a = m.positions[m.faces[f].v[0]], b = m.positions[m.faces[f].v[1]],
+                     c = m.positions[m.faces[f].v[2]];
+            double ar = 0.5 * ((double)(b.x - a.x) * (c.y - a.y) - (double)(c.x - a.x) * (b.y - a.y));
+            if (ar != 0) with_area++;
+            area += ar;
+        }
+        CHECK_INT(with_area, 2);
+        CHECK_NEAR(area, 1, 0);
+    }
+    uvt_mesh_free(&m);
+    /* the biggest face allowed: a comb of 1023 teeth, 4094 corners, then
+     * one corner too many */
+    text = malloc(64 * 4200);
+    if (!text) return;
+    for (n = 0; n < 2; n++) {
+        int teeth = 1023, k = 0;
+        s = text;
+        s += sprintf(s, "v 0 0 0\nv %d 0 0\n", teeth);
+        k = 2;
+        for (i = teeth - 1; i >= 0; i--) {
+            s += sprintf(s, "v %d 3 0\nv %d.5 3 0\nv %d.5 0.5 0\nv %d 0.5 0\n", i + 1, i, i, i);
+            k += 4;
+        }
+        s += sprintf(s, "v -1 0.5 0\n");
+        k++;
+        if (n) s += sprintf(s, "v -1 0.25 0\nv -1 0.125 0\n"), k += 2;
+        s += sprintf(s, "f");
+        for (i = 1; i <= k; i++) s += sprintf(s, " %d", i);
+        s += sprintf(s, "\n");
+        t0 = clock();
+        if (!n) {
+            CHECK_INT(k, 4095);
+            CHECK_INT(parse(text, &m, &d), UVT_OK);
+            CHECK_INT(m.n_faces, (size_t)k - 2);
+            printf("  comb of %d corners triangulated in %.1f ms\n", k,
+                   1e3 * (double)(clock() - t0) / CLOCKS_PER_SEC);
+        } else {
+            CHECK_INT(k, 4097);
+            CHECK_INT(parse(text, &m, &d), UVT_ERR_LIMIT);
+            CHECK(strstr(d.message, "more than 4096 corners") != NULL);
+            CHECK_INT(d.line, k + 1);
+        }
+        uvt_mesh_free(&m);
+    }
+    free(text);
+}
+
+/* Folded quads are split by the reader and by uvt_scene_add_mesh (obj.h's
+ * worked examples); convex ones are kept. */
+static void test_split_quads(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    uvt_scene sc;
+    int mat;
+    CHECK_INT(parse("v 0 0 0\nv 2 1 0\nv 0.5 0.5 0\nv 1 2 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                    "f 1/1 2/2 3/3 4/4\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 2);
+    if (m.n_faces == 2) {
+        check_face(&m.faces[0], 3, 2, 3, 0, -1, 2, 3, 0, -1, -1, -1, -1, -1);
+        check_face(&m.faces[1], 3, 0, 1, 2, -1, 0, 1, 2, -1, -1, -1, -1, -1);
+    }
+    uvt_mesh_free(&m);
+    CHECK_INT(parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                    "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\nf 1 2 4 3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    CHECK_INT(m.n_positions, 5);
+    CHECK_INT(m.n_uvs, 5);
+    CHECK_INT(m.n_normals, 2);
+    if (m.n_faces == 3 && m.n_positions == 5 && m.n_uvs == 5) {
+        check_face(&m.faces[0], 3, 0, 1, 4, -1, 0, 1, 4, -1, 0, 0, 1, -1);
+        check_face(&m.faces[1], 3, 4, 2, 3, -1, 4, 2, 3, -1, 1, 0, 0, -1);
+        check_face(&m.faces[2], 4, 0, 1, 3, 2, -1, -1, -1, -1, -1, -1, -1, -1);
+        CHECK(m.positions[4].x == UVT_R(0.5) && m.positions[4].y == UVT_R(0.5) && m.positions[4].z == 0);
+        CHECK(m.uvs[4].x == UVT_R(0.5) && m.uvs[4].y == UVT_R(0.5));
+        CHECK(m.normals[1].z == 1);
+    }
+    /* a second call changes nothing */
+    CHECK_INT(uvt_mesh_split_quads(&m), UVT_OK);
+    CHECK_INT(m.n_faces, 3);
+    uvt_mesh_free(&m);
+    CHECK_INT(uvt_mesh_split_quads(NULL), UVT_ERR_ARG);
+    /* the C API: a dart handed to uvt_scene_add_mesh */
+    uvt_scene_init(&sc);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &mat), UVT_OK);
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(4 * sizeof *m.positions);
+    m.faces = malloc(sizeof *m.faces);
+    if (m.positions && m.faces) {
+        int k;
+        m.positions[0] = uvt_v3(0, 0, 0);
+        m.positions[1] = uvt_v3(2, 1, 0);
+        m.positions[2] = uvt_v3(UVT_R(0.5), UVT_R(0.5), 0);
+        m.positions[3] = uvt_v3(1, 2, 0);
+        m.n_positions = 4;
+        m.faces[0].n = 4;
+        for (k = 0; k < 4; k++) m.faces[0].v[k] = k, m.faces[0].vt[k] = m.faces[0].vn[k] = -1;
+        m.n_faces = 1;
+        m.material = mat;
+        CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_OK);
+        CHECK_INT(sc.n_meshes, 1);
+        if (sc.n_meshes == 1) {
+            CHECK_INT(sc.meshes[0].n_faces, 2);
+            check_face(&sc.meshes[0].faces[0], 3, 2, 3, 0, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+        }
+    } else {
+        uvt_mesh_free(&m);
+    }
+    uvt_scene_free(&sc);
+}
+
+/* Line continuations: '\' at the end of a line joins the next one; errors
+ * in a joined line name the physical line and column, and later lines keep
+ * their numbers. UTF-16 files are named as such. */
+static void test_continuation(void)
+{
+    uvt_mesh m;
+    uvt_diag d;
+    static const char le[] = "v\0 \0\x31\0 \0\x32\0 \0\x33\0\n\0";
+    static const char be[] = "\0v\0 \0\x31\0 \0\x32\0 \0\x33\0\n";
+    CHECK_INT(parse(TRI "f 1 2 \\\n3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_faces, 1);
+    uvt_mesh_free(&m);
+    CHECK_INT(parse("v 1 \\\n 2\\\r\n 3\nv 4 5 6 \\", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 2);
+    if (m.n_positions == 2) {
+        CHECK(m.positions[0].x == 1 && m.positions[0].y == 2 && m.positions[0].z == 3);
+        CHECK(m.positions[1].z == 6);
+    }
+    uvt_mesh_free(&m);
+    /* "1\" followed by "5" is two numbers, 1 and 5: the '\' separates */
+    CHECK_INT(parse("v 1\\\n5 2\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 1);
+    if (m.n_positions == 1) CHECK(m.positions[0].x == 1 && m.positions[0].y == 5);
+    uvt_mesh_free(&m);
+    /* a comment's trailing '\' is its own (a Windows path), not a join */
+    CHECK_INT(parse("# C:\\models\\\nv 1 2 3\n", &m, &d), UVT_OK);
+    CHECK_INT(m.n_positions, 1);
+    uvt_mesh_free(&m);
+    /* an error on the third physical line of a joined face */
+    CHECK_INT(parse(TRI "f 1 \\\n2 \\\n  9\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 6);
+    CHECK_INT(d.column, 3);
+    CHECK(strstr(d.message, "vertex index 9 is out of range") != NULL);
+    /* ... on the first */
+    CHECK_INT(parse(TRI "f 1 x \\\n2 3\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 4);
+    CHECK_INT(d.column, 5);
+    /* ... and on a line after a join */
+    CHECK_INT(parse("v 1 \\\n2 3\n\nv 1 2\n", &m, &d), UVT_ERR_FORMAT);
+    CHECK_INT(d.line, 4);
+    CHECK_INT(d.column, 1);
+    CHECK(strstr(d.message, "expected 3 numbers after 'v', got 2") != NULL);
+    /* UTF-16, with and without a byte-order mark */
+    CHECK_INT(uvt_mesh_parse_obj("\xFF\xFEv\0 \0", 6, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(d.line, 1);
+    CHECK_INT(uvt_mesh_parse_obj("\xFE\xFF\0v\0 ", 6, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16BE") != NULL);
+    CHECK_INT(uvt_mesh_parse_obj(le, sizeof le - 1, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(uvt_mesh_parse_obj(be, sizeof be - 1, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16BE") != NULL);
+    CHECK(m.n_positions == 0 && m.positions == NULL);
+    /* the scene reader shares the test */
+    {
+        uvt_scene sc;
+        static const char sle[] = "\xFF\xFE" "c\0a\0m\0";
+        CHECK_INT(uvt_scene_parse(sle, sizeof sle - 1, "t.scene", NULL, UVT_SCENE_NO_FILES, &sc, &d),
+                  UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "UTF-16LE") != NULL);
+        CHECK_INT(d.line, 1);
+        CHECK_INT(uvt_scene_parse(be, sizeof be - 1, "t.scene", NULL, UVT_SCENE_NO_FILES, &sc, &d),
+                  UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "UTF-16BE") != NULL);
+        CHECK(sc.n_meshes == 0 && sc.meshes == NULL);
+    }
+    /* a lone NUL is still binary data, not UTF-16 */
+    CHECK_INT(uvt_mesh_parse_obj("v 1 2 3\0\n", 9, "t.obj", &m, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "0x00") != NULL);
+}
+
+/* ---- MTL materials --------------------------------------------------- */
+
+typedef struct mtl_bad {
+    const char *text;
+    uvt_status status;
+    int line;
+    const char *needle; /* the token the column points at */
+    const char *message;
+} mtl_bad;
+
+static const mtl_bad mtl_bad_cases[] = {
+    {"Kd 1 1 1\n", UVT_ERR_FORMAT, 1, "Kd", "'Kd' before the first 'newmtl'"},
+    {"newmtl a\nKd 1 x 1\n", UVT_ERR_FORMAT, 2, "x", "malformed number 'x'"},
+    {"newmtl a\nKd 1 -1 1\n", UVT_ERR_FORMAT, 2, "-1", "'-1' must not be negative"},
+    {"newmtl a\nKs 1 1 inf\n", UVT_ERR_FORMAT, 2, "inf", "'inf' is not a finite number"},
+    {"newmtl a\nKd spectral f.spd\n", UVT_ERR_FORMAT, 2, "spectral",
+     "'Kd spectral' colours are not supported"},
+    {"newmtl a\nKd 1 1\n", UVT_ERR_FORMAT, 2, "Kd", "expected 1 or 3 numbers after 'Kd', got 2"},
+    {"newmtl a\nNs\n", UVT_ERR_FORMAT, 2, "Ns", "expected 1 number after 'Ns', got 0"},
+    {"newmtl a\nKd 1 1 1\nnewmtl a\n", UVT_ERR_FORMAT, 3, "a", "material 'a' is already defined (line 1)"},
+    {"newmtl\n", UVT_ERR_FORMAT, 1, "newmtl", "expected a material name after 'newmtl'"},
+    {"newmtl a b\n", UVT_ERR_FORMAT, 1, "b", "'newmtl' takes one name"},
+    {"newmtl a\nmap_Kd -s 2 2 1 t.png\n", UVT_ERR_FORMAT, 2, "-s", "map_Kd option '-s' is not supported"},
+    {"newmtl a\nmap_Kd\n", UVT_ERR_FORMAT, 2, "map_Kd", "expected a file name after 'map_Kd'"},
+    {"newmtl a\nmap_Kd -clamp t.png\n", UVT_ERR_FORMAT, 2, "t.png", "expected 'on' or 'off' after '-clamp'"},
+    {"newmtl a\nmap_Kd my tex.png\n", UVT_ERR_FORMAT, 2, "tex.png", "names with spaces are not supported"},
+    {"newmtl a\n# \x01\n", UVT_ERR_FORMAT, 2, "\x01", "control character 0x01"},
+    {"newmtl a\nK\xe9 1\n", UVT_ERR_FORMAT, 2, "\xe9", "byte 0xe9 where an MTL keyword was expected"},
+};
+
+static void test_mtl(void)
+{
+    uvt_mtl mt;
+    uvt_diag d;
+    uvt_mesh m;
+    uvt_obj_refs refs;
+    size_t i;
+    const char *good = "# exported\nnewmtl a\nKa 0 0 0\nKd 0.5 0.25 1\nKs 0.3\nNs 10\n"
+                       "map_Kd -clamp on tex/a.ppm\nillum 2\n\nnewmtl b\r\nmap_Kd b.png\r\nNs 0\n"
+                       "d 0.5\nmap_Bump -bm 1 n.png\nPr 0.5\n";
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_mtl_parse(good, strlen(good), "t.mtl", "dir", &mt, &d), UVT_OK);
+    CHECK_INT(mt.n, 2);
+    if (mt.n == 2) {
+        const uvt_mtl_material *a = &mt.items[0], *b = &mt.items[1];
+        CHECK_STR(a->name, "a");
+        CHECK(a->has_kd && a->kd.x == UVT_R(0.5) && a->kd.y == UVT_R(0.25) && a->kd.z == 1);
+        CHECK(a->ks.x == UVT_R(0.3) && a->ks.y == UVT_R(0.3) && a->ks.z == UVT_R(0.3));
+        CHECK(a->ns == 10);
+        CHECK_STR(a->map_kd, "dir/tex/a.ppm");
+        CHECK(a->clamp);
+        CHECK_INT(a->line, 2);
+        CHECK_INT(a->map_line, 7);
+        CHECK_STR(b->name, "b");
+        CHECK(!b->has_kd && b->kd.x == UVT_R(0.8));
+        CHECK_STR(b->map_kd, "dir/b.png");
+        CHECK(!b->clamp);
+        CHECK(b->ns == 1); /* Ns 0 reads as 1 */
+        CHECK(b->ks.x == 0);
+    }
+    uvt_mtl_free(&mt);
+    uvt_mtl_free(NULL);
+    for (i = 0; i < sizeof mtl_bad_cases / sizeof mtl_bad_cases[0]; i++) {
+        const mtl_bad *c = &mtl_bad_cases[i];
+        int col = test_column_of(c->text, c->line, c->needle);
+        uvt_status st = uvt_mtl_parse(c->text, strlen(c->text), "t.mtl", NULL, &mt, &d);
+        CHECK_INT(st, c->status);
+        CHECK_INT(d.line, c->line);
+        CHECK_INT(d.column, col);
+        CHECK(strstr(d.message, c->message) != NULL);
+        CHECK(mt.n == 0 && mt.items == NULL);
+        if (st != c->status || d.line != c->line || d.column != col || !strstr(d.message, c->message))
+            fprintf(stderr, "    MTL case %lu: got %d at %d:%d \"%s\"\n", (unsigned long)i, (int)st,
+                    d.line, d.column, d.message);
+    }
+    CHECK_INT(uvt_mtl_parse("\xff\xfen\0", 4, "t.mtl", NULL, &mt, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "UTF-16LE") != NULL);
+    CHECK_INT(uvt_mtl_load("/nonexistent/x.mtl", &mt, &d), UVT_ERR_IO);
+
+    /* obj.h's worked example of the refs */
+    {
+        const char *t = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl red\nf 1 2 3\n"
+                        "usemtl blue\nf 1 2 3\nusemtl red\nf 1 2 3\nv 1 1 0\nusemtl blue\nf 1 2 4 3\n"
+                        "v 0.5 0.5 0\nf 1 2 4 5 3\n";
+        CHECK_INT(uvt_mesh_parse_obj_refs(t, strlen(t), "t.obj", &m, &refs, &d), UVT_OK);
+        CHECK_INT(refs.n_mtllibs, 1);
+        CHECK_INT(refs.n_materials, 2);
+        CHECK_INT(m.n_faces, 4 + 1 + 3);
+        if (refs.n_mtllibs == 1 && refs.n_materials == 2 && m.n_faces == 8 && m.face_materials) {
+            static const int want[8] = {-1, 0, 1, 0, 1, 1, 1, 1};
+            int k;
+            CHECK_STR(refs.mtllibs[0].name, "m.mtl");
+            CHECK_INT(refs.mtllibs[0].line, 1);
+            CHECK_INT(refs.mtllibs[0].column, 8);
+            CHECK_STR(refs.materials[0].name, "red");
+            CHECK_STR(refs.materials[1].name, "blue");
+            CHECK_INT(refs.materials[1].line, 8);
+            for (k = 0; k < 8; k++) CHECK_INT(m.face_materials[k], want[k]);
+        }
+        uvt_mesh_free(&m);
+        uvt_obj_refs_free(&refs);
+        /* the plain reader ignores both */
+        CHECK_INT(parse(t, &m, &d), UVT_OK);
+        CHECK(m.face_materials == NULL);
+        uvt_mesh_free(&m);
+        CHECK_INT(uvt_mesh_parse_obj_refs("usemtl\n", 7, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "expected a material name after 'usemtl'") != NULL);
+        CHECK(refs.n_materials == 0 && refs.materials == NULL);
+        CHECK_INT(uvt_mesh_parse_obj_refs("usemtl a b\n", 11, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK_INT(d.column, 10);
+        CHECK_INT(uvt_mesh_parse_obj_refs("mtllib\n", 7, "t.obj", &m, &refs, &d), UVT_ERR_FORMAT);
+        CHECK(strstr(d.message, "MTL file name after 'mtllib'") != NULL);
+        CHECK_INT(uvt_mesh_parse_obj_refs("v 1 2 3\n", 8, "t.obj", &m, NULL, &d), UVT_ERR_ARG);
+    }
+}
+
+static bool write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    bool ok;
+    if (!f) return false;
+    ok = fwrite(text, 1, strlen(text), f) == strlen(text);
+    return fclose(f) == 0 && ok;
+}
+
+/* A scene whose mesh takes its materials from the OBJ's MTL file, the
+ * override, and the MTL errors with their file:line:column. */
+static void test_mtl_scene(void)
+{
+    char dir[] = "/tmp/uvt_test_mtl_XXXXXX";
+    char p_obj[256], p_mtl[256], p_tex[256], p_scn[256], p_sub[256], want[300];
+    const char *obj = "mtllib sub/m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
+                      "f 1 2 3\nusemtl tex\nf 1/1 2/2 3/3\nusemtl shiny\nf 1 3 4\nf 1 2 3 4\n";
+    const char *mtl = "newmtl shiny\nKd 0.2 0.4 0.6\nKs 0.3 0.6 0.9\nNs 50\n"
+                      "newmtl tex\nmap_Kd -clamp on t.ppm\nnewmtl unused\nKd 1 0 0\n";
+    static const char ppm[] = "P6\n2 1\n255\n\xff\x00\x80\x00\x00\x00";
+    uvt_scene s;
+    uvt_diag d;
+    FILE *f;
+    if (!mkdtemp(dir)) {
+        printf("SKIP MTL scene: mkdtemp failed\n");
+        return;
+    }
+    snprintf(p_sub, sizeof p_sub, "%s/sub", dir);
+    snprintf(p_obj, sizeof p_obj, "%s/m.obj", dir);
+    snprintf(p_mtl, sizeof p_mtl, "%s/sub/m.mtl", dir);
+    snprintf(p_tex, sizeof p_tex, "%s/sub/t.ppm", dir);
+    snprintf(p_scn, sizeof p_scn, "%s/t.scene", dir);
+    if (mkdir(p_sub, 0700) != 0 || !write_text(p_obj, obj) || !write_text(p_mtl, mtl) ||
+        !(f = fopen(p_tex, "wb"))) {
+        printf("SKIP MTL scene: cannot write files\n");
+        return;
+    }
+    fwrite(ppm, 1, sizeof ppm - 1, f);
+    fclose(f);
+    /* no 'material': the MTL's */
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmesh \"m.obj\"\n");
+    memset(&d, 0, sizeof d);
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_OK);
+    if (d.message[0]) fprintf(stderr, "    %s:%d:%d: %s\n", d.file, d.line, d.column, d.message);
+    CHECK_INT(s.n_meshes, 1);
+    CHECK_INT(s.n_materials, 3); /* tex, shiny, and the default for the first face */
+    CHECK_INT(s.n_textures, 1);
+    if (s.n_meshes == 1 && s.n_materials == 3 && s.meshes[0].face_materials && s.meshes[0].n_faces == 4) {
+        const uvt_mesh *me = &s.meshes[0];
+        const uvt_material *tx = &s.materials[me->face_materials[1]];
+        const uvt_material *sh = &s.materials[me->face_materials[2]];
+        const uvt_material *df = &s.materials[me->face_materials[0]];
+        CHECK_INT(me->face_materials[3], me->face_materials[2]);
+        CHECK_INT(me->material, me->face_materials[0]);
+        CHECK(tx->texture == 0 && tx->color.x == 1 && tx->sampler.wrap_u == UVT_WRAP_CLAMP &&
+              tx->sampler.wrap_v == UVT_WRAP_CLAMP);
+        CHECK(sh->texture == -1 && sh->color.x == UVT_R(0.2) && sh->color.z == UVT_R(0.6));
+        CHECK_NEAR(sh->specular, 0.6, 1e-6);
+        CHECK(sh->shininess == 50);
+        CHECK(df->texture == -1 && df->color.x == UVT_R(0.8));
+        /* sRGB-decoded as a scene texture: 0xff -> 1, 0x80 -> 0.2158 */
+        if (s.n_textures == 1) CHECK_NEAR(s.textures[0].image.data[2], 0.21586, 1e-4);
+    }
+    uvt_scene_free(&s);
+    /* 'material' on the mesh line overrides the MTL, which is then not read */
+    write_text(p_mtl, "this is not an MTL file\n");
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmaterial g\nmesh \"m.obj\" material g\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_OK);
+    CHECK(s.n_meshes == 1 && s.n_materials == 1 && s.meshes[0].face_materials == NULL);
+    uvt_scene_free(&s);
+    /* a malformed MTL: its own file:line:column */
+    write_text(p_mtl, "newmtl tex\nKd 1 1\n");
+    write_text(p_scn, "camera eye 0 0 5 look_at 0 0 0\nmesh \"m.obj\"\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK_STR(d.file, p_mtl);
+    CHECK_INT(d.line, 2);
+    CHECK_INT(d.column, 1);
+    CHECK(s.n_meshes == 0 && s.n_materials == 0);
+    /* a usemtl name the MTL does not define: the OBJ's file:line:column */
+    write_text(p_mtl, "newmtl tex\nKd 1 1 1\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK_STR(d.file, p_obj);
+    CHECK_INT(d.line, 12);
+    CHECK_INT(d.column, 8);
+    CHECK(strstr(d.message, "material 'shiny' is not defined") != NULL);
+    /* a missing texture: the MTL's map_Kd line */
+    write_text(p_mtl, "newmtl tex\nmap_Kd nothere.ppm\nnewmtl shiny\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_IO);
+    CHECK_STR(d.file, p_mtl);
+    CHECK_INT(d.line, 2);
+    CHECK_INT(d.column, 8);
+    /* a missing MTL: the OBJ's mtllib token */
+    remove(p_mtl);
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_IO);
+    CHECK_STR(d.file, p_obj);
+    CHECK_INT(d.line, 1);
+    CHECK_INT(d.column, 8);
+    snprintf(want, sizeof want, "MTL file \"%s\"", p_mtl);
+    CHECK(strstr(d.message, want) != NULL);
+    /* no usemtl at all and no 'material': the old message */
+    write_text(p_obj, "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    CHECK_INT(uvt_scene_load(p_scn, &s, &d), UVT_ERR_FORMAT);
+    CHECK(strstr(d.message, "mesh needs 'material name'") != NULL);
+    CHECK_INT(d.line, 2);
+    remove(p_obj);
+    remove(p_tex);
+    remove(p_scn);
+    rmdir(p_sub);
+    rmdir(dir);
+}
+
+/* The renderer takes each face's material from face_materials. */
+static void test_face_materials_render(void)
+{
+    uvt_scene sc;
+    uvt_mesh m;
+    uvt_renderer *r = NULL;
+    int a, b, k;
+    uvt_scene_init(&sc);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &a), UVT_OK);
+    CHECK_INT(uvt_scene_add_material(&sc, uvt_material_default(), &b), UVT_OK);
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(4 * sizeof *m.positions);
+    m.faces = malloc(2 * sizeof *m.faces);
+    m.face_materials = malloc(2 * sizeof *m.face_materials);
+    if (!m.positions || !m.faces || !m.face_materials) {
+        uvt_mesh_free(&m);
+        return;
+    }
+    m.positions[0] = uvt_v3(0, 0, 0);
+    m.positions[1] = uvt_v3(1, 0, 0);
+    m.positions[2] = uvt_v3(1, 1, 0);
+    m.positions[3] = uvt_v3(0, 1, 0);
+    m.n_positions = 4;
+    for (k = 0; k < 4; k++) m.faces[0].vt[k] = m.faces[0].vn[k] = m.faces[1].vt[k] = m.faces[1].vn[k] = -1;
+    m.faces[0].n = m.faces[1].n = 3;
+    m.faces[0].v[0] = 0, m.faces[0].v[1] = 1, m.faces[0].v[2] = 2, m.faces[0].v[3] = -1;
+    m.faces[1].v[0] = 0, m.faces[1].v[1] = 2, m.faces[1].v[2] = 3, m.faces[1].v[3] = -1;
+    m.n_faces = 2;
+    m.material = a;
+    m.face_materials[0] = -1; /* the mesh's */
+    m.face_materials[1] = b;
+    CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_OK);
+    CHECK_INT(uvt_renderer_new(&sc, &r), UVT_OK);
+    if (r) {
+        uvt_scene_hit h;
+        uvt_ray ray;
+        ray.dir = uvt_v3(0, 0, -1);
+        ray.origin = uvt_v3(UVT_R(0.75), UVT_R(0.25), 1);
+        CHECK(uvt_renderer_intersect(r, ray, 0, 10, &h) && h.material == a);
+        ray.origin = uvt_v3(UVT_R(0.25), UVT_R(0.75), 1);
+        CHECK(uvt_renderer_intersect(r, ray, 0, 10, &h) && h.material == b);
+        uvt_renderer_free(r);
+    }
+    /* an entry out of range is refused by uvt_scene_add_mesh */
+    memset(&m, 0, sizeof m);
+    m.positions = malloc(3 * sizeof *m.positions);
+    m.faces = malloc(sizeof *m.faces);
+    m.face_materials = malloc(sizeof *m.face_materials);
+    if (m.positions && m.faces && m.face_materials) {
+        for (k = 0; k < 3; k++) m.positions[k] = uvt_v3((uvt_real)(k == 1), (uvt_real)(k == 2), 0);
+        m.n_positions = 3;
+        m.faces[0] = sc.meshes[0].faces[0];
+        m.n_faces = 1;
+        m.material = a;
+        m.face_materials[0] = 2;
+        CHECK_INT(uvt_scene_add_mesh(&sc, m), UVT_ERR_ARG);
+        CHECK_INT(sc.n_meshes, 1);
+    } else {
+        uvt_mesh_free(&m);
+    }
+    uvt_scene_free(&sc);
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
     test_forms();
     test_relative_and_fan();
+    test_polygons();
+    test_polygons_degenerate();
+    test_split_quads();
+    test_continuation();
+    test_mtl();
+    test_mtl_scene();
+    test_face_materials_render();
     test_layout();
     test_numbers();
     test_errors();

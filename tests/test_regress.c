@@ -202,6 +202,8 @@ static const bad_case scene_cases[] = {
         CAM "# caf\xc3\xa9 \xf0\x9f\x98\x80\ntexture t \"caf\xc3\xa9.ppm\"\n", UVT_OK, 0, 0, NULL),
     BAD("PNG signature as a scene", "\x89PNG\r\n\x1a\n", UVT_ERR_FORMAT, 1, 1,
         "invalid UTF-8 byte 0x89 (save the file as UTF-8)"),
+    BAD("UTF-16LE scene", "\xff\xfe" "c\0a\0m\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8"),
 };
 
 static const bad_case obj_cases[] = {
@@ -215,6 +217,29 @@ static const bad_case obj_cases[] = {
      * but NUL and control characters is accepted there (Latin-1 exports). */
     BAD("Latin-1 in a comment", "v 1 2 3\n# caf\xe9\n", UVT_OK, 0, 0, NULL),
     BAD("Latin-1 in a group name", "v 1 2 3\ng caf\xe9\n", UVT_OK, 0, 0, NULL),
+    BAD("UTF-16LE with a byte-order mark", "\xff\xfev\0 \0\x31\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8 (or ASCII)"),
+    BAD("UTF-16BE without one", "\0v\0 \0\x31\0 \0\x32", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16BE text; save it as UTF-8 (or ASCII)"),
+    BAD("a continued face, error on its second line", "v 1 2 3\nf 1 \\\n 1 7\n", UVT_ERR_FORMAT, 3,
+        4, "vertex index 7 is out of range (1 defined so far)"),
+    BAD("a continued line followed by a bad one", "v 1 \\\n2 3\nv 1\n", UVT_ERR_FORMAT, 3, 1,
+        "expected 3 numbers after 'v', got 1"),
+    BAD("a comment's trailing backslash", "# C:\\obj\\\nv 1 2\n", UVT_ERR_FORMAT, 2, 1,
+        "expected 3 numbers after 'v', got 2"),
+};
+
+static const bad_case mtl_cases[] = {
+    BAD("NUL inside a colour", "newmtl a\nKd 1 1\0 1\n", UVT_ERR_FORMAT, 2, 7,
+        "control character 0x00 (binary data?)"),
+    BAD("UTF-16LE MTL", "\xff\xfen\0e\0w\0", UVT_ERR_FORMAT, 1, 1,
+        "the file is UTF-16LE text; save it as UTF-8 (or ASCII)"),
+    BAD("CR LF: the error's column ignores the CR", "newmtl a\r\nNs\r\n", UVT_ERR_FORMAT, 2, 1,
+        "expected 1 number after 'Ns', got 0"),
+    BAD("a texture option uvtrace does not apply", "newmtl a\nmap_Kd -o 0.5 0.5 t.png\n",
+        UVT_ERR_FORMAT, 2, 8, "map_Kd option '-o' is not supported (only -clamp on|off)"),
+    BAD("Latin-1 in a comment, PBR extensions", "# caf\xe9\nnewmtl a\nPr 0.5\nmap_Pr r.png\n", UVT_OK,
+        0, 0, NULL),
 };
 
 static const bad_case pnm_cases[] = {
@@ -258,6 +283,16 @@ static void test_catalogue(void)
         check_case("obj", &obj_cases[k], st, &d);
         if (st == UVT_OK) CHECK_INT(m.n_positions, 1);
         uvt_mesh_free(&m);
+    }
+    for (k = 0; k < sizeof mtl_cases / sizeof mtl_cases[0]; k++) {
+        uvt_mtl mt;
+        uvt_diag d;
+        uvt_status st;
+        memset(&d, 0, sizeof d);
+        st = uvt_mtl_parse(mtl_cases[k].text, mtl_cases[k].len, "t.mtl", "", &mt, &d);
+        check_case("mtl", &mtl_cases[k], st, &d);
+        if (st == UVT_OK) CHECK_INT(mt.n, 1);
+        uvt_mtl_free(&mt);
     }
     for (k = 0; k < sizeof pnm_cases / sizeof pnm_cases[0]; k++) {
         uvt_image img;
