@@ -36,8 +36,10 @@
 #include "uvtrace/triangle.h"
 #include "watertight.h"
 
-/* The node layout promised in render.h: 32 bytes in both precisions. */
+/* The node layouts of bvh.h: 32 bytes (binary, build only) and 112 bytes
+ * (wide) in both precisions. */
 typedef char uvt__bvh_node_is_32_bytes[sizeof(uvt__bvh_node) == 32 ? 1 : -1];
+typedef char uvt__bvh4_node_is_112_bytes[sizeof(uvt__bvh4_node) == 112 ? 1 : -1];
 
 /* ---- faces -------------------------------------------------------------- */
 
@@ -285,6 +287,82 @@ static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
     build_node(ctx, mid, end, depth + 1);
 }
 
+/* ---- collapse to 4-wide nodes (see bvh.h) ------------------------------ */
+
+static double half_area_f(const float b[6])
+{
+    double lo[3], hi[3];
+    int k;
+    for (k = 0; k < 3; k++) {
+        lo[k] = b[k];
+        hi[k] = b[3 + k];
+    }
+    return half_area(lo, hi);
+}
+
+/* The child word of binary node bi: its leaf code, or (inner) the index of
+ * the wide node collapsed from it. */
+static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
+                         int depth, int *max_depth);
+
+static uint32_t child_word(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
+                           int depth, int *max_depth)
+{
+    if (bin[bi].count > 0)
+        return UVT__BVH4_LEAF | (bin[bi].count - 1) << UVT__BVH4_COUNT_SHIFT | bin[bi].offset;
+    return collapse(bin, bi, out, n_out, depth, max_depth);
+}
+
+/* Wide node from binary node bi (a leaf only at the root): start from its
+ * two children and open the inner child of largest surface area until
+ * there are four (Wald, Benthin, Boulos, "Getting Rid of Packets", IEEE RT
+ * 2008, build the wide tree this way from a binary SAH tree). Children keep
+ * the binary tree's left-to-right order. */
+static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
+                         int depth, int *max_depth)
+{
+    size_t kids[4], idx = (*n_out)++;
+    int nk, i, k;
+    if (depth > *max_depth) *max_depth = depth;
+    if (bin[bi].count > 0) {
+        kids[0] = bi;
+        nk = 1;
+    } else {
+        kids[0] = bi + 1;
+        kids[1] = bin[bi].offset;
+        nk = 2;
+    }
+    while (nk < 4) {
+        int best = -1;
+        double best_area = -1;
+        for (i = 0; i < nk; i++) {
+            double a;
+            if (bin[kids[i]].count > 0) continue;
+            a = half_area_f(bin[kids[i]].box);
+            if (a > best_area) {
+                best_area = a;
+                best = i;
+            }
+        }
+        if (best < 0) break;
+        for (i = nk; i > best + 1; i--) kids[i] = kids[i - 1];
+        kids[best + 1] = bin[kids[best]].offset;
+        kids[best] = kids[best] + 1;
+        nk++;
+    }
+    for (i = 0; i < 4; i++) {
+        uint32_t word = UVT__BVH4_EMPTY;
+        if (i < nk) word = child_word(bin, kids[i], out, n_out, depth + 1, max_depth);
+        for (k = 0; k < 3; k++) {
+            /* An empty slot: low +inf, high -inf, a box no ray enters. */
+            out[idx].b[k][i] = i < nk ? bin[kids[i]].box[k] : INFINITY;
+            out[idx].b[3 + k][i] = i < nk ? bin[kids[i]].box[3 + k] : -INFINITY;
+        }
+        out[idx].child[i] = word;
+    }
+    return (uint32_t)idx;
+}
+
 /* The face of prim, as a uvt__bvh_face (see bvh.h). */
 static void face_copy(const uvt_mesh *mesh, const uvt__bvh_prim *prim, uvt__bvh_face *out)
 {
@@ -323,7 +401,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
         n += scene->meshes[m].n_faces;
     }
     if (n == 0) return UVT_OK;
-    if (n > (size_t)UINT32_MAX / 2 - 1) return UVT_ERR_LIMIT;
+    if (n > UVT__BVH4_MAX_PRIMS) return UVT_ERR_LIMIT;
     n_nodes_max = 2 * n - 1;
     /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
     if (!uvt__mul_size(n, sizeof *ctx.items, &b_items) ||
@@ -334,6 +412,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
 
     ctx.items = (build_item *)malloc(b_items);
     ctx.nodes = (uvt__bvh_node *)malloc(b_nodes);
+    bvh->nodes = NULL;
     bvh->prims = (uvt__bvh_prim *)malloc(b_prims);
     bvh->faces = (uvt__bvh_face *)malloc(b_faces);
     if (!ctx.items || !ctx.nodes || !bvh->prims || !bvh->faces) {
@@ -380,19 +459,38 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
         face_copy(&scene->meshes[bvh->prims[i].mesh], &bvh->prims[i], &bvh->faces[i]);
     }
     free(ctx.items);
-    bvh->nodes = ctx.nodes;
-    if (ctx.n_nodes < n_nodes_max) {
-        uvt__bvh_node *shrunk =
-            (uvt__bvh_node *)realloc(ctx.nodes, ctx.n_nodes * sizeof *ctx.nodes);
-        if (shrunk) bvh->nodes = shrunk;
+
+    /* Collapse the binary tree into 4-wide nodes: at most one per binary
+     * inner node (each wide node consumes at least one), and one for a root
+     * that is a leaf. */
+    {
+        size_t n_wide_max = ctx.n_nodes - ctx.n_leaves, b_wide;
+        int depth = 0;
+        if (n_wide_max == 0) n_wide_max = 1;
+        if (!uvt__mul_size(n_wide_max, sizeof *bvh->nodes, &b_wide) ||
+            !(bvh->nodes = (uvt__bvh4_node *)malloc(b_wide))) {
+            free(ctx.nodes);
+            uvt__bvh_free(bvh);
+            return UVT_ERR_NOMEM;
+        }
+        bvh->n_nodes = 0;
+        collapse(ctx.nodes, 0, bvh->nodes, &bvh->n_nodes, 0, &depth);
+        free(ctx.nodes);
+        if (bvh->n_nodes < n_wide_max) {
+            uvt__bvh4_node *shrunk =
+                (uvt__bvh4_node *)realloc(bvh->nodes, bvh->n_nodes * sizeof *bvh->nodes);
+            if (shrunk) bvh->nodes = shrunk;
+        }
+        bvh->max_depth = depth;
     }
-    bvh->n_nodes = ctx.n_nodes;
     bvh->n_leaves = ctx.n_leaves;
     bvh->n_prims = n;
-    bvh->max_depth = ctx.max_depth;
+    bvh->binary_depth = ctx.max_depth;
     bvh->scale = (uvt_real)scale;
+    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + n * (sizeof *bvh->prims + sizeof *bvh->faces);
     return UVT_OK;
 }
+
 
 void uvt__bvh_free(uvt__bvh *bvh)
 {
@@ -403,18 +501,31 @@ void uvt__bvh_free(uvt__bvh *bvh)
     memset(bvh, 0, sizeof *bvh);
 }
 
+const char *uvt_bvh_simd(void)
+{
+#if UVT__BVH_SSE
+    return "sse2";
+#else
+    return "portable";
+#endif
+}
+
 /* ---- traversal ---------------------------------------------------------- */
 
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
     uvt_real o[3], inv[3];
-    /* nr[k], fr[k]: where the near and the far slab plane of axis k are in
-     * a node's box[] (k for the low plane, 3 + k for the high one; the high
-     * one is near when inv[k] < 0). Picking the planes by offsets fixed per
-     * ray removes the per-box select of the textbook loop (pbrt's dirIsNeg,
-     * Pharr, Jakob, Humphreys, 4th ed., section 6.1.2). */
+    /* nr[k], fr[k]: the rows of a node's b[][] holding the near and the far
+     * slab planes of axis k (k for the low planes, 3 + k for the high ones;
+     * the high one is near when inv[k] < 0), so no per-box select is needed
+     * (pbrt's dirIsNeg, Pharr, Jakob, Humphreys, 4th ed., section 6.1.2). */
     size_t nr[3], fr[3];
     uvt_real slack;
+#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    __m128 o4[3], inv4[3];
+#elif UVT__BVH_SSE
+    __m128d o2[3], inv2[3];
+#endif
     uvt__wt_ray wt; /* the watertight test's per-ray half (watertight.h) */
 } ray_pre;
 
@@ -436,6 +547,13 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     for (k = 0; k < 3; k++) {
         pre->nr[k] = (size_t)(pre->inv[k] < 0 ? 3 + k : k);
         pre->fr[k] = (size_t)(pre->inv[k] < 0 ? k : 3 + k);
+#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+        pre->o4[k] = _mm_set1_ps(pre->o[k]);
+        pre->inv4[k] = _mm_set1_ps(pre->inv[k]);
+#elif UVT__BVH_SSE
+        pre->o2[k] = _mm_set1_pd(pre->o[k]);
+        pre->inv2[k] = _mm_set1_pd(pre->inv[k]);
+#endif
     }
     omax = uvt_abs(ray.origin.x);
     if (uvt_abs(ray.origin.y) > omax) omax = uvt_abs(ray.origin.y);
@@ -446,42 +564,91 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     return true;
 }
 
-/* Widens x by 4 ulps relative toward -inf (down) or +inf (up). */
-static inline uvt_real widen_down(uvt_real x) { return x - uvt_abs(x) * (4 * UVT_REAL_EPSILON); }
-static inline uvt_real widen_up(uvt_real x) { return x + uvt_abs(x) * (4 * UVT_REAL_EPSILON); }
-
-/* Conservative slab test of the box against [t0, t1]. On true, *tnear is the
- * (widened) entry distance. The distances keep the form (b - o) * (1/d) the
- * exactness argument at the top of this file bounds (the cheaper
- * b * (1/d) - o * (1/d) could cancel without bound). NaN slab distances
- * (0 * inf) are ignored: `n > tn ? n : tn` keeps tn for a NaN n, and that
- * very expression is what an SSE max instruction computes, so the compiler
- * emits it without a branch (likewise the min). The three axes are written
- * out and the near/far planes are read at per-ray offsets: with a loop and
- * box[neg][k] indexing, GCC kept the loop and spent more instructions on
- * addresses than on arithmetic. */
-static inline bool box_hit(const uvt__bvh_node *node, const ray_pre *pre, uvt_real t0,
-                           uvt_real t1, uvt_real *tnear)
+/* Conservative slab test of a node's four child boxes against [t0, t1]:
+ * bit j of the result is set when child j is entered, and tn[j] is then its
+ * (widened) entry distance. Per child, in uvt_real:
+ *     n_k = (near plane_k - o_k) * inv_k,  f_k = (far plane_k - o_k) * inv_k,
+ *     tn = max(n_x, n_y, n_z, t0),  tf = min(f_x, f_y, f_z, t1),
+ *     entered  <=>  tn - |tn| 4 eps <= tf + |tf| 4 eps,
+ * with the max written `n > tn ? n : tn` (and the min likewise), which keeps
+ * tn for a NaN n (0 * inf: a ray in a slab's plane): the NaN slab gives no
+ * bound. The distances keep the form (b - o) * (1/d) that the exactness
+ * argument at the top of this file bounds. SSE's maxps / minps compute
+ * exactly `a > b ? a : b` / `a < b ? a : b` (the second operand when either
+ * is NaN), subps / mulps / cvtps2pd round as the scalar operations do, so
+ * the SSE and the portable path decide every lane identically. */
+#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                            uvt_real tn_out[4])
 {
-    const float *b = node->box;
-    uvt_real n0 = ((uvt_real)b[pre->nr[0]] - pre->o[0]) * pre->inv[0];
-    uvt_real f0 = ((uvt_real)b[pre->fr[0]] - pre->o[0]) * pre->inv[0];
-    uvt_real n1 = ((uvt_real)b[pre->nr[1]] - pre->o[1]) * pre->inv[1];
-    uvt_real f1 = ((uvt_real)b[pre->fr[1]] - pre->o[1]) * pre->inv[1];
-    uvt_real n2 = ((uvt_real)b[pre->nr[2]] - pre->o[2]) * pre->inv[2];
-    uvt_real f2 = ((uvt_real)b[pre->fr[2]] - pre->o[2]) * pre->inv[2];
-    uvt_real tn = t0, tf = t1;
-    tn = n0 > tn ? n0 : tn;
-    tf = f0 < tf ? f0 : tf;
-    tn = n1 > tn ? n1 : tn;
-    tf = f1 < tf ? f1 : tf;
-    tn = n2 > tn ? n2 : tn;
-    tf = f2 < tf ? f2 : tf;
-    tn = widen_down(tn);
-    if (!(tn <= widen_up(tf))) return false;
-    *tnear = tn;
-    return true;
+    const __m128 sign = _mm_set1_ps(-0.0f), w = _mm_set1_ps(4 * UVT_REAL_EPSILON);
+    __m128 tn = _mm_set1_ps(t0), tf = _mm_set1_ps(t1), a;
+    int k;
+    for (k = 0; k < 3; k++) {
+        a = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[k]]), pre->o4[k]), pre->inv4[k]);
+        tn = _mm_max_ps(a, tn);
+        a = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[k]]), pre->o4[k]), pre->inv4[k]);
+        tf = _mm_min_ps(a, tf);
+    }
+    tn = _mm_sub_ps(tn, _mm_mul_ps(_mm_andnot_ps(sign, tn), w));
+    tf = _mm_add_ps(tf, _mm_mul_ps(_mm_andnot_ps(sign, tf), w));
+    _mm_storeu_ps(tn_out, tn);
+    return (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, tf));
 }
+#elif UVT__BVH_SSE
+/* Two lanes of doubles at a time: the float planes of children 2h, 2h + 1
+ * widened exactly to double (cvtps2pd). */
+static inline unsigned box2(const uvt__bvh4_node *nd, const ray_pre *pre, int h, __m128d t0,
+                            __m128d t1, uvt_real tn_out[2])
+{
+    const __m128d sign = _mm_set1_pd(-0.0), w = _mm_set1_pd(4 * UVT_REAL_EPSILON);
+    __m128d tn = t0, tf = t1, a;
+    int k;
+    for (k = 0; k < 3; k++) {
+        __m128 bn = _mm_loadu_ps(nd->b[pre->nr[k]]), bf = _mm_loadu_ps(nd->b[pre->fr[k]]);
+        if (h) {
+            bn = _mm_movehl_ps(bn, bn);
+            bf = _mm_movehl_ps(bf, bf);
+        }
+        a = _mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(bn), pre->o2[k]), pre->inv2[k]);
+        tn = _mm_max_pd(a, tn);
+        a = _mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(bf), pre->o2[k]), pre->inv2[k]);
+        tf = _mm_min_pd(a, tf);
+    }
+    tn = _mm_sub_pd(tn, _mm_mul_pd(_mm_andnot_pd(sign, tn), w));
+    tf = _mm_add_pd(tf, _mm_mul_pd(_mm_andnot_pd(sign, tf), w));
+    _mm_storeu_pd(tn_out, tn);
+    return (unsigned)_mm_movemask_pd(_mm_cmple_pd(tn, tf));
+}
+
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                            uvt_real tn_out[4])
+{
+    __m128d a = _mm_set1_pd(t0), b = _mm_set1_pd(t1);
+    return box2(nd, pre, 0, a, b, tn_out) | box2(nd, pre, 1, a, b, tn_out + 2) << 2;
+}
+#else
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                            uvt_real tn_out[4])
+{
+    unsigned mask = 0;
+    int j, k;
+    for (j = 0; j < 4; j++) {
+        uvt_real tn = t0, tf = t1;
+        for (k = 0; k < 3; k++) {
+            uvt_real a = ((uvt_real)nd->b[pre->nr[k]][j] - pre->o[k]) * pre->inv[k];
+            uvt_real c = ((uvt_real)nd->b[pre->fr[k]][j] - pre->o[k]) * pre->inv[k];
+            tn = a > tn ? a : tn;
+            tf = c < tf ? c : tf;
+        }
+        tn = tn - uvt_abs(tn) * (4 * UVT_REAL_EPSILON);
+        tf = tf + uvt_abs(tf) * (4 * UVT_REAL_EPSILON);
+        tn_out[j] = tn;
+        if (tn <= tf) mask |= 1u << j;
+    }
+    return mask;
+}
+#endif
 
 /* The bilinear-patch test of a quad face (the public function: its
  * per-candidate work is dominated by the quadratic, not by per-ray set-up). */
@@ -495,19 +662,34 @@ static bool quad_face_hit(const uvt__bvh_face *f, uvt_ray ray, uvt_real tmin, uv
 }
 
 typedef struct stack_entry {
-    uint32_t node;
+    uint32_t word; /* a child word (bvh.h) */
     uvt_real tnear;
 } stack_entry;
+
+/* The entered children of a node, nearest first: ord[0 .. count - 1] are
+ * lanes of mask sorted by tn (equal tn: lower lane first). Insertion sort
+ * of at most four. */
+static inline int order_lanes(unsigned mask, const uvt_real tn[4], int ord[4])
+{
+    int n = 0, j;
+    for (j = 0; j < 4; j++) {
+        int i;
+        if (!(mask >> j & 1)) continue;
+        for (i = n++; i > 0 && tn[ord[i - 1]] > tn[j]; i--) ord[i] = ord[i - 1];
+        ord[i] = j;
+    }
+    return n;
+}
 
 bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_prim *prim)
 {
     ray_pre pre;
-    stack_entry stack[UVT__BVH_STACK];
+    stack_entry stack[UVT__BVH4_STACK];
     int sp = 0;
-    uint32_t idx = 0, best_i = UINT32_MAX;
-    uvt_real tn, lo_t;
+    uint32_t word = 0, best_i = UINT32_MAX; /* word 0: the root node */
+    uvt_real lo_t;
     uvt_hit best_hit;           /* the winner's record, when it is a quad */
     uvt__wt_cand best_c;        /* the winner's candidate, when it is a triangle */
 
@@ -517,13 +699,27 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
     lo_t = tmin - pre.slack;
     memset(&best_hit, 0, sizeof best_hit);
     memset(&best_c, 0, sizeof best_c);
-    if (!box_hit(&bvh->nodes[0], &pre, lo_t, best_t + pre.slack, &tn)) return false;
 
     for (;;) {
-        const uvt__bvh_node *node = &bvh->nodes[idx];
-        if (node->count > 0) {
-            uint32_t i, end = node->offset + node->count;
-            for (i = node->offset; i < end; i++) {
+        if (!(word & UVT__BVH4_LEAF)) {
+            const uvt__bvh4_node *nd = &bvh->nodes[word];
+            uvt_real tn[4];
+            unsigned mask = box4(nd, &pre, lo_t, best_t + pre.slack, tn);
+            if (mask) {
+                int ord[4], n = order_lanes(mask, tn, ord), j;
+                /* Farther children wait on the stack, farthest deepest. */
+                for (j = n - 1; j >= 1; j--) {
+                    stack[sp].word = nd->child[ord[j]];
+                    stack[sp].tnear = tn[ord[j]];
+                    sp++;
+                }
+                word = nd->child[ord[0]];
+                continue;
+            }
+        } else {
+            uint32_t i = word & UVT__BVH4_FIRST_MASK;
+            uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
+            for (; i < end; i++) {
                 const uvt__bvh_face *f = &bvh->faces[i];
                 if (f->n == 3) {
                     /* Only t and the edge values per candidate; the full
@@ -545,42 +741,14 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
                 best_global = f->global;
                 best_i = i;
             }
-        } else {
-            uint32_t c0 = idx + 1, c1 = node->offset;
-            uvt_real tn0 = 0, tn1 = 0, reach = best_t + pre.slack;
-            bool h0 = box_hit(&bvh->nodes[c0], &pre, lo_t, reach, &tn0);
-            bool h1 = box_hit(&bvh->nodes[c1], &pre, lo_t, reach, &tn1);
-            if (h0 && h1) {
-                if (tn1 < tn0) {
-                    uint32_t tmp = c0;
-                    uvt_real tt = tn0;
-                    c0 = c1;
-                    c1 = tmp;
-                    tn0 = tn1;
-                    tn1 = tt;
-                }
-                stack[sp].node = c1;
-                stack[sp].tnear = tn1;
-                sp++;
-                idx = c0;
-                continue;
-            }
-            if (h0) {
-                idx = c0;
-                continue;
-            }
-            if (h1) {
-                idx = c1;
-                continue;
-            }
         }
-        /* Pop the next node that can still hold a winner. */
+        /* Pop the next child that can still hold a winner. */
         for (;;) {
             if (sp == 0) goto done;
             sp--;
             if (stack[sp].tnear <= best_t + pre.slack) break;
         }
-        idx = stack[sp].node;
+        word = stack[sp].word;
     }
 done:
     if (best_i == UINT32_MAX) return false;
@@ -607,50 +775,40 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
                        uvt_real tmax)
 {
     ray_pre pre;
-    uint32_t stack[UVT__BVH_STACK];
+    uint32_t stack[UVT__BVH4_STACK];
     int sp = 0;
-    uint32_t idx = 0;
-    uvt_real tn, lo_t, hi_t;
+    uint32_t word = 0;
+    uvt_real lo_t, hi_t;
 
     (void)scene;
     if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;
-    if (!box_hit(&bvh->nodes[0], &pre, lo_t, hi_t, &tn)) return false;
     for (;;) {
-        const uvt__bvh_node *node = &bvh->nodes[idx];
-        if (node->count > 0) {
+        if (!(word & UVT__BVH4_LEAF)) {
+            const uvt__bvh4_node *nd = &bvh->nodes[word];
+            uvt_real tn[4];
+            unsigned mask = box4(nd, &pre, lo_t, hi_t, tn);
+            if (mask) {
+                int ord[4], n = order_lanes(mask, tn, ord), j;
+                for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[ord[j]];
+                word = nd->child[ord[0]];
+                continue;
+            }
+        } else {
             /* Any hit ends the query: no record, no closest-hit order. */
-            uint32_t i, end = node->offset + node->count;
-            for (i = node->offset; i < end; i++) {
+            uint32_t i = word & UVT__BVH4_FIRST_MASK;
+            uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
+            for (; i < end; i++) {
                 const uvt__bvh_face *f = &bvh->faces[i];
                 uvt__wt_cand c;
                 if (f->n == 3 && uvt__wt_test(&pre.wt, f->p[0], f->p[1], f->p[2], tmin, tmax, &c))
                     return true;
                 if (f->n == 4 && quad_face_hit(f, ray, tmin, tmax, NULL)) return true;
             }
-        } else {
-            uint32_t c0 = idx + 1, c1 = node->offset;
-            uvt_real tn0 = 0, tn1 = 0;
-            bool h0 = box_hit(&bvh->nodes[c0], &pre, lo_t, hi_t, &tn0);
-            bool h1 = box_hit(&bvh->nodes[c1], &pre, lo_t, hi_t, &tn1);
-            if (h0 && h1) {
-                if (tn1 < tn0) {
-                    uint32_t tmp = c0;
-                    c0 = c1;
-                    c1 = tmp;
-                }
-                stack[sp++] = c1;
-                idx = c0;
-                continue;
-            }
-            if (h0 || h1) {
-                idx = h0 ? c0 : c1;
-                continue;
-            }
         }
         if (sp == 0) return false;
-        idx = stack[--sp];
+        word = stack[--sp];
     }
 }

@@ -22,6 +22,18 @@
 
 #include "uvtrace/render.h"
 
+/* The box-test path, chosen at build time: SSE2 (part of every x86-64, so
+ * no -march flag) unless UVT_SIMD_PORTABLE is defined (`make
+ * SIMD=portable`) or the target has no SSE2; then plain C99. Both decide
+ * every box identically (bvh.c, box4), so they give the same hits. */
+#if !defined(UVT_SIMD_PORTABLE) && (defined(__SSE2__) || defined(_M_X64))
+#define UVT__BVH_SSE 1
+#include <emmintrin.h>
+#include <xmmintrin.h>
+#else
+#define UVT__BVH_SSE 0
+#endif
+
 #define UVT__BVH_BINS 16
 #define UVT__BVH_MAX_LEAF 4
 /* The SAH's cost of a traversal step, relative to a face test. Measured
@@ -31,6 +43,10 @@
 #define UVT__BVH_TRAVERSE_COST 1
 #define UVT__BVH_SAH_DEPTH 56 /* deeper than this, split at the object median */
 #define UVT__BVH_STACK 96     /* >= UVT__BVH_SAH_DEPTH + 32 + 1 */
+/* A wide node's path from the root is no longer than the binary tree's
+ * (each wide level consumes at least one binary level), and each level
+ * leaves at most 3 siblings on the stack. */
+#define UVT__BVH4_STACK (3 * UVT__BVH_STACK + 1)
 
 /* 32 bytes. The box is float in both precisions, rounded outward from the
  * primitives' uvt_real bounds: box[0..2] the low corner, box[3..5] the high
@@ -42,6 +58,28 @@ typedef struct uvt__bvh_node {
     uint32_t offset;
     uint32_t count;
 } uvt__bvh_node;
+
+/* The wide node the traversal reads: 112 bytes in both precisions.
+ * b[k][j], k = 0, 1, 2: the low x, y, z plane of child j; k = 3, 4, 5: its
+ * high x, y, z plane; floats rounded outward as in uvt__bvh_node. One row
+ * holds one plane of all four children, so an SSE register loads it whole.
+ * child[j] is the child's word:
+ *   bit 31 clear: an inner child, the index of its node in nodes[];
+ *   bit 31 set:   a leaf of faces[first .. first + count - 1], with
+ *                 first = bits 0..26 and count - 1 = bits 27..30;
+ * an unused slot has the box low = +inf, high = -inf, which no ray enters,
+ * and the word UVT__BVH4_EMPTY (never read). */
+typedef struct uvt__bvh4_node {
+    float b[6][4];
+    uint32_t child[4];
+} uvt__bvh4_node;
+
+#define UVT__BVH4_LEAF 0x80000000u
+#define UVT__BVH4_EMPTY 0xFFFFFFFFu
+#define UVT__BVH4_COUNT_SHIFT 27
+#define UVT__BVH4_COUNT_MASK 15u
+#define UVT__BVH4_FIRST_MASK 0x07FFFFFFu
+#define UVT__BVH4_MAX_PRIMS ((size_t)1 << 27) /* faces addressable by a leaf word */
 
 /* One BVH primitive: face `face` of mesh `mesh`, global number `global`
  * (spheres first, see render.h). */
@@ -63,12 +101,14 @@ typedef struct uvt__bvh_face {
 } uvt__bvh_face;
 
 typedef struct uvt__bvh {
-    uvt__bvh_node *nodes;
+    uvt__bvh4_node *nodes; /* nodes[0] is the root */
     size_t n_nodes, n_leaves;
     uvt__bvh_prim *prims; /* in leaf order */
     uvt__bvh_face *faces; /* in leaf order, faces[i] is prims[i]'s */
     size_t n_prims;
-    int max_depth;
+    int max_depth;    /* of the wide tree, root = 0 */
+    int binary_depth; /* of the binary tree it was collapsed from */
+    size_t bytes;     /* nodes, prims and faces */
     uvt_real scale; /* max |coordinate| of every vertex (0 for no faces) */
 } uvt__bvh;
 
@@ -90,6 +130,9 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
 /* Any face hit with tmin < t < tmax. */
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax);
+
+/* "sse2" or "portable": the path the box tests take (see above). Declared
+ * in render.h. */
 
 /* The hit test of one face (n = 3: uvt_triangle_hit, n = 4: uvt_quad_hit). */
 bool uvt__face_hit(const uvt_mesh *mesh, const uvt_face *face, uvt_ray ray, uvt_real tmin,

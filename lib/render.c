@@ -187,8 +187,7 @@ uvt_status uvt_renderer_new(const uvt_scene *scene, uvt_renderer **out)
     r->stats.nodes = r->bvh.n_nodes;
     r->stats.leaves = r->bvh.n_leaves;
     r->stats.max_depth = r->bvh.max_depth;
-    r->stats.bytes = r->bvh.n_nodes * sizeof(uvt__bvh_node) +
-                     r->bvh.n_prims * (sizeof(uvt__bvh_prim) + sizeof(uvt__bvh_face));
+    r->stats.bytes = r->bvh.bytes;
     *out = r;
     return UVT_OK;
 }

@@ -442,8 +442,12 @@ static void print_stats(const char *name, const uvt_renderer *r)
            name, (unsigned long)st.primitives, (unsigned long)st.nodes, (unsigned long)st.leaves,
            st.max_depth, (unsigned long)st.bytes,
            st.primitives ? (double)st.bytes / (double)st.primitives : 0.0, 1e3 * st.build_seconds);
-    CHECK(st.primitives == 0 || (st.nodes >= 1 && st.nodes <= 2 * st.primitives - 1));
-    CHECK(st.primitives == 0 || st.leaves == (st.nodes + 1) / 2);
+    /* 4-wide nodes: every node but a lone root has 2 to 4 children, each a
+     * node or a leaf, so nodes <= leaves <= 3 nodes + 1; a leaf holds 1 to
+     * 16 faces. */
+    CHECK(st.primitives == 0 || (st.nodes >= 1 && st.nodes <= st.leaves));
+    CHECK(st.primitives == 0 || st.leaves <= 3 * st.nodes + 1);
+    CHECK(st.leaves <= st.primitives && st.primitives <= 16 * st.leaves);
     CHECK(st.max_depth <= 96);
 }
 

@@ -163,6 +163,12 @@ void uvt_renderer_free(uvt_renderer *r);
 /* Fills *stats; a NULL renderer gives all zeros. */
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats);
 
+/* Which code the BVH's box tests run: "sse2" (four boxes per instruction,
+ * the default on x86-64) or "portable" (plain C99: `make SIMD=portable`, or
+ * a target without SSE2). Both give the same hits, bit for bit. A static
+ * string. */
+const char *uvt_bvh_simd(void);
+
 enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };
 
 /* The closest hit in the scene, with everything shading needs.

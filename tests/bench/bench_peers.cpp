@@ -139,6 +139,118 @@ static bool embree_hit(RTCScene s, const uvt_ray &r, float *t)
     return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
 
+// rtcIntersect1 / rtcOccluded1 with the ray's own [tnear, tfar].
+static void embree_ray(const uvt_ray &r, float tnear, float tfar, RTCRay *ray)
+{
+    ray->org_x = (float)r.origin.x, ray->org_y = (float)r.origin.y, ray->org_z = (float)r.origin.z;
+    ray->dir_x = (float)r.dir.x, ray->dir_y = (float)r.dir.y, ray->dir_z = (float)r.dir.z;
+    ray->tnear = tnear;
+    ray->tfar = tfar;
+    ray->time = 0;
+    ray->mask = 0xffffffffu;
+    ray->id = 0;
+    ray->flags = 0;
+}
+
+static bool embree_hit_range(RTCScene s, const uvt_ray &r, float tnear, float tfar, float *t)
+{
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    embree_ray(r, tnear, tfar, &rh.ray);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(s, &ctx, &rh);
+    *t = rh.ray.tfar;
+    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+}
+
+static bool embree_occluded(RTCScene s, const uvt_ray &r, float tnear, float tfar)
+{
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay ray;
+    embree_ray(r, tnear, tfar, &ray);
+    rtcOccluded1(s, &ctx, &ray);
+    return ray.tfar < 0; // Embree sets tfar = -inf on an occluded ray
+}
+
+// Shadow rays (from the primary hits toward a point light, t in (0, 1),
+// rtcOccluded1) and incoherent rays (bench_surface_rays: closest hit and
+// occlusion), uvtrace against Embree on the same rays, one thread and all
+// cores. Rows named "<mesh>: <rays>, <query>".
+static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const uvt_mesh &mesh, const char *name,
+                        const std::vector<uvt_ray> &primary, double ubuild)
+{
+    int cores = bench_cores();
+    size_t n = primary.size();
+    uvt_vec3 c;
+    uvt_real rad;
+    bench_mesh_bounds(&mesh, &c, &rad);
+    uvt_vec3 light = uvt_v3_add(c, uvt_v3(-2 * rad, 3 * rad, 2 * rad));
+    std::vector<uvt_ray> shadow(n), inco(n);
+    for (size_t i = 0; i < n; i++) {
+        uvt_scene_hit h;
+        uvt_vec3 o = primary[i].origin;
+        if (uvt_renderer_intersect(r, primary[i], 0, UVT_REAL_MAX, &h)) {
+            uvt_vec3 nn = h.hit.normal;
+            if (uvt_v3_dot(nn, uvt_v3_sub(light, h.hit.point)) < 0) nn = uvt_v3_neg(nn);
+            o = uvt_v3_add(h.hit.point, uvt_v3_scale(nn, UVT_R(1e-4) * rad));
+        }
+        shadow[i] = uvt_ray_make(o, uvt_v3_sub(light, o));
+    }
+    bench_surface_rays(&mesh, n, 0x1c0e, inco.data());
+    const uvt_real ieps = UVT_R(1e-4) * rad;
+    for (int kind = 0; kind < 3; kind++) {
+        const std::vector<uvt_ray> &rays = kind == 0 ? shadow : inco;
+        uvt_real t0 = kind == 0 ? 0 : ieps, t1 = kind == 0 ? 1 : UVT_REAL_MAX;
+        float f0 = (float)t0, f1 = kind == 0 ? 1.0f : INFINITY;
+        bool occl = kind != 1;
+        long disagree = 0;
+        for (size_t i = 0; i < n; i++) {
+            float t;
+            bool u = occl ? uvt_renderer_occluded(r, rays[i], t0, t1) : uvt_renderer_intersect(r, rays[i], t0, t1, nullptr);
+            bool p = occl ? embree_occluded(es, rays[i], f0, f1) : embree_hit_range(es, rays[i], f0, f1, &t);
+            disagree += u != p;
+        }
+        char label[96];
+        snprintf(label, sizeof label, "%s: %s, %s", name, kind == 0 ? "shadow" : "incoherent",
+                 occl ? "occluded" : "closest");
+        for (int tc = 0; tc < 2; tc++) {
+            int threads = tc ? cores : 1;
+            if (tc && cores == 1) continue;
+            bench_progress("embree vs uvtrace: %s, %d thread(s)", label, threads);
+            bench_stats u = rate(
+                [&] {
+                    parallel(n, threads, [&](size_t b, size_t e) {
+                        double acc = 0;
+                        uvt_scene_hit h;
+                        for (size_t i = b; i < e; i++) {
+                            if (occl) acc += uvt_renderer_occluded(r, rays[i], t0, t1);
+                            else if (uvt_renderer_intersect(r, rays[i], t0, t1, &h)) acc += (double)h.hit.t;
+                        }
+                        bench_sink += acc;
+                    });
+                },
+                (double)n);
+            bench_stats p = rate(
+                [&] {
+                    parallel(n, threads, [&](size_t b, size_t e) {
+                        double acc = 0;
+                        float t;
+                        for (size_t i = b; i < e; i++) {
+                            if (occl) acc += embree_occluded(es, rays[i], f0, f1);
+                            else if (embree_hit_range(es, rays[i], f0, f1, &t)) acc += (double)t;
+                        }
+                        bench_sink += acc;
+                    });
+                },
+                (double)n);
+            row("embree", label, mesh.n_faces, threads, u, p, n, -1, -1, -1, disagree, ubuild, ebuild, -1);
+        }
+    }
+}
+
 static void embree_mesh(RTCDevice dev, const char *name, uvt_mesh mesh, bool quads, bool leak_test, int res)
 {
     int cores = bench_cores();
@@ -202,6 +314,7 @@ static void embree_mesh(RTCDevice dev, const char *name, uvt_mesh mesh, bool qua
             (double)n);
         row("embree", name, prims, threads, u, p, n, ul, pl, prl, disagree, st.build_seconds, es.build, -1);
     }
+    embree_more(es.scene, es.build, r, scene.meshes[0], name, rays, st.build_seconds);
     uvt_renderer_free(r);
     uvt_scene_free(&scene);
     rtcReleaseScene(es.scene);

@@ -244,6 +244,26 @@ void bench_edge_rays(const uvt_mesh *m, size_t n, uint64_t seed, uvt_ray *rays)
     }
 }
 
+void bench_surface_rays(const uvt_mesh *m, size_t n, uint64_t seed, uvt_ray *rays)
+{
+    bench_rng rng;
+    size_t i;
+    rng.s = seed;
+    for (i = 0; i < n; i++) {
+        const uvt_face *f = &m->faces[bench_rng_next(&rng) % m->n_faces];
+        double w[4], sum = 0, p[3] = { 0, 0, 0 };
+        int v;
+        for (v = 0; v < f->n; v++) sum += (w[v] = bench_rng_range(&rng, 0.05, 1.0));
+        for (v = 0; v < f->n; v++) {
+            uvt_vec3 q = m->positions[f->v[v]];
+            p[0] += w[v] / sum * (double)q.x;
+            p[1] += w[v] / sum * (double)q.y;
+            p[2] += w[v] / sum * (double)q.z;
+        }
+        rays[i] = uvt_ray_make(uvt_v3((uvt_real)p[0], (uvt_real)p[1], (uvt_real)p[2]), bench_rng_dir(&rng));
+    }
+}
+
 uvt_status bench_scene_of_mesh(uvt_mesh mesh, uvt_scene *scene)
 {
     uvt_status st;

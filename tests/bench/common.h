@@ -75,6 +75,13 @@ void bench_primary_rays(const uvt_mesh *m, int width, int height, uvt_ray *rays)
  * ray crosses the surface at its edge point, so a miss is a leak. */
 void bench_edge_rays(const uvt_mesh *m, size_t n, uint64_t seed, uvt_ray *rays);
 
+/* n incoherent rays: each starts at a random point of a random face (the
+ * barycentric mean of its corners with random weights) and goes in a
+ * uniformly random unit direction. Trace them with tmin = 1e-4 radii (the
+ * bounding sphere's, bench_mesh_bounds) so the start face is not hit at
+ * t = 0. Primary rays alone flatter every BVH; these do not. */
+void bench_surface_rays(const uvt_mesh *m, size_t n, uint64_t seed, uvt_ray *rays);
+
 /* A scene with one mesh (ownership passes) and the default material. */
 uvt_status bench_scene_of_mesh(uvt_mesh mesh, uvt_scene *scene);
 
