@@ -44,6 +44,16 @@ else
   B := $(BUILD)/$(REAL)
 endif
 
+# SIMD=portable: the BVH's box tests in plain C99 instead of SSE2 (lib/bvh.h),
+# built in their own folder (build/double-portable, ...).
+SIMD ?= auto
+ifeq ($(SIMD),portable)
+  B := $(B)-portable
+  REAL_DEF += -DUVT_SIMD_PORTABLE=1
+else ifneq ($(SIMD),auto)
+  $(error SIMD must be auto or portable, not '$(SIMD)')
+endif
+
 # WITH_OIIO=1 reads and writes PNG, JPEG, EXR, ... through OpenImageIO.
 # Default: on when pkg-config finds it.
 HAVE_OIIO := $(shell pkg-config --exists OpenImageIO 2>/dev/null && echo 1 || echo 0)
@@ -300,7 +310,7 @@ ifeq ($(HAVE_OIIO),1)
   BENCH_PEER_FLAGS += -DBENCH_HAVE_OIIO=1 $(shell pkg-config --cflags OpenImageIO)
   BENCH_PEER_LIBS += $(shell pkg-config --libs OpenImageIO)
 endif
-BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers
+BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers $(BENCH_B)/ray_batch
 
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
@@ -312,7 +322,7 @@ bench-build: $(BENCH_BIN)
 $(BENCH_B)/common.o: tests/bench/common.c tests/bench/common.h $(HEADERS) $(STAMP) | $(BENCH_B)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
 
-$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
+$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/ray_batch: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)

@@ -363,35 +363,34 @@ static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *ou
     return (uint32_t)idx;
 }
 
-/* The face of prim, as a uvt__bvh_face (see bvh.h). */
-static void face_copy(const uvt_mesh *mesh, const uvt__bvh_prim *prim, uvt__bvh_face *out)
+/* The corners of prim's face, written to out[] (9 or 12 uvt_reals, see
+ * bvh.h); returns how many were written: 0 for a face that no ray can hit
+ * (a corner that is not finite, or a triangle uvt_triangle_hit rejects
+ * whatever the ray: the same test on the same vertices). */
+static uint32_t face_copy(const uvt_mesh *mesh, const uvt__bvh_prim *prim, uvt_real *out)
 {
     const uvt_face *face = &mesh->faces[prim->face];
     uvt_vec3 p[4];
     int v;
-    bool finite = true;
-    memset(out, 0, sizeof *out);
     for (v = 0; v < face->n; v++) {
         p[v] = mesh->positions[face->v[v]];
-        out->p[v][0] = p[v].x;
-        out->p[v][1] = p[v].y;
-        out->p[v][2] = p[v].z;
-        if (!uvt_v3_is_finite(p[v])) finite = false;
+        if (!uvt_v3_is_finite(p[v])) return 0;
     }
-    out->n = (uint32_t)face->n;
-    out->global = prim->global;
-    if (!finite) {
-        out->n = 0; /* both hit tests return false for a non-finite corner */
-    } else if (face->n == 3) {
+    if (face->n == 3) {
         uvt_vec3 nrm;
-        /* uvt_triangle_hit rejects exactly these, whatever the ray. */
-        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) out->n = 0;
+        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) return 0;
     }
+    for (v = 0; v < face->n; v++) {
+        out[3 * v] = p[v].x;
+        out[3 * v + 1] = p[v].y;
+        out[3 * v + 2] = p[v].z;
+    }
+    return (uint32_t)(3 * face->n);
 }
 
 uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *first_global)
 {
-    size_t n = 0, m, f, i, n_nodes_max, b_items, b_nodes, b_prims, b_faces;
+    size_t n = 0, m, f, i, n_nodes_max, n_reals = 0, b_items, b_nodes, b_off, b_global, b_verts, b_first;
     build_ctx ctx;
     double scale = 0;
 
@@ -406,24 +405,28 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
     if (!uvt__mul_size(n, sizeof *ctx.items, &b_items) ||
         !uvt__mul_size(n_nodes_max, sizeof *ctx.nodes, &b_nodes) ||
-        !uvt__mul_size(n, sizeof *bvh->prims, &b_prims) ||
-        !uvt__mul_size(n, sizeof *bvh->faces, &b_faces))
+        !uvt__mul_size(n + 1, sizeof *bvh->off, &b_off) ||
+        !uvt__mul_size(n, sizeof *bvh->global, &b_global) ||
+        !uvt__mul_size(scene->n_meshes, sizeof *bvh->first_global, &b_first))
         return UVT_ERR_LIMIT;
+    /* At most 12 corners' coordinates per face; n <= 2^27 keeps 12 n below
+     * 2^32, the reach of off[]. */
+    if (!uvt__mul_size(12 * n, sizeof *bvh->verts, &b_verts)) return UVT_ERR_LIMIT;
 
     ctx.items = (build_item *)malloc(b_items);
     ctx.nodes = (uvt__bvh_node *)malloc(b_nodes);
-    bvh->nodes = NULL;
-    bvh->prims = (uvt__bvh_prim *)malloc(b_prims);
-    bvh->faces = (uvt__bvh_face *)malloc(b_faces);
-    if (!ctx.items || !ctx.nodes || !bvh->prims || !bvh->faces) {
+    bvh->off = (uint32_t *)malloc(b_off);
+    bvh->global = (uint32_t *)malloc(b_global);
+    bvh->verts = (uvt_real *)malloc(b_verts);
+    bvh->first_global = (size_t *)malloc(b_first);
+    if (!ctx.items || !ctx.nodes || !bvh->off || !bvh->global || !bvh->verts || !bvh->first_global) {
         free(ctx.items);
         free(ctx.nodes);
-        free(bvh->prims);
-        free(bvh->faces);
-        bvh->prims = NULL;
-        bvh->faces = NULL;
+        uvt__bvh_free(bvh);
         return UVT_ERR_NOMEM;
     }
+    memcpy(bvh->first_global, first_global, b_first);
+    bvh->n_meshes = scene->n_meshes;
     ctx.n_nodes = ctx.n_leaves = 0;
     ctx.max_depth = 0;
 
@@ -455,10 +458,17 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     build_node(&ctx, 0, n, 0);
 
     for (i = 0; i < n; i++) {
-        bvh->prims[i] = ctx.items[i].prim;
-        face_copy(&scene->meshes[bvh->prims[i].mesh], &bvh->prims[i], &bvh->faces[i]);
+        const uvt__bvh_prim *pr = &ctx.items[i].prim;
+        bvh->off[i] = (uint32_t)n_reals;
+        bvh->global[i] = pr->global;
+        n_reals += face_copy(&scene->meshes[pr->mesh], pr, bvh->verts + n_reals);
     }
+    bvh->off[n] = (uint32_t)n_reals;
     free(ctx.items);
+    if (n_reals < 12 * n) {
+        uvt_real *shrunk = (uvt_real *)realloc(bvh->verts, (n_reals ? n_reals : 1) * sizeof *bvh->verts);
+        if (shrunk) bvh->verts = shrunk;
+    }
 
     /* Collapse the binary tree into 4-wide nodes: at most one per binary
      * inner node (each wide node consumes at least one), and one for a root
@@ -487,7 +497,8 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     bvh->n_prims = n;
     bvh->binary_depth = ctx.max_depth;
     bvh->scale = (uvt_real)scale;
-    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + n * (sizeof *bvh->prims + sizeof *bvh->faces);
+    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + (n + 1) * sizeof *bvh->off +
+                 n * sizeof *bvh->global + n_reals * sizeof *bvh->verts + b_first;
     return UVT_OK;
 }
 
@@ -496,8 +507,10 @@ void uvt__bvh_free(uvt__bvh *bvh)
 {
     if (!bvh) return;
     free(bvh->nodes);
-    free(bvh->prims);
-    free(bvh->faces);
+    free(bvh->off);
+    free(bvh->global);
+    free(bvh->verts);
+    free(bvh->first_global);
     memset(bvh, 0, sizeof *bvh);
 }
 
@@ -652,12 +665,12 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_re
 
 /* The bilinear-patch test of a quad face (the public function: its
  * per-candidate work is dominated by the quadratic, not by per-ray set-up). */
-static bool quad_face_hit(const uvt__bvh_face *f, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+static bool quad_face_hit(const uvt_real *p, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                           uvt_hit *hit)
 {
     uvt_quad q;
     int v;
-    for (v = 0; v < 4; v++) q.p[v] = uvt_v3(f->p[v][0], f->p[v][1], f->p[v][2]);
+    for (v = 0; v < 4; v++) q.p[v] = uvt_v3(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
     return uvt_quad_hit(q, ray, tmin, tmax, hit);
 }
 
@@ -666,17 +679,31 @@ typedef struct stack_entry {
     uvt_real tnear;
 } stack_entry;
 
+/* The set lanes of each 4-bit mask, in lane order, and their number. */
+static const unsigned char lane_n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+static const unsigned char lane_of[16][4] = {
+    {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0},
+    {1, 2, 0, 0}, {0, 1, 2, 0}, {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
+    {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+
 /* The entered children of a node, nearest first: ord[0 .. count - 1] are
- * lanes of mask sorted by tn (equal tn: lower lane first). Insertion sort
- * of at most four. */
+ * the lanes of mask sorted by tn (equal tn: lower lane first; the order
+ * only affects speed, never the result). */
 static inline int order_lanes(unsigned mask, const uvt_real tn[4], int ord[4])
 {
-    int n = 0, j;
-    for (j = 0; j < 4; j++) {
-        int i;
-        if (!(mask >> j & 1)) continue;
-        for (i = n++; i > 0 && tn[ord[i - 1]] > tn[j]; i--) ord[i] = ord[i - 1];
-        ord[i] = j;
+    int n = lane_n[mask], i, j;
+    const unsigned char *l = lane_of[mask];
+    if (n == 1) {
+        ord[0] = l[0];
+    } else if (n == 2) {
+        int swap = tn[l[1]] < tn[l[0]];
+        ord[0] = l[swap];
+        ord[1] = l[1 - swap];
+    } else {
+        for (j = 0; j < n; j++) {
+            for (i = j; i > 0 && tn[ord[i - 1]] > tn[l[j]]; i--) ord[i] = ord[i - 1];
+            ord[i] = l[j];
+        }
     }
     return n;
 }
@@ -706,7 +733,7 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
             uvt_real tn[4];
             unsigned mask = box4(nd, &pre, lo_t, best_t + pre.slack, tn);
             if (mask) {
-                int ord[4], n = order_lanes(mask, tn, ord), j;
+                int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
                 /* Farther children wait on the stack, farthest deepest. */
                 for (j = n - 1; j >= 1; j--) {
                     stack[sp].word = nd->child[ord[j]];
@@ -720,25 +747,28 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
             uint32_t i = word & UVT__BVH4_FIRST_MASK;
             uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
             for (; i < end; i++) {
-                const uvt__bvh_face *f = &bvh->faces[i];
-                if (f->n == 3) {
+                const uvt_real *p = bvh->verts + bvh->off[i];
+                uint32_t size = bvh->off[i + 1] - bvh->off[i], g;
+                if (size == 9) {
                     /* Only t and the edge values per candidate; the full
                      * record is built once, for the winner, below. */
                     uvt__wt_cand c;
-                    if (!uvt__wt_test(&pre.wt, f->p[0], f->p[1], f->p[2], tmin, tmax, &c))
-                        continue;
-                    if (!(c.t < best_t || (c.t == best_t && f->global < best_global))) continue;
+                    if (!uvt__wt_test(&pre.wt, p, p + 3, p + 6, tmin, tmax, &c)) continue;
+                    g = bvh->global[i];
+                    if (!(c.t < best_t || (c.t == best_t && g < best_global))) continue;
                     best_c = c;
-                } else if (f->n == 4) {
+                    best_t = c.t;
+                } else if (size == 12) {
                     uvt_hit h;
-                    if (!quad_face_hit(f, ray, tmin, tmax, &h)) continue;
-                    if (!(h.t < best_t || (h.t == best_t && f->global < best_global))) continue;
+                    if (!quad_face_hit(p, ray, tmin, tmax, &h)) continue;
+                    g = bvh->global[i];
+                    if (!(h.t < best_t || (h.t == best_t && g < best_global))) continue;
                     best_hit = h;
+                    best_t = h.t;
                 } else {
                     continue; /* never hit (bvh.h) */
                 }
-                best_t = f->n == 3 ? best_c.t : best_hit.t;
-                best_global = f->global;
+                best_global = g;
                 best_i = i;
             }
         }
@@ -753,21 +783,32 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
 done:
     if (best_i == UINT32_MAX) return false;
     if (hit) {
-        const uvt__bvh_face *f = &bvh->faces[best_i];
-        if (f->n == 3) {
+        const uvt_real *p = bvh->verts + bvh->off[best_i];
+        if (bvh->off[best_i + 1] - bvh->off[best_i] == 9) {
             /* The record uvt_triangle_hit would have returned for this face:
              * the same candidate and the same normal computation. The normal
-             * is non-zero (zero-area faces have n = 0). */
+             * is non-zero (zero-area faces are never hit, bvh.h). */
             uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(f->p[0][0], f->p[0][1], f->p[0][2]),
-                                       uvt_v3(f->p[1][0], f->p[1][1], f->p[1][2]),
-                                       uvt_v3(f->p[2][0], f->p[2][1], f->p[2][2]), &nrm);
+            (void)uvt__triangle_normal(uvt_v3(p[0], p[1], p[2]), uvt_v3(p[3], p[4], p[5]),
+                                       uvt_v3(p[6], p[7], p[8]), &nrm);
             uvt__wt_record(ray, &best_c, nrm, hit);
         } else {
             *hit = best_hit;
         }
     }
-    if (prim) *prim = bvh->prims[best_i];
+    if (prim) {
+        /* The mesh: the last with first_global <= the winner's number (a
+         * mesh without faces shares its first_global with the next one). */
+        size_t lo = 0, hi = bvh->n_meshes - 1;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo + 1) / 2;
+            if (bvh->first_global[mid] <= best_global) lo = mid;
+            else hi = mid - 1;
+        }
+        prim->mesh = (uint32_t)lo;
+        prim->face = (uint32_t)(best_global - bvh->first_global[lo]);
+        prim->global = best_global;
+    }
     return true;
 }
 
@@ -791,7 +832,7 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
             uvt_real tn[4];
             unsigned mask = box4(nd, &pre, lo_t, hi_t, tn);
             if (mask) {
-                int ord[4], n = order_lanes(mask, tn, ord), j;
+                int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
                 for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[ord[j]];
                 word = nd->child[ord[0]];
                 continue;
@@ -801,11 +842,11 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
             uint32_t i = word & UVT__BVH4_FIRST_MASK;
             uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
             for (; i < end; i++) {
-                const uvt__bvh_face *f = &bvh->faces[i];
+                const uvt_real *p = bvh->verts + bvh->off[i];
+                uint32_t size = bvh->off[i + 1] - bvh->off[i];
                 uvt__wt_cand c;
-                if (f->n == 3 && uvt__wt_test(&pre.wt, f->p[0], f->p[1], f->p[2], tmin, tmax, &c))
-                    return true;
-                if (f->n == 4 && quad_face_hit(f, ray, tmin, tmax, NULL)) return true;
+                if (size == 9 && uvt__wt_test(&pre.wt, p, p + 3, p + 6, tmin, tmax, &c)) return true;
+                if (size == 12 && quad_face_hit(p, ray, tmin, tmax, NULL)) return true;
             }
         }
         if (sp == 0) return false;

@@ -35,12 +35,19 @@
 #endif
 
 #define UVT__BVH_BINS 16
-#define UVT__BVH_MAX_LEAF 4
+#ifndef UVT__BVH_MAX_LEAF
+#define UVT__BVH_MAX_LEAF 8
+#endif
 /* The SAH's cost of a traversal step, relative to a face test. Measured
- * (callgrind, Spot and a 1e5 mesh): 1 with leaves of 4 needs the fewest
- * instructions per ray; 2 to 4 with leaves of 8 cost 1-70% more (quads,
- * whose test is expensive, suffer most). */
-#define UVT__BVH_TRAVERSE_COST 1
+ * with the 4-wide tree (callgrind, tests/bench/ray_batch.c, Spot, float
+ * build): cost 1 with leaves of at most 4 needs the fewest instructions per
+ * ray (15.2 M for the batch) but 74 bytes per face; cost 2 with leaves of at
+ * most 8 needs 7% more and 62-64 bytes; cost 3, 19% more and 56 bytes. The
+ * middle one keeps the memory target of 64 bytes per face (float). Both can
+ * be overridden with -D for such experiments. */
+#ifndef UVT__BVH_TRAVERSE_COST
+#define UVT__BVH_TRAVERSE_COST 2
+#endif
 #define UVT__BVH_SAH_DEPTH 56 /* deeper than this, split at the object median */
 #define UVT__BVH_STACK 96     /* >= UVT__BVH_SAH_DEPTH + 32 + 1 */
 /* A wide node's path from the root is no longer than the binary tree's
@@ -87,24 +94,17 @@ typedef struct uvt__bvh_prim {
     uint32_t mesh, face, global;
 } uvt__bvh_prim;
 
-/* A face's corners, copied in leaf order beside prims[], so the primitives
- * of a leaf are adjacent in memory and a test reads them with no
- * mesh -> face -> position indirection (three dependent loads, each a likely
- * cache miss on a large mesh). As arrays, so the watertight test can index
- * them by its permuted axes. n: 3 or 4 corners; 0 for a face that no ray can
- * hit (a zero-area triangle, or a corner that is not finite), decided once
- * here with the same test uvt_triangle_hit() / uvt_quad_hit() make. */
-typedef struct uvt__bvh_face {
-    uvt_real p[4][3];
-    uint32_t n;
-    uint32_t global; /* = the prim's, to keep the tie rule in this cache line */
-} uvt__bvh_face;
-
 typedef struct uvt__bvh {
     uvt__bvh4_node *nodes; /* nodes[0] is the root */
     size_t n_nodes, n_leaves;
-    uvt__bvh_prim *prims; /* in leaf order */
-    uvt__bvh_face *faces; /* in leaf order, faces[i] is prims[i]'s */
+    /* The faces in leaf order (face i = the i-th of the leaves, left to
+     * right): their corners copied to verts[off[i] .. off[i + 1] - 1] (see
+     * above), their global numbers in global[i]. */
+    uint32_t *off;   /* n_prims + 1 entries */
+    uint32_t *global;
+    uvt_real *verts;
+    size_t *first_global; /* the renderer's, copied: mesh and face of a global number */
+    size_t n_meshes;
     size_t n_prims;
     int max_depth;    /* of the wide tree, root = 0 */
     int binary_depth; /* of the binary tree it was collapsed from */
