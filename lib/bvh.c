@@ -542,12 +542,12 @@ typedef struct ray_pre {
     uvt__wt_ray wt; /* the watertight test's per-ray half (watertight.h) */
 } ray_pre;
 
+/* The caller (render.c) has checked that the ray is finite with a non-zero
+ * direction. */
 static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
 {
     uvt_real omax, dmax;
     int k;
-    if (!uvt_v3_is_finite(ray.dir) || !uvt_v3_is_finite(ray.origin) || uvt_v3_is_zero(ray.dir))
-        return false;
     if (!uvt__wt_prepare(ray, &pre->wt)) return false;
     pre->o[0] = ray.origin.x;
     pre->o[1] = ray.origin.y;
@@ -571,7 +571,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     omax = uvt_abs(ray.origin.x);
     if (uvt_abs(ray.origin.y) > omax) omax = uvt_abs(ray.origin.y);
     if (uvt_abs(ray.origin.z) > omax) omax = uvt_abs(ray.origin.z);
-    dmax = uvt_abs(uvt_v3_get(ray.dir, uvt_v3_max_dim(ray.dir)));
+    dmax = uvt_abs(uvt_v3_get(ray.dir, pre->wt.kz)); /* kz: the largest |d| component */
     pre->slack = 1024 * UVT_REAL_EPSILON * ((omax + bvh->scale) / dmax);
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
     return true;
@@ -595,14 +595,15 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_re
                             uvt_real tn_out[4])
 {
     const __m128 sign = _mm_set1_ps(-0.0f), w = _mm_set1_ps(4 * UVT_REAL_EPSILON);
-    __m128 tn = _mm_set1_ps(t0), tf = _mm_set1_ps(t1), a;
-    int k;
-    for (k = 0; k < 3; k++) {
-        a = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[k]]), pre->o4[k]), pre->inv4[k]);
-        tn = _mm_max_ps(a, tn);
-        a = _mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[k]]), pre->o4[k]), pre->inv4[k]);
-        tf = _mm_min_ps(a, tf);
-    }
+    __m128 tn = _mm_set1_ps(t0), tf = _mm_set1_ps(t1);
+    /* Written out per axis: GCC kept a loop over k and re-read the row
+     * indices each time. */
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[0]]), pre->o4[0]), pre->inv4[0]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[0]]), pre->o4[0]), pre->inv4[0]), tf);
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[1]]), pre->o4[1]), pre->inv4[1]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[1]]), pre->o4[1]), pre->inv4[1]), tf);
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[2]]), pre->o4[2]), pre->inv4[2]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[2]]), pre->o4[2]), pre->inv4[2]), tf);
     tn = _mm_sub_ps(tn, _mm_mul_ps(_mm_andnot_ps(sign, tn), w));
     tf = _mm_add_ps(tf, _mm_mul_ps(_mm_andnot_ps(sign, tf), w));
     _mm_storeu_ps(tn_out, tn);
@@ -615,19 +616,16 @@ static inline unsigned box2(const uvt__bvh4_node *nd, const ray_pre *pre, int h,
                             __m128d t1, uvt_real tn_out[2])
 {
     const __m128d sign = _mm_set1_pd(-0.0), w = _mm_set1_pd(4 * UVT_REAL_EPSILON);
-    __m128d tn = t0, tf = t1, a;
-    int k;
-    for (k = 0; k < 3; k++) {
-        __m128 bn = _mm_loadu_ps(nd->b[pre->nr[k]]), bf = _mm_loadu_ps(nd->b[pre->fr[k]]);
-        if (h) {
-            bn = _mm_movehl_ps(bn, bn);
-            bf = _mm_movehl_ps(bf, bf);
-        }
-        a = _mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(bn), pre->o2[k]), pre->inv2[k]);
-        tn = _mm_max_pd(a, tn);
-        a = _mm_mul_pd(_mm_sub_pd(_mm_cvtps_pd(bf), pre->o2[k]), pre->inv2[k]);
-        tf = _mm_min_pd(a, tf);
-    }
+    __m128d tn = t0, tf = t1;
+#define UVT__PLANE(row) (h ? _mm_cvtps_pd(_mm_movehl_ps(_mm_loadu_ps(row), _mm_loadu_ps(row))) \
+                           : _mm_cvtps_pd(_mm_loadu_ps(row)))
+    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[0]]), pre->o2[0]), pre->inv2[0]), tn);
+    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[0]]), pre->o2[0]), pre->inv2[0]), tf);
+    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[1]]), pre->o2[1]), pre->inv2[1]), tn);
+    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[1]]), pre->o2[1]), pre->inv2[1]), tf);
+    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[2]]), pre->o2[2]), pre->inv2[2]), tn);
+    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[2]]), pre->o2[2]), pre->inv2[2]), tf);
+#undef UVT__PLANE
     tn = _mm_sub_pd(tn, _mm_mul_pd(_mm_andnot_pd(sign, tn), w));
     tf = _mm_add_pd(tf, _mm_mul_pd(_mm_andnot_pd(sign, tf), w));
     _mm_storeu_pd(tn_out, tn);

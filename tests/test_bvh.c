@@ -851,6 +851,65 @@ static void test_spot(void)
     }
 }
 
+/* The 4-wide layout (lib/bvh.h): the box-test path this build runs (SSE2
+ * or the portable C99 one, `make SIMD=portable`; the suite runs in both),
+ * roots with unused child slots (1 to 4 children), and the conservative
+ * box test at extreme scales: tiny and huge meshes, a mesh far from the
+ * origin, and (double) coordinates beyond the float range, where the float
+ * boxes saturate to +-FLT_MAX / +-inf. Every ray against brute force. */
+static void test_wide(void)
+{
+    static const double scales[] = {1, 1e-15, 1e15, 1, 1e39};
+    static const double shifts[] = {0, 0, 0, 1e6, 0};
+    uvt_scene s;
+    uvt_mesh m;
+    uvt_renderer *r = NULL;
+    int n, k;
+    size_t v;
+    char name[64];
+#if defined(UVT_SIMD_PORTABLE)
+    CHECK(strcmp(uvt_bvh_simd(), "portable") == 0);
+#elif defined(__SSE2__)
+    CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0);
+#endif
+    printf("box tests: %s\n", uvt_bvh_simd());
+    /* 2, 8, 18 and 32 triangles: leaves of up to 8, so roots with 1 to 4
+     * children. */
+    for (n = 1; n <= 4; n++) {
+        empty_scene(&s);
+        m = make_grid(n, -1);
+        s.meshes = &m;
+        s.n_meshes = 1;
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        snprintf(name, sizeof name, "wide: %d triangles", 2 * n * n);
+        print_stats(name, r);
+        run_rays(name, r, &s, 3, 2000, 2000, 300);
+        uvt_renderer_free(r);
+        mesh_release(&m);
+    }
+    for (k = 0; k < (int)(sizeof scales / sizeof scales[0]); k++) {
+        double sc = scales[k], sh = shifts[k];
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+        if (sc > 1e30) continue; /* beyond float: not a float scene */
+#endif
+        empty_scene(&s);
+        m = make_grid(12, -1);
+        for (v = 0; v < m.n_positions; v++) {
+            uvt_vec3 *p = &m.positions[v];
+            *p = uvt_v3((uvt_real)((double)p->x * sc + sh), (uvt_real)((double)p->y * sc + sh),
+                        (uvt_real)((double)p->z * sc));
+        }
+        s.meshes = &m;
+        s.n_meshes = 1;
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        snprintf(name, sizeof name, "wide: grid x %g + %g", sc, sh);
+        print_stats(name, r);
+        run_rays(name, r, &s, 3 * sc + sh, 3000, 3000, 500);
+        uvt_renderer_free(r);
+        mesh_release(&m);
+    }
+}
+
 int main(void)
 {
     printf("uvt_real = %s\n", UVT_REAL_NAME);
@@ -859,5 +918,6 @@ int main(void)
     test_ties();
     test_generated();
     test_spot();
+    test_wide();
     return check_done();
 }
