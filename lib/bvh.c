@@ -23,7 +23,11 @@
  *      few ulps of (|o| + |p|) / |d_kz|, and |d_kz| = |d|_max; the factor 1024
  *      also leaves room for the bilinear-patch test.
  *   The boxes themselves are stored as floats rounded outward, so they
- *   contain every vertex exactly.
+ *   contain every vertex exactly. Where the test's products can underflow
+ *   (a uniformly tiny scene, ray_prepare) the relative bound does not hold
+ *   and the slack becomes infinite: boxes are then skipped only when the
+ *   ray's line misses them. (A scene mixing sizes 1 and 1e-15 near the
+ *   origin is not covered by that check.)
  */
 #include <float.h>
 #include <math.h>
@@ -68,6 +72,7 @@ bool uvt__face_hit(const uvt_mesh *mesh, const uvt_face *face, uvt_ray ray, uvt_
 typedef struct build_item {
     uvt__bvh_prim prim;
     double lo[3], hi[3], c[3];
+    double cost; /* of its test: 1 (triangle) or UVT__BVH_QUAD_COST */
 } build_item;
 
 typedef struct build_ctx {
@@ -180,7 +185,7 @@ static void make_leaf(build_ctx *ctx, size_t node, size_t begin, size_t end)
 static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
 {
     size_t node = ctx->n_nodes++, n = end - begin, i, mid = 0;
-    double lo[3], hi[3], clo[3], chi[3];
+    double lo[3], hi[3], clo[3], chi[3], total = 0;
     int k, best_axis = -1, best_plane = 0;
     bool split = false;
 
@@ -190,6 +195,7 @@ static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
     for (i = begin; i < end; i++) {
         box_grow(lo, hi, ctx->items[i].lo, ctx->items[i].hi);
         box_grow(clo, chi, ctx->items[i].c, ctx->items[i].c);
+        total += ctx->items[i].cost;
     }
     for (k = 0; k < 3; k++) {
         ctx->nodes[node].box[k] = round_down(lo[k]);
@@ -207,31 +213,37 @@ static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
         /* Binned SAH (Wald 2007): per axis, count primitives and grow boxes
          * in 16 bins of centroid position, then sweep the 15 planes between
          * bins. Cost of a split = 1 + (A_L N_L + A_R N_R) / A, of a leaf N. */
-        double parent = half_area(lo, hi), best_cost = (double)n;
+        double parent = half_area(lo, hi), best_cost = total;
         for (k = 0; k < 3; k++) {
             double extent = chi[k] - clo[k], scale, blo[UVT__BVH_BINS][3], bhi[UVT__BVH_BINS][3];
             double rlo[3], rhi[3], right_area[UVT__BVH_BINS];
             size_t count[UVT__BVH_BINS], right_n[UVT__BVH_BINS], left_n = 0;
+            double wsum[UVT__BVH_BINS], right_w[UVT__BVH_BINS], left_w = 0;
             double llo[3], lhi[3];
             int b;
             if (!(extent > 0)) continue;
             scale = UVT__BVH_BINS * (1 - 1e-9) / extent;
             for (b = 0; b < UVT__BVH_BINS; b++) {
                 count[b] = 0;
+                wsum[b] = 0;
                 box_empty(blo[b], bhi[b]);
             }
             for (i = begin; i < end; i++) {
                 b = bin_of(ctx->items[i].c[k], clo[k], scale);
                 count[b]++;
+                wsum[b] += ctx->items[i].cost;
                 box_grow(blo[b], bhi[b], ctx->items[i].lo, ctx->items[i].hi);
             }
             /* right_area[b], right_n[b]: everything in bins b .. BINS-1. */
             box_empty(rlo, rhi);
             {
                 size_t rn = 0;
+                double rw = 0;
                 for (b = UVT__BVH_BINS - 1; b >= 1; b--) {
                     box_grow(rlo, rhi, blo[b], bhi[b]);
                     rn += count[b];
+                    rw += wsum[b];
+                    right_w[b] = rw;
                     right_area[b] = half_area(rlo, rhi);
                     right_n[b] = rn;
                 }
@@ -241,12 +253,13 @@ static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
                 double cost;
                 box_grow(llo, lhi, blo[b - 1], bhi[b - 1]);
                 left_n += count[b - 1];
+                left_w += wsum[b - 1];
                 if (left_n == 0 || right_n[b] == 0) continue;
                 /* flat boxes (parent = 0): any split that separates is fine */
-                cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + (half_area(llo, lhi) * (double)left_n +
-                                                              right_area[b] * (double)right_n[b]) /
+                cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + (half_area(llo, lhi) * left_w +
+                                                              right_area[b] * right_w[b]) /
                                                                  parent
-                                  : UVT__BVH_TRAVERSE_COST + (double)n;
+                                  : UVT__BVH_TRAVERSE_COST + total;
                 if (cost < best_cost || (best_axis < 0 && n > UVT__BVH_MAX_LEAF)) {
                     best_cost = cost;
                     best_axis = k;
@@ -254,7 +267,7 @@ static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
                 }
             }
         }
-        if (best_axis >= 0 && (best_cost < (double)n || n > UVT__BVH_MAX_LEAF)) {
+        if (best_axis >= 0 && (best_cost < total || n > UVT__BVH_MAX_LEAF)) {
             double scale = UVT__BVH_BINS * (1 - 1e-9) / (chi[best_axis] - clo[best_axis]);
             size_t l = begin, r = end;
             while (l < r) {
@@ -452,6 +465,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
                     if (fabs(c[k]) > scale) scale = fabs(c[k]);
             }
             for (k = 0; k < 3; k++) it->c[k] = 0.5 * it->lo[k] + 0.5 * it->hi[k];
+            it->cost = face->n == 4 ? UVT__BVH_QUAD_COST : 1;
         }
     }
 
@@ -525,6 +539,12 @@ const char *uvt_bvh_simd(void)
 
 /* ---- traversal ---------------------------------------------------------- */
 
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+#define UVT__REAL_MIN_NORMAL FLT_MIN
+#else
+#define UVT__REAL_MIN_NORMAL DBL_MIN
+#endif
+
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
     uvt_real o[3], inv[3];
@@ -574,6 +594,16 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     dmax = uvt_abs(uvt_v3_get(ray.dir, pre->wt.kz)); /* kz: the largest |d| component */
     pre->slack = 1024 * UVT_REAL_EPSILON * ((omax + bvh->scale) / dmax);
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
+    /* Underflow. The bound above is relative: it fails where the
+     * watertight test's products underflow (edge values ~ s^2, T ~ s^3 / |d|
+     * for coordinates of size s; a mesh of size 1e-15 in float makes T
+     * subnormal and rounds t to 0 where it is 1e-16). Within 2^10 / eps of
+     * the smallest normal number the distances prune nothing: every box the
+     * ray's line meets is searched, which is still exact. */
+    {
+        uvt_real sc = omax + bvh->scale, tiny = UVT__REAL_MIN_NORMAL * (1024 / UVT_REAL_EPSILON);
+        if (!(sc * sc > tiny) || !(sc * sc * (sc / dmax) > tiny)) pre->slack = UVT_REAL_MAX;
+    }
     return true;
 }
 

@@ -1,19 +1,62 @@
 /* bvh.h - the bounding volume hierarchy over a scene's triangles and quads
  * (internal, not installed; used by render.c).
  *
- * Build: binned surface area heuristic (Wald, "On fast Construction of
- * SAH-based Bounding Volume Hierarchies", IEEE RT 2007): 16 bins over the
- * centroid bounds per axis, cost 1 per traversal step and 1 per primitive
- * test, leaves of at most UVT__BVH_MAX_LEAF primitives, an object-median split
- * where the SAH cannot separate the centroids. Nodes are flattened depth
- * first: an inner node's first child follows it, its second child is at
- * `offset`.
+ * Build, in two steps.
+ *  1. A binary tree by the binned surface area heuristic (Wald, "On fast
+ *     Construction of SAH-based Bounding Volume Hierarchies", IEEE RT
+ *     2007): 16 bins over the centroid bounds per axis, cost
+ *     UVT__BVH_TRAVERSE_COST per traversal step and 1 per face test, leaves
+ *     of at most UVT__BVH_MAX_LEAF faces, an object-median split where the
+ *     SAH cannot separate the centroids. Flattened depth first
+ *     (uvt__bvh_node): an inner node's first child follows it, its second
+ *     child is at `offset`. Used only during the build.
+ *  2. Collapsed into 4-wide nodes (uvt__bvh4_node, bvh.c: collapse): a wide
+ *     node takes a binary node's two children and opens the inner child of
+ *     largest surface area until it has four. Leaves stay as they were.
+ * The faces' corners are then copied in leaf order (the `verts` stream
+ * below), so a leaf's faces are adjacent in memory.
  *
- * Traversal: iterative with a fixed stack, nearer child first, the
- * watertight test's per-ray constants computed once per ray (watertight.h), a
- * conservative slab test (see bvh.c) so a box is never missed, and the
- * deterministic tie rule of render.h (smaller t, then smaller global index),
- * so the result equals brute force bit for bit.
+ * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries), the
+ * four child boxes of a node tested at once (SSE2, or the portable loop
+ * that decides the same), the entered children visited nearest first, the
+ * others pushed with their entry distance and skipped on pop when that is
+ * beyond the best hit (plus the slack of bvh.c). The watertight test's
+ * per-ray constants are computed once per ray (watertight.h), the slab test
+ * is conservative (bvh.c) so a box holding a winner is never missed, and
+ * the tie rule of render.h (smaller t, then smaller global number) picks
+ * the winner, so the result equals brute force bit for bit, whatever the
+ * visiting order.
+ *
+ * Worked example: one node and one traversal step. A node (112 bytes):
+ *     bytes   0..15  b[0] low x of children 0..3    {0, 2, 0, +inf}
+ *            16..31  b[1] low y                     {0, 0, 2, +inf}
+ *            32..47  b[2] low z                     {0, 0, 0, +inf}
+ *            48..63  b[3] high x                    {1, 3, 1, -inf}
+ *            64..79  b[4] high y                    {1, 1, 3, -inf}
+ *            80..95  b[5] high z                    {1, 1, 1, -inf}
+ *            96..111 child[0..3]  {5, 0x90000028, 9, 0xFFFFFFFF}
+ * i.e. child 0 is node 5 with box [0,1]x[0,1]x[0,1]; child 1 the leaf of
+ * faces 40, 41, 42 (0x80000000 | (3 - 1) << 27 | 40) in [2,3]x[0,1]x[0,1];
+ * child 2 node 9 in [0,1]x[2,3]x[0,1]; slot 3 unused. The ray o = (-1, 0.5,
+ * 0.5), d = (1, 0, 0) has 1/d = (1, +inf, +inf), so the near planes are the
+ * low rows b[0..2] and the far ones b[3..5]. Per lane:
+ *     x: near (b[0] - -1) * 1 = {1, 3, 1, +inf}, far {2, 4, 2, -inf}
+ *     y: near (b[1] - 0.5) * inf = {-inf, -inf, +inf, +inf},
+ *        far (b[4] - 0.5) * inf = {+inf, +inf, +inf, -inf}
+ *     z: near {-inf, -inf, -inf, +inf}, far {+inf, +inf, +inf, -inf}
+ * With the ray's interval [0, inf) (widened by the slack) the entry is the
+ * largest near value, {1, 3, +inf, +inf}, the exit the smallest far value,
+ * {2, 4, 2, -inf}: children 0 and 1 are entered (mask 0b0011), child 2 is
+ * missed (y: the ray's 0.5 is below its slab [2, 3]), slot 3 never enters.
+ * Nearest first: node 5 is visited next and the leaf is pushed with entry
+ * distance 3 (less 4 ulps). If node 5's faces give a hit at t = 1.5, the
+ * leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ *
+ * Memory (uvt_bvh_stats.bytes counts all of it): per face off[] and
+ * global[] (8 bytes) and its corners (triangle 9, quad 12 uvt_reals: 36 /
+ * 48 bytes in float, 72 / 96 in double); per wide node 112 bytes, about one
+ * per 5.5 faces with leaves of up to 8 (Spot: 1056 nodes for 5856
+ * triangles, 20 bytes per face). Spot in float: 64 bytes per face.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -38,15 +81,22 @@
 #ifndef UVT__BVH_MAX_LEAF
 #define UVT__BVH_MAX_LEAF 8
 #endif
-/* The SAH's cost of a traversal step, relative to a face test. Measured
- * with the 4-wide tree (callgrind, tests/bench/ray_batch.c, Spot, float
- * build): cost 1 with leaves of at most 4 needs the fewest instructions per
- * ray (15.2 M for the batch) but 74 bytes per face; cost 2 with leaves of at
- * most 8 needs 7% more and 62-64 bytes; cost 3, 19% more and 56 bytes. The
- * middle one keeps the memory target of 64 bytes per face (float). Both can
- * be overridden with -D for such experiments. */
+/* The SAH's cost of a traversal step, relative to a triangle test.
+ * Measured with the 4-wide tree (callgrind, tests/bench/ray_batch.c, Spot,
+ * float build, 12288 rays): cost 1 with leaves of at most 4 needs the
+ * fewest instructions (15.2 M) but 74 bytes per face; 2 with leaves of at
+ * most 8, 14.6 M and 64.2 bytes; 2.25, 15.3 M and 60.4 bytes; 3, 18.0 M and
+ * 56 bytes. 2.25 keeps the float build under 64 bytes per triangle. The
+ * constants can be overridden with -D for such experiments. */
 #ifndef UVT__BVH_TRAVERSE_COST
-#define UVT__BVH_TRAVERSE_COST 2
+#define UVT__BVH_TRAVERSE_COST 2.25
+#endif
+/* The cost of a bilinear-patch test in triangle tests, for the SAH. With
+ * 1 (every face alike) Spot's quads need 28.7 M instructions for the batch
+ * above, with 2 22.1 M, with 4 17.2 M (then nearly one quad per leaf: 112
+ * bytes per face in float, against 76 with 1). */
+#ifndef UVT__BVH_QUAD_COST
+#define UVT__BVH_QUAD_COST 4
 #endif
 #define UVT__BVH_SAH_DEPTH 56 /* deeper than this, split at the object median */
 #define UVT__BVH_STACK 96     /* >= UVT__BVH_SAH_DEPTH + 32 + 1 */
@@ -55,11 +105,12 @@
  * leaves at most 3 siblings on the stack. */
 #define UVT__BVH4_STACK (3 * UVT__BVH_STACK + 1)
 
-/* 32 bytes. The box is float in both precisions, rounded outward from the
+/* The binary tree of the build (step 1 above). 32 bytes. The box is float
+ * in both precisions, rounded outward from the
  * primitives' uvt_real bounds: box[0..2] the low corner, box[3..5] the high
  * one (one array, so the traversal can pick the near planes by offset). count = 0:
- * inner node, second child at offset; count > 0: leaf of
- * prims[offset .. offset + count - 1]. */
+ * inner node, second child at offset; count > 0: leaf of the
+ * build's items[offset .. offset + count - 1] (the faces in leaf order). */
 typedef struct uvt__bvh_node {
     float box[6];
     uint32_t offset;
@@ -98,8 +149,14 @@ typedef struct uvt__bvh {
     uvt__bvh4_node *nodes; /* nodes[0] is the root */
     size_t n_nodes, n_leaves;
     /* The faces in leaf order (face i = the i-th of the leaves, left to
-     * right): their corners copied to verts[off[i] .. off[i + 1] - 1] (see
-     * above), their global numbers in global[i]. */
+     * right): their corners copied to verts[off[i] .. off[i + 1] - 1] as
+     * x y z of p0, p1, p2 (and p3): 9 uvt_reals for a triangle, 12 for a
+     * quad, 0 for a face no ray can hit (a corner that is not finite, or a
+     * triangle uvt_triangle_hit() rejects whatever the ray: the same test on
+     * the same vertices, made once here), so the size tells the kind. A
+     * leaf's corners are adjacent, read with no mesh -> face -> position
+     * indirection (three dependent loads, each a likely cache miss on a
+     * large mesh). Their global numbers: global[i], read only on a hit. */
     uint32_t *off;   /* n_prims + 1 entries */
     uint32_t *global;
     uvt_real *verts;
@@ -119,7 +176,8 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
 
 void uvt__bvh_free(uvt__bvh *bvh);
 
-/* Closest face hit with tmin < t < tmax; on a hit writes *hit, *prim and
+/* The ray must be finite with a non-zero direction (render.c checks it).
+ * Closest face hit with tmin < t < tmax; on a hit writes *hit, *prim and
  * returns true. `best_t` / `best_global` carry an already-found hit (e.g. a
  * sphere) that a face must beat under the tie rule; pass tmax and
  * UINT32_MAX for none. */

@@ -121,17 +121,22 @@ typedef struct uvt_render_options {
 /* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancel. */
 void uvt_render_options_init(uvt_render_options *opt);
 
-/* Build statistics of the bounding volume hierarchy. A node is 32 bytes in
- * both precisions (its box is kept as floats rounded outward, so it still
- * bounds its primitives exactly). bytes counts everything the BVH holds:
- * the nodes, the primitive references, and the copy of each face's corners
- * kept in leaf order for the traversal. */
+/* Build statistics of the bounding volume hierarchy: a binned-SAH binary
+ * tree collapsed into nodes of 4 children, 112 bytes each in both
+ * precisions (six rows of four float planes, the children's boxes rounded
+ * outward so they still bound their faces exactly, and four child words).
+ * A leaf holds 1 to 16 faces (at most 8 as built). bytes counts everything
+ * the traversal reads: the nodes, and per face its corners copied in leaf
+ * order (9 uvt_reals for a triangle, 12 for a quad), a 4-byte offset into
+ * them and its 4-byte global number, plus one size_t per mesh. Spot (5856
+ * triangles): 1056 nodes, 2111 leaves, 64 bytes per face in the float build,
+ * 100 in the double build. */
 typedef struct uvt_bvh_stats {
     size_t primitives;    /* triangles and quads in the BVH */
     size_t spheres;       /* spheres, tested outside the BVH */
-    size_t nodes;         /* inner nodes + leaves */
-    size_t leaves;
-    int max_depth;        /* root = 0 */
+    size_t nodes;         /* 4-wide nodes (1 for one leaf alone) */
+    size_t leaves;        /* nodes <= leaves <= 3 nodes + 1 */
+    int max_depth;        /* of the wide nodes, root = 0 */
     size_t bytes;         /* memory of nodes, references and face copies */
     double build_seconds; /* wall-clock time of the BVH build */
 } uvt_bvh_stats;
@@ -150,7 +155,8 @@ typedef struct uvt_renderer uvt_renderer;
  *                  texture other than -1 or a valid index; a texture that a
  *                  material uses but that has no pixels (as after
  *                  UVT_SCENE_NO_FILES).
- *   UVT_ERR_LIMIT  more than 2^32 - 2 spheres and faces together.
+ *   UVT_ERR_LIMIT  more than 2^32 - 2 spheres and faces together, or more
+ *                  than 2^27 faces (the reach of a BVH leaf's face index).
  *   UVT_ERR_NOMEM  an allocation failed.
  * Material -1 means uvt_material_default() (scene.h: grey 0.8, untextured,
  * no specular).
