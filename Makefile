@@ -247,6 +247,7 @@ help:
 	@echo "make deps         install OpenImageIO, GLFW and the test tools with apt-get"
 	@echo "make install      install into PREFIX=$(PREFIX) (DESTDIR honoured)"
 	@echo "make REAL=float   build everything in single precision (build/float)"
+	@echo "make SIMD=portable  the BVH's box tests in plain C99, not SSE2 (build/double-portable)"
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
 	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
