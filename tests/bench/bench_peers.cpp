@@ -178,7 +178,7 @@ static bool embree_occluded(RTCScene s, const uvt_ray &r, float tnear, float tfa
 // Shadow rays (from the primary hits toward a point light, t in (0, 1),
 // rtcOccluded1) and incoherent rays (bench_surface_rays: closest hit and
 // occlusion), uvtrace against Embree on the same rays, one thread and all
-// cores. Rows named "<mesh>: <rays>, <query>".
+// cores. Rows named "<mesh>: <rays> <query>" (no comma: the CSV is unquoted).
 static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const uvt_mesh &mesh, const char *name,
                         const std::vector<uvt_ray> &primary, double ubuild)
 {
@@ -214,7 +214,7 @@ static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const
             disagree += u != p;
         }
         char label[96];
-        snprintf(label, sizeof label, "%s: %s, %s", name, kind == 0 ? "shadow" : "incoherent",
+        snprintf(label, sizeof label, "%s: %s %s", name, kind == 0 ? "shadow" : "incoherent",
                  occl ? "occluded" : "closest");
         for (int tc = 0; tc < 2; tc++) {
             int threads = tc ? cores : 1;
