@@ -55,8 +55,10 @@
  * Memory (uvt_bvh_stats.bytes counts all of it): per face off[] and
  * global[] (8 bytes) and its corners (triangle 9, quad 12 uvt_reals: 36 /
  * 48 bytes in float, 72 / 96 in double); per wide node 112 bytes, about one
- * per 5.5 faces with leaves of up to 8 (Spot: 1056 nodes for 5856
- * triangles, 20 bytes per face). Spot in float: 64 bytes per face.
+ * per 7 triangles with leaves of up to 8 (Spot: 859 nodes for 5856
+ * triangles, 16 bytes per face). Spot's triangles: 60.4 bytes per face in
+ * float, 96.4 in double; its quads (tested as bilinear patches, so the SAH
+ * keeps their leaves small): 112 and 160.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H

@@ -129,8 +129,8 @@ void uvt_render_options_init(uvt_render_options *opt);
  * the traversal reads: the nodes, and per face its corners copied in leaf
  * order (9 uvt_reals for a triangle, 12 for a quad), a 4-byte offset into
  * them and its 4-byte global number, plus one size_t per mesh. Spot (5856
- * triangles): 1056 nodes, 2111 leaves, 64 bytes per face in the float build,
- * 100 in the double build. */
+ * triangles): 859 nodes, 1736 leaves, 60.4 bytes per face in the float
+ * build, 96.4 in the double build. */
 typedef struct uvt_bvh_stats {
     size_t primitives;    /* triangles and quads in the BVH */
     size_t spheres;       /* spheres, tested outside the BVH */
