@@ -812,13 +812,12 @@ static void test_validation(void)
 
 static bool load_spot(const char *file, uvt_mesh *m)
 {
-    const char *dirs[3];
+    const char *dirs[2];
     char path[1024];
     int i;
     dirs[0] = getenv("UVT_SPOT");
     dirs[1] = "textures/spot";
-    dirs[2] = "../shared/data/spot";
-    for (i = 0; i < 3; i++) {
+    for (i = 0; i < 2; i++) {
         if (!dirs[i]) continue;
         snprintf(path, sizeof path, "%s/%s", dirs[i], file);
         if (uvt_mesh_load_obj(path, m, NULL) == UVT_OK) return true;

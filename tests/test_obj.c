@@ -442,13 +442,12 @@ static void test_spot_file(const char *dir, const char *file, int corners)
 static void test_spot(void)
 {
     const char *env = getenv("UVT_SPOT");
-    const char *dirs[3];
+    const char *dirs[2];
     int i;
     FILE *f;
     char probe[1024];
     dirs[0] = env && env[0] ? env : "textures/spot";
-    dirs[1] = "../shared/data/spot";
-    dirs[2] = NULL;
+    dirs[1] = NULL;
     for (i = 0; dirs[i]; i++) {
         snprintf(probe, sizeof probe, "%s/spot_triangulated.obj", dirs[i]);
         f = fopen(probe, "rb");

@@ -12,7 +12,6 @@ mkdir -p "$OUT"
 Q=
 [ "$QUICK" = 1 ] && Q=--quick
 SPOT=textures/spot
-[ -f "$SPOT/spot_triangulated.obj" ] || SPOT=../shared/data/spot
 START=$(date +%s)
 
 step() { printf '\n== [%s/%s] %s (%ss elapsed)\n' "$1" "$2" "$3" "$(( $(date +%s) - START ))"; }
