@@ -130,6 +130,12 @@ static uvt_status check_scene(const uvt_scene *scene, uvt_real *size, uvt_diag *
             return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
                              "mesh %lu: material %d does not exist (the scene has %lu; -1 is the default)",
                              (unsigned long)i, mesh->material, (unsigned long)scene->n_materials);
+        for (f = 0; mesh->face_materials && f < mesh->n_faces; f++)
+            if (!material_index_ok(scene, mesh->face_materials[f]))
+                return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0,
+                                 "mesh %lu, face %lu: material %ld does not exist (the scene has %lu)",
+                                 (unsigned long)i, (unsigned long)f, (long)mesh->face_materials[f],
+                                 (unsigned long)scene->n_materials);
         if (mesh->n_faces && !mesh->faces)
             return uvt__fail(diag, UVT_ERR_ARG, RN_FN, 0, 0, "mesh %lu: faces is NULL",
                              (unsigned long)i);
@@ -238,8 +244,7 @@ uvt_status uvt_renderer_new_diag(const uvt_scene *scene, uvt_renderer **out, uvt
     r->stats.nodes = r->bvh.n_nodes;
     r->stats.leaves = r->bvh.n_leaves;
     r->stats.max_depth = r->bvh.max_depth;
-    r->stats.bytes = r->bvh.n_nodes * sizeof(uvt__bvh_node) +
-                     r->bvh.n_prims * (sizeof(uvt__bvh_prim) + sizeof(uvt__bvh_face));
+    r->stats.bytes = r->bvh.bytes;
     *out = r;
     return UVT_OK;
 }
@@ -304,7 +309,9 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scen
         }
     }
     sh->shading_normal = uvt_v3_is_zero(n) ? sh->hit.normal : n;
-    sh->material = mesh->material;
+    sh->material = mesh->face_materials && mesh->face_materials[face - mesh->faces] >= 0
+                       ? mesh->face_materials[face - mesh->faces]
+                       : mesh->material;
 }
 
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,

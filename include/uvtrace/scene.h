@@ -106,6 +106,11 @@ typedef struct uvt_mesh {
     uvt_face *faces;
     size_t n_faces;
     int material;
+    /* NULL (every face has `material`), or n_faces entries, one per face: in
+     * a scene, an index into scene->materials, or -1 for `material`. From
+     * uvt_mesh_load_obj_refs (obj.h), an index into the OBJ's usemtl names.
+     * Owned by the mesh (uvt_mesh_free). */
+    int32_t *face_materials;
 } uvt_mesh;
 
 /* The object arrays: each x has a count n_x and a capacity cap_x, the
@@ -155,7 +160,8 @@ void uvt_scene_free(uvt_scene *scene);
 /* Flag for uvt_scene_parse: parse and validate only, open no file. Each
  * texture is then recorded with its resolved path and an EMPTY image
  * (0 x 0, data NULL), each mesh statement becomes an empty mesh (no
- * positions, no faces) with its material. For tests and fuzzing; such a
+ * positions, no faces) with its material (without one, a default material
+ * added for it: the MTL is not read). For tests and fuzzing; such a
  * scene cannot be rendered. */
 #define UVT_SCENE_NO_FILES 1u
 
@@ -169,7 +175,9 @@ void uvt_scene_free(uvt_scene *scene);
  * empty (as after uvt_scene_init) and diag (if not NULL) holds
  * file:line:column of the offending token and the reason, e.g.
  *   "demo.scene:1:8: expected 3 numbers after 'eye', got 2".
- * Errors inside an OBJ file carry the OBJ's own file:line:column.
+ * Errors inside an OBJ file carry the OBJ's own file:line:column (and
+ * inside an MTL file, the MTL's: a mesh without 'material' takes its
+ * faces' materials from the OBJ's mtllib files, see the format README).
  * On success free the scene with uvt_scene_free. */
 uvt_status uvt_scene_load(const char *path, uvt_scene *scene, uvt_diag *diag);
 
@@ -229,9 +237,12 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
  * harmless no-op, never a double free. mesh NULL: UVT_ERR_ARG, nothing
  * freed. Checked: material -1 (the default material, which is what
  * uvt_mesh_load_obj leaves) or an existing index; every position, uv and
- * normal finite; a non-zero count needs a non-NULL array; every face has
+ * normal finite; a non-zero count needs a non-NULL array; face_materials
+ * NULL or each entry -1 or an existing material index; every face has
  * n = 3 or 4, indices in range, vt[] all -1 or all valid (the same for
- * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h).
+ * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). Planar
+ * quads that are not convex (darts, bow-ties) are then split into two
+ * triangles each (uvt_mesh_split_quads, uvtrace/obj.h).
  * On failure diag (if not NULL) names the function as its file and the
  * first fault, indices counted from 0 as in the arrays, e.g.
  *   "uvt_scene_add_mesh: face 1: position (v) index of corner 2 is 7, not in 0 .. 3"
