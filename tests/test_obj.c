@@ -457,7 +457,7 @@ static void test_spot(void)
         }
     }
     if (!dirs[i]) {
-        printf("SKIP spot: no spot_triangulated.obj in %s or %s\n", dirs[0], dirs[1]);
+        printf("SKIP spot: no spot_triangulated.obj in %s (set UVT_SPOT)\n", dirs[0]);
         return;
     }
     test_spot_file(dirs[i], "spot_triangulated.obj", 3);
