@@ -11,9 +11,10 @@
  *                    depth divided by the largest finite depth in the image
  *                    (the background, depth 0, stays black), also raw.
  *
- * OUT is checked before the render starts (uvt_image_save_check: the
- * folder, the format, its size limit, an existing read-only file, a
- * directory, FIFO or device), so a bad -o costs nothing. Nothing is written
+ * OUT is checked before the scene is loaded and again, with the image's
+ * size, before the render starts (uvt_image_save_check: the folder, the
+ * format, its size limit, an existing read-only file, a directory, FIFO or
+ * device), so a bad -o costs nothing. Nothing is written
  * unless the render finished: a SIGINT, SIGTERM or SIGHUP sets the
  * renderer's cancel flag, the render stops at the next tile, and the
  * command exits 1 with "interrupted", leaving any existing OUT untouched
@@ -138,6 +139,15 @@ int cli_render_main(int argc, char **argv)
 
     if (!cli_install_handlers()) {
         cli_error("cannot install signal handlers: %s", strerror(errno));
+        return CLI_EXIT_FAIL;
+    }
+
+    /* OUT before the scene (whose meshes may take a while to load), with
+     * the --size if there is one; again below with the camera's size. */
+    memset(&diag, 0, sizeof diag);
+    st = cli_save_check(ra.out, ra.width > 0 ? ra.width : 1, ra.width > 0 ? ra.height : 1, 3, &diag);
+    if (st != UVT_OK) {
+        report(ra.out, &diag, st);
         return CLI_EXIT_FAIL;
     }
 

@@ -13,6 +13,10 @@
  * Pixel positions are continuous: (0, 0) is the top-left corner of an
  * image, x to the right, y down, pixel (i, j) covers [i, i + 1) x [j, j + 1)
  * and has its centre at (i + 0.5, j + 0.5).
+ *
+ * OUT is checked (uvt_image_save_check) before IN is read and again, with
+ * the output's size, before the warp; SIGINT, SIGTERM and SIGHUP stop the
+ * command before OUT is written, as for `uvtrace render` (cli/signals.c).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -72,6 +76,16 @@ int cli_warp_main(int argc, char **argv)
     map.homography = wa.homography;
     map.quad = wa.quad;
 
+    /* OUT before IN is read (with --size if given), and again below with
+     * the output's final size. */
+    memset(&diag, 0, sizeof diag);
+    st = cli_save_check(wa.out, wa.width > 0 ? wa.width : 1, wa.width > 0 ? wa.height : 1, 1, &diag);
+    if (st != UVT_OK) {
+        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
+        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
+        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        return CLI_EXIT_FAIL;
+    }
     memset(&diag, 0, sizeof diag);
     st = uvt_image_load(wa.in, wa.raw ? UVT_IO_RAW : 0u, &in, &diag);
     if (st != UVT_OK) {
