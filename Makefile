@@ -127,16 +127,23 @@ ifneq ($(shell cat $(STAMP) 2>/dev/null),$(CONFIG))
   $(shell mkdir -p $(B) && echo '$(CONFIG)' > $(STAMP))
 endif
 
+# The library is compiled with -fvisibility=hidden: only the declarations
+# the public headers wrap in UVT_API_BEGIN/UVT_API_END (uvtrace/base.h) are
+# exported from libuvtrace.so; the uvt__ internals are not.
 $(B)/obj/%.o: lib/%.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -fvisibility=hidden -c $< -o $@
 
 $(B)/obj/imageio_oiio.o: lib/imageio_oiio.cpp $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
 	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden $(CXXFLAGS) -c $< -o $@
 
 # The module: every OpenImageIO symbol resolved now (-z defs; not with the
-# sanitizers, whose runtime comes from the program).
-$(MODULE): $(B)/obj/imageio_oiio.o
-	$(CXX) -shared $(SAN_FLAGS) $(LDFLAGS) -o $@ $< $(OIIO_LIBS) $(if $(filter 1,$(SAN)),,-Wl,-z,defs)
+# sanitizers, whose runtime comes from the program). It exports only its
+# entry point: -fvisibility=hidden cannot hide the template code that
+# OpenImageIO's headers mark visible, so a version script keeps the rest
+# local.
+$(MODULE): $(B)/obj/imageio_oiio.o | $(B)
+	printf '{ global: uvt__oiio_module_v1; local: *; };\n' > $(B)/oiio-module.map
+	$(CXX) -shared $(SAN_FLAGS) $(LDFLAGS) -Wl,--version-script=$(B)/oiio-module.map -o $@ $< $(OIIO_LIBS) $(if $(filter 1,$(SAN)),,-Wl,-z,defs)
 
 # Anything linked with the library (the command, tests, examples) finds the
 # module beside it at run time, so it is built with the library.

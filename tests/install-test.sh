@@ -105,6 +105,11 @@ if "$bin" --version | grep -q OpenImageIO; then
     case $out in *"PNG files need OpenImageIO"*"make deps"*) ok ;; *) bad "module missing: $out" ;; esac
 fi
 
+# What the installed library and module export (tests/symbols-test.sh).
+top=$(cd "$(dirname "$0")/.." && pwd)
+mod=$(ls "$lib" | grep '^libuvtrace-oiio\.so\.' | head -n 1)
+if "$top/tests/symbols-test.sh" "$tmp/root$prefix/include" "$lib/libuvtrace.so" ${mod:+"$lib/$mod"} > "$tmp/sym" 2>&1; then ok; else cat "$tmp/sym"; bad "exported symbols of libuvtrace.so"; fi
+
 if $make --no-print-directory -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall"; fi
 left=$(find "$tmp/root" -type f -o -type l | head -n 5)
 [ -z "$left" ] && ok || bad "files left after uninstall: $left"

@@ -20,9 +20,24 @@
 #error "uvtrace must not be compiled with -ffast-math or -Ofast: it relies on IEEE NaN, infinity and rounding"
 #endif
 
+/* Symbol visibility. libuvtrace is built with -fvisibility=hidden, so only
+ * what is declared between UVT_API_BEGIN and UVT_API_END (placed beside each
+ * public header's extern "C" block) is exported from libuvtrace.so; the
+ * library's internal uvt__ functions stay private to it. For a program that
+ * includes these headers the pragmas change nothing (its own code keeps the
+ * compiler's default), and static inline functions are never exported. */
+#if defined(__GNUC__) || defined(__clang__)
+#define UVT_API_BEGIN _Pragma("GCC visibility push(default)")
+#define UVT_API_END _Pragma("GCC visibility pop")
+#else
+#define UVT_API_BEGIN
+#define UVT_API_END
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
 typedef float uvt_real;
@@ -75,6 +90,7 @@ typedef struct uvt_diag {
  * when line is 0. Returns buf. */
 char *uvt_diag_format(const uvt_diag *diag, char *buf, size_t size);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -36,6 +36,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* What happened to one light (render.h, uvt_render_ray, has the rules). */
 typedef enum uvt_explain_light_outcome {
@@ -146,6 +147,7 @@ void uvt_explain_free(uvt_explain *out);
  * "in shadow"; "unknown" otherwise. Static storage. */
 const char *uvt_explain_outcome_name(uvt_explain_light_outcome outcome);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -81,6 +81,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* The largest magnitude of a footprint component, in (u, v) units per
  * pixel. A component of 1 already spans the whole texture (the coarsest
@@ -133,6 +134,7 @@ bool uvt_quad_uv_differential(uvt_quad q, const uvt_vec2 *uv, uvt_vec2 ab, uvt_v
 bool uvt_scene_hit_footprint(const uvt_scene *scene, const uvt_scene_hit *sh,
                              const uvt_ray_differential *rd, uvt_footprint *fp);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -90,6 +90,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* Linear RGBA, straight (not premultiplied) alpha. */
 typedef struct uvt_color {
@@ -241,6 +242,7 @@ float uvt_linear_to_srgb(float v);
  * gives k back for every k. */
 float uvt_srgb8_to_linear(unsigned char v);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

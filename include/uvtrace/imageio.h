@@ -138,6 +138,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* Flags for uvt_image_load / uvt_image_save / uvt_image_decode_pnm. */
 #define UVT_IO_RAW 1u /* data texture: no sRGB decode/encode of integer values */
@@ -189,6 +190,7 @@ bool uvt_imageio_has_oiio(void);
  * NULL, never free. */
 const char *uvt_imageio_backend(void);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

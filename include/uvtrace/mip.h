@@ -142,6 +142,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* A MIP pyramid: levels[0] is a copy of the base image, levels[l] is
  * max(1, floor(W / 2^l)) x max(1, floor(H / 2^l)) (rounding at every step),
@@ -204,6 +205,7 @@ uvt_color uvt_mipmap_sample(const uvt_mipmap *m, uvt_sampler sampler, uvt_vec2 u
 uvt_color uvt_mipmap_sample_px(const uvt_mipmap *m, uvt_sampler sampler, uvt_vec2 xy, uvt_footprint fp,
                                float *lod);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

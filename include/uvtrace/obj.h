@@ -42,6 +42,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* Limits, checked before memory is allocated. */
 #define UVT_OBJ_MAX_ELEMENTS (1L << 26) /* of each of v, vt, vn, and faces */
@@ -107,6 +108,7 @@ uvt_status uvt_mesh_compute_normals(uvt_mesh *mesh);
 /* Frees the mesh's arrays and zeroes it (material -1); NULL is a no-op. */
 void uvt_mesh_free(uvt_mesh *mesh);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -46,6 +46,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* p[0] = P(0,0), p[1] = P(1,0), p[2] = P(1,1), p[3] = P(0,1): the order an OBJ
  * face lists them. P(a, b) = (1-a)(1-b) p0 + a(1-b) p1 + a b p2 + (1-a) b p3. */
@@ -197,6 +198,7 @@ bool uvt_quad_inverse(uvt_quad q, uvt_vec3 p, uvt_vec2 *ab);
 uvt_vec2 uvt_quad_interp2(uvt_vec2 ab, const uvt_vec2 v[4]);
 uvt_vec3 uvt_quad_interp3(uvt_vec2 ab, const uvt_vec3 v[4]);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -11,6 +11,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* The points origin + t * dir. dir need not be unit length: t is measured in
  * multiples of |dir|, and every hit test accepts any non-zero dir. */
@@ -55,6 +56,7 @@ typedef struct uvt_hit {
     uvt_vec3 coords;
 } uvt_hit;
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

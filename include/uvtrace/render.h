@@ -72,6 +72,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* What a render writes into each pixel ("arbitrary output variable").
  *   UVT_AOV_COLOR        linear RGB, shaded (see uvt_render below).
@@ -318,6 +319,7 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
 uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
                       const uvt_render_options *opt, uvt_image *out);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -14,6 +14,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* A pinhole camera. Pixel (px, py) with (0, 0) the top-left corner of the
  * image and (width, height) the bottom-right, continuous coordinates:
@@ -215,6 +216,7 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
  * (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). */
 uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh mesh);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -118,6 +118,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* A sphere: centre and radius, by value. */
 typedef struct uvt_sphere {
@@ -192,6 +193,7 @@ uvt_vec2 uvt_sphere_uv(uvt_sphere s, uvt_vec3 p);
  * input or a radius that is not > 0: (0.5, 0.5). */
 uvt_vec2 uvt_sphere_uv_chapter(uvt_sphere s, uvt_vec3 p);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -44,6 +44,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 typedef struct uvt_triangle {
     uvt_vec3 p[3]; /* p0, p1, p2, counter-clockwise seen from the front */
@@ -187,6 +188,7 @@ bool uvt_triangle_barycentric(uvt_triangle tri, uvt_vec3 p, uvt_vec3 *stw);
 uvt_vec2 uvt_bary_interp2(uvt_vec3 stw, uvt_vec2 u0, uvt_vec2 u1, uvt_vec2 u2);
 uvt_vec3 uvt_bary_interp3(uvt_vec3 stw, uvt_vec3 n0, uvt_vec3 n1, uvt_vec3 n2);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

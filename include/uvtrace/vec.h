@@ -14,6 +14,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 typedef struct uvt_vec2 { uvt_real x, y; } uvt_vec2;
 typedef struct uvt_vec3 { uvt_real x, y, z; } uvt_vec3;
@@ -147,6 +148,7 @@ static inline int uvt_v3_max_dim(uvt_vec3 a)
     return m.y >= m.z ? 1 : 2;
 }
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

@@ -15,9 +15,12 @@
 #define UVT_VERSION_NUMBER \
     (UVT_VERSION_MAJOR * 10000 + UVT_VERSION_MINOR * 100 + UVT_VERSION_PATCH)
 
+#include "base.h" /* UVT_API_BEGIN, UVT_API_END */
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* The version of the library actually linked, as "MAJOR.MINOR.PATCH"; compare
  * with UVT_VERSION_STRING to catch a header/library mismatch. Static storage:
@@ -28,6 +31,7 @@ const char *uvt_version(void);
  * A program compiled with the other precision sees a mismatch here. */
 int uvt_real_size(void);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif

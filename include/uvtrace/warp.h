@@ -57,6 +57,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* An inverse map: output pixel position -> input pixel position. Returns
  * false where the output pixel has no preimage (it gets the background).
@@ -284,6 +285,7 @@ uvt_status uvt_warp_quad_to_rect(const uvt_image *in, uvt_image *out, uvt_sample
 uvt_status uvt_warp_rect_to_quad(const uvt_image *in, uvt_image *out, uvt_sampler sampler,
                                  const uvt_vec2 quad[4], uvt_color background);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif
