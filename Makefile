@@ -23,10 +23,18 @@ CXXFLAGS ?= -O2 -g
 
 # REAL=double (default) or REAL=float: the precision of uvt_real.
 REAL ?= double
+# The two precisions lay out every struct differently, so they are two
+# libraries that install side by side: libuvtrace (uvtrace.pc, the command
+# uvtrace) and libuvtrace-float (uvtrace-float.pc, uvtrace-float). Both use
+# the same headers and the same OpenImageIO module, which holds no uvt_real.
 ifeq ($(REAL),float)
   REAL_DEF := -DUVT_REAL_FLOAT=1
+  LIBNAME := uvtrace-float
+  OTHER_LIBNAME := uvtrace
 else ifeq ($(REAL),double)
   REAL_DEF :=
+  LIBNAME := uvtrace
+  OTHER_LIBNAME := uvtrace-float
 else
   $(error REAL must be double or float, not '$(REAL)')
 endif
@@ -88,8 +96,10 @@ ifeq ($(WITH_OIIO),1)
   OIIO_MODULE := $(MODULE)
 endif
 
-STATIC := $(B)/libuvtrace.a
-SHARED := $(B)/libuvtrace.so.$(VERSION)
+STATIC := $(B)/lib$(LIBNAME).a
+SHARED := $(B)/lib$(LIBNAME).so.$(VERSION)
+SONAME := lib$(LIBNAME).so.$(SOVERSION)
+PC := $(B)/$(LIBNAME).pc
 CLI := $(B)/uvtrace
 
 CLI_SRC := $(wildcard cli/*.c)
@@ -152,9 +162,9 @@ $(STATIC): $(LIB_OBJ) | $(OIIO_MODULE)
 	$(AR) rcs $@ $^
 
 $(SHARED): $(LIB_OBJ)
-	$(CC) -shared -Wl,-soname,libuvtrace.so.$(SOVERSION) $(SAN_FLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
-	ln -sf libuvtrace.so.$(VERSION) $(B)/libuvtrace.so.$(SOVERSION)
-	ln -sf libuvtrace.so.$(SOVERSION) $(B)/libuvtrace.so
+	$(CC) -shared -Wl,-soname,$(SONAME) $(SAN_FLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
+	ln -sf lib$(LIBNAME).so.$(VERSION) $(B)/$(SONAME)
+	ln -sf $(SONAME) $(B)/lib$(LIBNAME).so
 
 $(B)/cli/%.o: cli/%.c $(HEADERS) $(wildcard cli/*.h) $(STAMP) | $(B)/cli
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(if $(filter 1,$(WITH_GLFW)),-DUVT_WITH_GLFW=1 $(GLFW_CFLAGS)) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
@@ -232,32 +242,61 @@ check-headers: | $(B)
 $(B):
 	mkdir -p $@
 
-uvtrace.pc: uvtrace.pc.in include/uvtrace/version.h Makefile
+# The .pc file is a build product written for the PREFIX/LIBDIR of this
+# `make install` (FORCE: rewritten by every install, never left over from
+# an earlier one with another prefix).
+.PHONY: FORCE
+FORCE:
+$(PC): uvtrace.pc.in FORCE | $(B)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	    -e 's|@NAME@|$(LIBNAME)|' -e 's|@REAL@|$(REAL)|' \
 	    -e 's|@VERSION@|$(VERSION)|' -e 's|@CFLAGS@|$(REAL_DEF)|' -e 's|@MODULE_NAME@|$(MODULE_NAME)|' \
 	    -e 's|@LIBS_PRIVATE@|$(strip -lm -pthread $(DL_LIBS))|' $< > $@
 
-install: lib cli uvtrace.pc
+# After an install as root into a folder the dynamic linker searches (the
+# system's, or one listed in /etc/ld.so.conf*), ldconfig makes the new
+# library visible to programs at once. Elsewhere (DESTDIR, PREFIX=$$HOME/.local)
+# `make install` says what a program then needs.
+LDCONFIG ?= ldconfig
+LD_DIRS := /lib /usr/lib /lib64 /usr/lib64 $(shell cat /etc/ld.so.conf /etc/ld.so.conf.d/*.conf 2>/dev/null | grep '^/')
+RUN_LDCONFIG := $(and $(if $(DESTDIR),,1),$(filter 0,$(shell id -u)),$(filter $(LIBDIR),$(LD_DIRS)))
+PC_DIRS := $(subst :, ,$(shell pkg-config --variable pc_path pkg-config 2>/dev/null))
+CLI_INSTALLED := $(if $(filter float,$(REAL)),uvtrace-float,uvtrace)
+
+install: lib cli $(PC)
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR)/uvtrace $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 644 include/uvtrace.h $(DESTDIR)$(INCLUDEDIR)/uvtrace.h
 	install -m 644 $(wildcard include/uvtrace/*.h) $(DESTDIR)$(INCLUDEDIR)/uvtrace/
-	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/libuvtrace.a
-	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(VERSION)
-	ln -sf libuvtrace.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION)
-	ln -sf libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so
-	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/uvtrace
+	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).a
+	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so.$(VERSION)
+	ln -sf lib$(LIBNAME).so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/$(CLI_INSTALLED)
 ifeq ($(WITH_OIIO),1)
 	install -m 755 $(MODULE) $(DESTDIR)$(LIBDIR)/$(MODULE_NAME)
 endif
-	install -m 644 uvtrace.pc $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
+	install -m 644 $(PC) $(DESTDIR)$(PKGCONFIGDIR)/$(LIBNAME).pc
+ifneq ($(RUN_LDCONFIG),)
+	$(LDCONFIG)
+else ifeq ($(DESTDIR),)
+	@echo "installed lib$(LIBNAME) into $(LIBDIR), which ldconfig does not manage here:"
+	@echo "  run programs with LD_LIBRARY_PATH=$(LIBDIR), or link them with -Wl,-rpath,$(LIBDIR)"
+endif
+ifeq ($(DESTDIR),)
+	@$(if $(filter $(PKGCONFIGDIR),$(PC_DIRS)),:,echo "pkg-config does not search $(PKGCONFIGDIR): export PKG_CONFIG_PATH=$(PKGCONFIGDIR)")
+endif
 
+# The headers and the OpenImageIO module are shared with the other
+# precision's library: they stay while its .pc file is installed.
 uninstall:
-	rm -f $(DESTDIR)$(INCLUDEDIR)/uvtrace.h $(addprefix $(DESTDIR)$(INCLUDEDIR)/uvtrace/,$(notdir $(wildcard include/uvtrace/*.h)))
-	-rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null
-	rm -f $(DESTDIR)$(LIBDIR)/libuvtrace.a $(DESTDIR)$(LIBDIR)/libuvtrace.so \
-	      $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(VERSION) \
-	      $(DESTDIR)$(LIBDIR)/$(MODULE_NAME) \
-	      $(DESTDIR)$(BINDIR)/uvtrace $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
+	rm -f $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).a $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so \
+	      $(DESTDIR)$(LIBDIR)/$(SONAME) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so.$(VERSION) \
+	      $(DESTDIR)$(BINDIR)/$(CLI_INSTALLED) $(DESTDIR)$(PKGCONFIGDIR)/$(LIBNAME).pc
+	if [ ! -f $(DESTDIR)$(PKGCONFIGDIR)/$(OTHER_LIBNAME).pc ]; then \
+	  rm -f $(DESTDIR)$(INCLUDEDIR)/uvtrace.h $(addprefix $(DESTDIR)$(INCLUDEDIR)/uvtrace/,$(notdir $(wildcard include/uvtrace/*.h))) \
+	        $(DESTDIR)$(LIBDIR)/$(MODULE_NAME); \
+	  rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null || true; \
+	fi
 
 # Installs into a temporary DESTDIR, builds an example against it through
 # pkg-config, runs it, uninstalls, and checks nothing is left behind.

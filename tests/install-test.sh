@@ -5,17 +5,25 @@
 # With OpenImageIO, also: the module is installed beside the library, the
 # installed command and both programs read a PNG through it, and neither
 # libuvtrace nor the command needs OpenImageIO or libstdc++ at link time.
+# Then: the float library installed beside the double one (its own name,
+# .pc and command; a program built against each), what each library
+# exports (tests/symbols-test.sh), when `make install` runs ldconfig, and
+# the README's "A first program" run literally with HOME in a temporary
+# folder, right after the install above with another prefix.
 set -u
 make=${MAKE:-make}
-tmp=$(mktemp -d) || exit 1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvt-install.XXXXXX") || exit 1
+top=$(cd "$(dirname "$0")/.." && pwd)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
 failed=0
+skipped=0
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "install-test: FAILED: $1"; }
 
 prefix=/opt/uvtrace-test
-if $make --no-print-directory -s install DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make install"; fi
+if $make --no-print-directory -s install REAL=double DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make install"; fi
+if $make --no-print-directory -s install REAL=float DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make install REAL=float"; fi
 pcdir="$tmp/root$prefix/lib/pkgconfig"
 [ -f "$pcdir/uvtrace.pc" ] && ok || bad "uvtrace.pc installed"
 [ -f "$tmp/root$prefix/include/uvtrace.h" ] && ok || bad "uvtrace.h installed"
@@ -50,7 +58,9 @@ if ! command -v pkg-config >/dev/null 2>&1; then
     # Without pkg-config the .pc file cannot be exercised: check only that
     # install and uninstall put everything in place and take it away again.
     echo "SKIP building against the installed library: pkg-config is not installed (make deps)"
-    if $make --no-print-directory -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall"; fi
+    for r in double float; do
+        if $make --no-print-directory -s uninstall REAL=$r DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall REAL=$r"; fi
+    done
     left=$(find "$tmp/root" -type f -o -type l | head -n 5)
     [ -z "$left" ] && ok || bad "files left after uninstall: $left"
     echo "install: $passed passed, $failed failed"
@@ -59,9 +69,10 @@ if ! command -v pkg-config >/dev/null 2>&1; then
 fi
 # pkg-config with a sysroot-less DESTDIR: rewrite the prefix on the fly.
 export PKG_CONFIG_PATH="$pcdir"
-pc() { pkg-config --define-variable=prefix="$tmp/root$prefix" \
+pcn() { name=$1; shift; pkg-config --define-variable=prefix="$tmp/root$prefix" \
        --define-variable=libdir="$tmp/root$prefix/lib" \
-       --define-variable=includedir="$tmp/root$prefix/include" "$@" uvtrace; }
+       --define-variable=includedir="$tmp/root$prefix/include" "$@" "$name"; }
+pc() { pcn uvtrace "$@"; }
 cflags=$(pc --cflags)
 if cc -std=c99 $cflags "$tmp/prog.c" -o "$tmp/prog_static" "$tmp/root$prefix/lib/libuvtrace.a" $(pc --libs --static | sed 's/-luvtrace//') >"$tmp/log" 2>&1 \
    && "$tmp/prog_static" > "$tmp/out"; then ok; else cat "$tmp/log"; bad "static link through pkg-config"; fi
@@ -105,13 +116,75 @@ if "$bin" --version | grep -q OpenImageIO; then
     case $out in *"PNG files need OpenImageIO"*"make deps"*) ok ;; *) bad "module missing: $out" ;; esac
 fi
 
-# What the installed library and module export (tests/symbols-test.sh).
-top=$(cd "$(dirname "$0")/.." && pwd)
+# The float library beside the double one: its own files, and a program
+# built through uvtrace-float.pc runs with uvt_real = float (prog.c checks
+# uvt_real_size() against its own sizeof(uvt_real)), while the double one
+# still does.
+for f in lib/libuvtrace-float.so.0 lib/libuvtrace-float.a lib/pkgconfig/uvtrace-float.pc bin/uvtrace-float; do
+    [ -e "$tmp/root$prefix/$f" ] && ok || bad "$f installed beside the double library"
+done
+grep -q 'UVT_REAL_FLOAT=1' "$pcdir/uvtrace-float.pc" && ! grep -q 'UVT_REAL_FLOAT' "$pcdir/uvtrace.pc" && ok || bad "only uvtrace-float.pc defines UVT_REAL_FLOAT"
+if cc -std=c99 $(pcn uvtrace-float --cflags) "$tmp/prog.c" -o "$tmp/prog_float" $(pcn uvtrace-float --libs) >"$tmp/log" 2>&1 \
+   && LD_LIBRARY_PATH="$lib" "$tmp/prog_float" > "$tmp/out3" && LD_LIBRARY_PATH="$lib" "$tmp/prog_shared" > "$tmp/out2"; then ok; else cat "$tmp/log" "$tmp/out3"; bad "programs against uvtrace-float.pc and uvtrace.pc, side by side"; fi
+needs=$(readelf -d "$tmp/prog_float" 2>/dev/null | grep NEEDED | grep -o 'libuvtrace[^]]*')
+[ "$needs" = "libuvtrace-float.so.0" ] && ok || bad "the float program needs $needs, not libuvtrace-float.so.0"
+"$tmp/root$prefix/bin/uvtrace-float" --version 2>&1 | grep -q float && ok || bad "uvtrace-float --version names float: $("$tmp/root$prefix/bin/uvtrace-float" --version 2>&1)"
+
+# What the installed libraries and the module export (tests/symbols-test.sh).
 mod=$(ls "$lib" | grep '^libuvtrace-oiio\.so\.' | head -n 1)
 if "$top/tests/symbols-test.sh" "$tmp/root$prefix/include" "$lib/libuvtrace.so" ${mod:+"$lib/$mod"} > "$tmp/sym" 2>&1; then ok; else cat "$tmp/sym"; bad "exported symbols of libuvtrace.so"; fi
+if "$top/tests/symbols-test.sh" "$tmp/root$prefix/include" "$lib/libuvtrace-float.so" "" -DUVT_REAL_FLOAT=1 > "$tmp/sym" 2>&1; then ok; else cat "$tmp/sym"; bad "exported symbols of libuvtrace-float.so"; fi
 
-if $make --no-print-directory -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall"; fi
+# Uninstalling the float library leaves the double one whole (the headers
+# and the module are shared); then nothing is left.
+if $make --no-print-directory -s uninstall REAL=float DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall REAL=float"; fi
+if cc -std=c99 $cflags "$tmp/prog.c" -o "$tmp/prog_shared" $(pc --libs) >"$tmp/log" 2>&1 \
+   && LD_LIBRARY_PATH="$lib" "$tmp/prog_shared" > "$tmp/out2"; then ok; else cat "$tmp/log"; bad "the double library still builds after uninstalling the float one"; fi
+[ ! -e "$lib/libuvtrace-float.so" ] && [ ! -e "$tmp/root$prefix/bin/uvtrace-float" ] && ok || bad "uninstall REAL=float left its files"
+if $make --no-print-directory -s uninstall REAL=double DESTDIR="$tmp/root" PREFIX=$prefix >"$tmp/log" 2>&1; then ok; else cat "$tmp/log"; bad "make uninstall"; fi
 left=$(find "$tmp/root" -type f -o -type l | head -n 5)
 [ -z "$left" ] && ok || bad "files left after uninstall: $left"
-echo "install: $passed passed, $failed failed"
+
+# ldconfig: run by an install as root, without DESTDIR, into a folder the
+# dynamic linker searches; not into DESTDIR or a home folder.
+if [ "$(id -u)" -eq 0 ] && grep -qsx /usr/local/lib /etc/ld.so.conf /etc/ld.so.conf.d/*.conf; then
+    $make --no-print-directory -s -n install REAL=double PREFIX=/usr/local > "$tmp/n1" 2>&1
+    grep -qx 'ldconfig' "$tmp/n1" && ok || bad "make install PREFIX=/usr/local as root does not run ldconfig"
+else
+    echo "SKIP the ldconfig check for /usr/local: not root, or /usr/local/lib is not in /etc/ld.so.conf*"
+    skipped=$((skipped + 1))
+fi
+$make --no-print-directory -s -n install REAL=double PREFIX=/usr/local DESTDIR="$tmp/d" > "$tmp/n2" 2>&1
+$make --no-print-directory -s -n install REAL=double PREFIX="$tmp/home/.local" > "$tmp/n3" 2>&1
+! grep -qx 'ldconfig' "$tmp/n2" "$tmp/n3" && ok || bad "make install runs ldconfig with DESTDIR or into a home folder"
+
+# The README's "A first program", its home-folder route run as written
+# (HOME is a temporary folder; `make` runs in the source tree), right after
+# the installs above wrote .pc files for another prefix.
+mkdir -p "$tmp/home" "$tmp/first"
+awk '/^## A first program/ { on = 1; next } on && /^## / { exit }
+     on && /^```c$/ { c = 1; next } c && /^```$/ { c = 0; exit } c' "$top/README.md" > "$tmp/first/first.c"
+awk '/^## A first program/ { on = 1; next } on && /^## / { exit }
+     on && /^```sh$/ { b = 1; t = ""; next } b && /^```$/ { b = 0; if (t ~ /HOME\/\.local/) { printf "%s", t; exit } next }
+     b { t = t $0 "\n" }' "$top/README.md" > "$tmp/first/block.sh"
+grep -q 'PREFIX=\$HOME/.local' "$tmp/first/block.sh" && grep -q 'int main' "$tmp/first/first.c" && ok || bad "the README's first program and its \$HOME/.local commands"
+{
+    echo "make() { command $make -C '$top' --no-print-directory -s REAL=double \"\$@\"; }"
+    echo "set -e"
+    cat "$tmp/first/block.sh"
+} > "$tmp/first/run.sh"
+(cd "$tmp/first" && HOME="$tmp/home" PKG_CONFIG_PATH= sh "$tmp/first/run.sh") > "$tmp/first/out" 2>&1
+rc=$?
+grep '^# ' "$tmp/first/block.sh" | sed 's/^# //' > "$tmp/first/expected"
+grep -Fx -f "$tmp/first/expected" "$tmp/first/out" > "$tmp/first/got"
+if [ $rc -eq 0 ] && [ -s "$tmp/first/expected" ] && cmp -s "$tmp/first/expected" "$tmp/first/got"; then ok; else
+    cat "$tmp/first/run.sh" "$tmp/first/out"; bad "the README's first program, shared and static, against PREFIX=\$HOME/.local"; fi
+needs=$(readelf -d "$tmp/first/first_static" 2>/dev/null | grep NEEDED | grep libuvtrace)
+[ -x "$tmp/first/first_static" ] && [ -z "$needs" ] && ok || bad "first_static is static in libuvtrace: $needs"
+
+if [ $skipped -gt 0 ]; then
+    echo "install: $passed passed, $failed failed, $skipped skipped"
+else
+    echo "install: $passed passed, $failed failed"
+fi
 [ $failed -eq 0 ]
