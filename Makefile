@@ -1,7 +1,9 @@
 # uvtrace - plain GNU make. `make help` lists the targets.
 #
 # User flags (CFLAGS, CXXFLAGS, LDFLAGS, CPPFLAGS) are kept apart from the
-# flags uvtrace requires, so `make CFLAGS=-O3` cannot drop -ffp-contract=off.
+# flags uvtrace requires, which come after them on every command line: so
+# `make CFLAGS='-O3 -ffp-contract=fast'` cannot turn contraction on or change
+# the language standard (tests/make-check.sh checks it).
 
 SHELL := /bin/bash
 .SHELLFLAGS := -o pipefail -c
@@ -118,7 +120,7 @@ EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRC))
 
 HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
-.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers install uninstall \
+.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make install uninstall \
         test-install run deps bench fuzz clean help textures
 .DEFAULT_GOAL := all
 
@@ -131,7 +133,7 @@ examples: $(EXAMPLE_BIN)
 # A change of configuration (precision, OpenImageIO found after `make deps`,
 # flags) rebuilds everything: every object depends on this stamp, which is
 # rewritten only when the configuration differs from the last build's.
-CONFIG := REAL=$(REAL) SAN=$(SAN) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) WERROR=$(WERROR)
+CONFIG := REAL=$(REAL) SAN=$(SAN) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) CXXFLAGS=$(CXXFLAGS) WERROR=$(WERROR)
 STAMP := $(B)/config.stamp
 ifneq ($(shell cat $(STAMP) 2>/dev/null),$(CONFIG))
   $(shell mkdir -p $(B) && echo '$(CONFIG)' > $(STAMP))
@@ -141,10 +143,10 @@ endif
 # the public headers wrap in UVT_API_BEGIN/UVT_API_END (uvtrace/base.h) are
 # exported from libuvtrace.so; the uvt__ internals are not.
 $(B)/obj/%.o: lib/%.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -fvisibility=hidden -c $< -o $@
+	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -fvisibility=hidden -c $< -o $@
 
 $(B)/obj/imageio_oiio.o: lib/imageio_oiio.cpp $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden $(CXXFLAGS) -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden -c $< -o $@
 
 # The module: every OpenImageIO symbol resolved now (-z defs; not with the
 # sanitizers, whose runtime comes from the program). It exports only its
@@ -167,21 +169,21 @@ $(SHARED): $(LIB_OBJ)
 	ln -sf $(SONAME) $(B)/lib$(LIBNAME).so
 
 $(B)/cli/%.o: cli/%.c $(HEADERS) $(wildcard cli/*.h) $(STAMP) | $(B)/cli
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(if $(filter 1,$(WITH_GLFW)),-DUVT_WITH_GLFW=1 $(GLFW_CFLAGS)) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(if $(filter 1,$(WITH_GLFW)),-DUVT_WITH_GLFW=1 $(GLFW_CFLAGS)) $(CFLAGS) $(REQ_CFLAGS) -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(STATIC)
-	$(CC) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(GLFW_LIBS) $(LIBS)
+	$(CC) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(GLFW_LIBS) $(LIBS)
 
 $(B)/tests/%: tests/%.c tests/check.h tests/testutil.h $(STATIC) $(STAMP) | $(B)/tests
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(TEST_LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(TEST_LIBS)
 
 $(B)/examples/%: examples/%.c $(STATIC) $(STAMP) | $(B)/examples
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
 
 # The program that draws the generated textures (textures/README.md).
 $(B)/tools/make_textures: textures/make_textures.c $(STATIC) $(STAMP)
 	@mkdir -p $(B)/tools
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
 
 # Redraws textures/uv_grid.png, checker*.png and their PPM copies.
 textures: $(B)/tools/make_textures
@@ -200,6 +202,7 @@ test:
 	@$(MAKE) --no-print-directory test-cli
 	@$(MAKE) --no-print-directory test-preview
 	@$(MAKE) --no-print-directory test-install
+	@$(MAKE) --no-print-directory check-make
 	@tests/sum-results.sh build/results.txt
 
 test-one: $(TEST_BIN) $(CLI)
@@ -245,7 +248,6 @@ $(B):
 # The .pc file is a build product written for the PREFIX/LIBDIR of this
 # `make install` (FORCE: rewritten by every install, never left over from
 # an earlier one with another prefix).
-.PHONY: FORCE
 FORCE:
 $(PC): uvtrace.pc.in FORCE | $(B)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
@@ -298,6 +300,12 @@ uninstall:
 	  rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null || true; \
 	fi
 
+# The Makefile itself: the required flags win over the user's, and `make
+# help` names every .PHONY target.
+check-make:
+	@echo "== the Makefile: required flags after the user's, make help complete"
+	@tests/make-check.sh | tee -a build/results.txt
+
 # Installs into a temporary DESTDIR, builds an example against it through
 # pkg-config, runs it, uninstalls, and checks nothing is left behind.
 test-install:
@@ -305,18 +313,32 @@ test-install:
 	@tests/install-test.sh | tee -a build/results.txt
 
 help:
-	@echo "make              build the library, the uvtrace command and the examples"
-	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
-	@echo "make test         run every test, in double and float precision"
-	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
-	@echo "make bench        speed against error, beside Embree and OpenImageIO -> BENCHMARKS.md (QUICK=1: under a minute)"
-	@echo "make deps         install OpenImageIO, GLFW and the test tools with apt-get"
-	@echo "make install      install into PREFIX=$(PREFIX) (DESTDIR honoured)"
-	@echo "make REAL=float   build everything in single precision (build/float)"
+	@echo "make all          build the library, the uvtrace command and the examples (also plain make)"
+	@echo "make lib          only the libraries (static, shared) and the OpenImageIO module"
+	@echo "make cli          only the uvtrace command"
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
-	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
+	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
+	@echo "make REAL=float   build everything in single precision (build/float, libuvtrace-float)"
+	@echo "make test         run every test, in double and float precision; ends with the total"
+	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
+	@echo "make test-one     the unit tests of one precision (REAL=double or float)"
+	@echo "make test-cli     the command-line tests"
+	@echo "make test-preview the preview window's tests (GLFW, under xvfb)"
+	@echo "make test-install install both precisions into a temporary DESTDIR, build against them, uninstall"
+	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
+	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
+	@echo "make test-tsan    the renderer under ThreadSanitizer"
+	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"
 	@echo "make mutate       plant each bug of tests/mutation/ alone; fails if the tests miss one (MUTANTS=names)"
+	@echo "make bench        speed against error, beside Embree and OpenImageIO -> BENCHMARKS.md (QUICK=1: under a minute)"
+	@echo "make bench-build  only build one precision's benchmark programs (what make bench runs)"
+	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
+	@echo "make deps         install OpenImageIO, GLFW and the test tools with apt-get"
+	@echo "make install      install into PREFIX=$(PREFIX) (DESTDIR honoured; REAL=float: libuvtrace-float)"
+	@echo "make uninstall    remove what make install installed (same PREFIX, DESTDIR, REAL)"
+	@echo "make clean        remove build/ and the demo images"
+	@echo "make help         this list"
 
 clean:
 	rm -rf build uvtrace.pc demo.png demo.ppm
@@ -393,22 +415,22 @@ BENCH_BIN += $(BENCH_B)/bench_mip
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
 	@$(MAKE) --no-print-directory bench-build REAL=float SAN=0
-	@BENCH_FLAGS='$(REQ_CFLAGS) $(CFLAGS)' CC='$(CC)' CXX='$(CXX)' tests/bench/run.sh $(BUILD) $(QUICK)
+	@BENCH_FLAGS='$(CFLAGS) $(REQ_CFLAGS)' CC='$(CC)' CXX='$(CXX)' tests/bench/run.sh $(BUILD) $(QUICK)
 
 bench-build: $(BENCH_BIN)
 
 $(BENCH_B)/common.o: tests/bench/common.c tests/bench/common.h $(HEADERS) $(STAMP) | $(BENCH_B)
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -c $< -o $@
 
 $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_filter: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)
-	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 # Filtered lookups (issue 9), beside OpenImageIO's TextureSystem when installed.
 $(BENCH_B)/bench_mip: tests/bench/bench_mip.cpp $(BENCH_B)/common.o $(STATIC)
-	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 $(BENCH_B):
 	mkdir -p $@
