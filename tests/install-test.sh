@@ -17,7 +17,6 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
 failed=0
-skipped=0
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "install-test: FAILED: $1"; }
 
@@ -133,6 +132,7 @@ needs=$(readelf -d "$tmp/prog_float" 2>/dev/null | grep NEEDED | grep -o 'libuvt
 # What the installed libraries and the module export (tests/symbols-test.sh).
 mod=$(ls "$lib" | grep '^libuvtrace-oiio\.so\.' | head -n 1)
 if "$top/tests/symbols-test.sh" "$tmp/root$prefix/include" "$lib/libuvtrace.so" ${mod:+"$lib/$mod"} > "$tmp/sym" 2>&1; then ok; else cat "$tmp/sym"; bad "exported symbols of libuvtrace.so"; fi
+grep '^SKIP' "$tmp/sym"
 if "$top/tests/symbols-test.sh" "$tmp/root$prefix/include" "$lib/libuvtrace-float.so" "" -DUVT_REAL_FLOAT=1 > "$tmp/sym" 2>&1; then ok; else cat "$tmp/sym"; bad "exported symbols of libuvtrace-float.so"; fi
 
 # Uninstalling the float library leaves the double one whole (the headers
@@ -152,7 +152,6 @@ if [ "$(id -u)" -eq 0 ] && grep -qsx /usr/local/lib /etc/ld.so.conf /etc/ld.so.c
     grep -qx 'ldconfig' "$tmp/n1" && ok || bad "make install PREFIX=/usr/local as root does not run ldconfig"
 else
     echo "SKIP the ldconfig check for /usr/local: not root, or /usr/local/lib is not in /etc/ld.so.conf*"
-    skipped=$((skipped + 1))
 fi
 $make --no-print-directory -s -n install REAL=double PREFIX=/usr/local DESTDIR="$tmp/d" > "$tmp/n2" 2>&1
 $make --no-print-directory -s -n install REAL=double PREFIX="$tmp/home/.local" > "$tmp/n3" 2>&1
@@ -182,9 +181,5 @@ if [ $rc -eq 0 ] && [ -s "$tmp/first/expected" ] && cmp -s "$tmp/first/expected"
 needs=$(readelf -d "$tmp/first/first_static" 2>/dev/null | grep NEEDED | grep libuvtrace)
 [ -x "$tmp/first/first_static" ] && [ -z "$needs" ] && ok || bad "first_static is static in libuvtrace: $needs"
 
-if [ $skipped -gt 0 ]; then
-    echo "install: $passed passed, $failed failed, $skipped skipped"
-else
-    echo "install: $passed passed, $failed failed"
-fi
+echo "install: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -6,6 +6,8 @@
 #     ends with -ffp-contract=off and -std=c99 / -std=c++17 as the last word
 #     of its kind (gcc and clang obey the last one).
 #  2. `make help` names every .PHONY target.
+#  3. tests/sum-results.sh reports the skipped checks and why.
+#  4. No test uses a fixed name in /tmp instead of $TMPDIR.
 set -u
 make=${MAKE:-make}
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -38,5 +40,15 @@ for t in $phony; do
     grep -Eq "^make $t( |$)" "$tmp/help" || missing="$missing $t"
 done
 [ -n "$phony" ] && [ -z "$missing" ] && ok || bad "make help does not list:$missing"
+
+# The total line counts the SKIP lines of the parts and names each reason.
+printf 'a: 3 passed, 0 failed\n      SKIP x: needs y\nSKIP z (make deps)\n  SKIP x: needs y\nb: 2 passed, 0 failed\n' > "$tmp/results"
+tests/sum-results.sh "$tmp/results" > "$tmp/total"
+printf 'total: 5 passed, 0 failed, 2 skipped:\n  SKIP x: needs y\n  SKIP z (make deps)\n' | cmp -s - "$tmp/total" && ok || bad "sum-results.sh: $(cat "$tmp/total")"
+
+# Temporary files go under $TMPDIR: no fixed name in /tmp in the tests.
+fixed=$(grep -rn '/tmp/' tests | grep -v 'TMPDIR:-/tmp}' | grep -v '^tests/make-check.sh:' | head -n 3)
+[ -z "$fixed" ] && ok || bad "fixed names in /tmp: $fixed"
+
 echo "make: $passed passed, $failed failed"
 [ $failed -eq 0 ]

@@ -19,7 +19,7 @@ for prog in "$@"; do
     if [ -n "$last" ]; then
         p=$(printf '%s' "$last" | sed 's/^\([0-9]*\) passed.*/\1/')
         f=$(printf '%s' "$last" | sed 's/.* \([0-9]*\) failed.*/\1/')
-        skipped=$(printf '%s\n' "$out" | grep -E '^SKIP' | head -n 3)
+        skipped=$(printf '%s\n' "$out" | grep -E '^SKIP' | awk '!seen[$0]++')
         passed=$((passed + p))
         failed=$((failed + f))
         printf '  %-32s %s\n' "$(basename "$prog")" "$last"

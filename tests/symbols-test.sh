@@ -17,7 +17,7 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvt-symbols.XXXXXX") || exit 1
 trap 'rm -rf "$tmp"' EXIT
 if ! command -v nm >/dev/null 2>&1 || ! command -v python3 >/dev/null 2>&1; then
     echo "SKIP the exported-symbols check: nm or python3 is not installed (make deps)"
-    echo "symbols: 0 passed, 0 failed, 1 skipped"
+    echo "symbols: 0 passed, 0 failed"
     exit 0
 fi
 # Function declarations at file scope: statements that end in ';' outside

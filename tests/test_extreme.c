@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "testutil.h"
 #include "uvtrace.h"
 #include "uvtrace/render.h"
 #include "uvtrace/scene.h"
@@ -313,10 +314,11 @@ static void test_mesh_transforms(void)
     static const char *const transforms[] = {
         "scale 1e-20 rotate_y 1e30", "scale 1e20 1e-20 1 rotate_y -7e5",
         "scale -1 1 1e-30 translate 1e7 -1e7 1e7", "rotate_y 90 scale 1e30 translate 0 0 -1e30"};
-    char dir[] = "/tmp/uvt_extreme_XXXXXX", path[64], text[512];
+    char dir[256], path[320], text[512];
     FILE *f;
     size_t k;
-    if (!check_report_(mkdtemp(dir) != NULL, __FILE__, __LINE__, "mkdtemp")) return;
+    if (!check_report_(test_tmp_template(dir, sizeof dir, "uvt_extreme") && mkdtemp(dir) != NULL,
+                       __FILE__, __LINE__, "mkdtemp under $TMPDIR")) return;
     snprintf(path, sizeof path, "%s/q.obj", dir);
     f = fopen(path, "wb");
     if (!check_report_(f != NULL, __FILE__, __LINE__, "write q.obj")) return;

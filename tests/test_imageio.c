@@ -24,6 +24,7 @@
 #include <uvtrace.h>
 
 #include "check.h"
+#include "testutil.h"
 
 /* ---- independent references ----------------------------------------- */
 
@@ -1508,8 +1509,7 @@ static void test_oiio_damaged(void)
 int main(void)
 {
     double worst_ppm, worst_raw;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/uvt_test_imageio_XXXXXX");
-    if (!mkdtemp(tmpdir)) {
+    if (!test_tmp_template(tmpdir, sizeof tmpdir, "uvt_test_imageio") || !mkdtemp(tmpdir)) {
         perror("mkdtemp");
         return 1;
     }

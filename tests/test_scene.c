@@ -601,7 +601,7 @@ static bool write_file(const char *path, const void *data, size_t n)
 
 static void test_files(void)
 {
-    char dir[] = "/tmp/uvt_test_scene_XXXXXX";
+    char dir[256];
     char path[512], sub[512], tex[512], obj[512], bad[512], scn[512];
     static const unsigned char ppm[] = "P6\n2 1\n255\n\xff\x00\x80\x00\x00\x00";
     const char *objtext = "v 1 0 0\r\nv 0 0 1\r\nv 0 1 0\r\nvn 1 0 0\r\nvn 0 1 1\r\n"
@@ -618,7 +618,7 @@ static void test_files(void)
     uvt_diag d;
     uvt_status st;
     char msg[1024];
-    if (!mkdtemp(dir)) {
+    if (!test_tmp_template(dir, sizeof dir, "uvt_test_scene") || !mkdtemp(dir)) {
         printf("SKIP files: mkdtemp failed\n");
         return;
     }

@@ -1,10 +1,30 @@
 /* testutil.h - small helpers several test programs share: a fixed-seed
- * random generator and a column finder for checking diagnostics. */
+ * random generator, a column finder for checking diagnostics, and the
+ * template of a temporary folder under $TMPDIR. */
 #ifndef UVT_TESTUTIL_H
 #define UVT_TESTUTIL_H
 
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+/* A mkdtemp() template under $TMPDIR, or /tmp when TMPDIR is unset or
+ * empty: test_tmp_template(buf, sizeof buf, "uvt_test_scene") gives
+ * "$TMPDIR/uvt_test_scene_XXXXXX". Returns buf, or NULL (buf = "") when the
+ * template does not fit in size bytes. */
+static inline char *test_tmp_template(char *buf, size_t size, const char *name)
+{
+    const char *dir = getenv("TMPDIR");
+    int n;
+    if (!dir || !*dir) dir = "/tmp";
+    n = snprintf(buf, size, "%s/%s_XXXXXX", dir, name);
+    if (n < 0 || (size_t)n >= size) {
+        if (size > 0) buf[0] = '\0';
+        return NULL;
+    }
+    return buf;
+}
 
 /* splitmix64 (Steele, Lea, Flood 2014) on the caller's state: each test
  * keeps its own seed, so every run draws the same cases. */
