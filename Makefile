@@ -280,8 +280,11 @@ endif
 	install -m 644 $(PC) $(DESTDIR)$(PKGCONFIGDIR)/$(LIBNAME).pc
 ifneq ($(RUN_LDCONFIG),)
 	$(LDCONFIG)
-else ifeq ($(DESTDIR),)
-	@echo "installed lib$(LIBNAME) into $(LIBDIR), which ldconfig does not manage here:"
+else ifneq ($(DESTDIR),)
+else ifneq ($(filter $(LIBDIR),$(LD_DIRS)),)
+	@echo "installed lib$(LIBNAME) into $(LIBDIR): run 'sudo ldconfig' so that programs find it"
+else
+	@echo "installed lib$(LIBNAME) into $(LIBDIR), which the dynamic linker does not search:"
 	@echo "  run programs with LD_LIBRARY_PATH=$(LIBDIR), or link them with -Wl,-rpath,$(LIBDIR)"
 endif
 ifeq ($(DESTDIR),)

@@ -2,7 +2,8 @@
  * every module.
  *
  * uvt_real is double unless the library is built with `make REAL=float`,
- * which defines UVT_REAL_FLOAT=1 (uvtrace.pc passes it on to programs that
+ * which defines UVT_REAL_FLOAT=1 and is the library libuvtrace-float
+ * (uvtrace-float.pc passes the definition on to programs that
  * link the float build).
  */
 #ifndef UVTRACE_BASE_H
