@@ -313,7 +313,7 @@ check-make:
 # pkg-config, runs it, uninstalls, and checks nothing is left behind.
 test-install:
 	@echo "== install / uninstall into a temporary DESTDIR"
-	@tests/install-test.sh | tee -a build/results.txt
+	@SAN=$(SAN) tests/install-test.sh | tee -a build/results.txt
 
 help:
 	@echo "make all          build the library, the uvtrace command and the examples (also plain make)"

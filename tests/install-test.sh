@@ -12,6 +12,14 @@
 # folder, right after the install above with another prefix.
 set -u
 make=${MAKE:-make}
+# A library built with the sanitizers (make test SAN=1) cannot be loaded by
+# the plain programs this test builds ("ASan runtime does not come first"),
+# and nobody installs one: the install is tested in the normal build.
+if [ "${SAN:-0}" = 1 ]; then
+    echo "SKIP the install test under SAN=1: a sanitized libuvtrace.so cannot load into plain programs (make test-install)"
+    echo "install: 0 passed, 0 failed"
+    exit 0
+fi
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/uvt-install.XXXXXX") || exit 1
 top=$(cd "$(dirname "$0")/.." && pwd)
 trap 'rm -rf "$tmp"' EXIT
