@@ -1,7 +1,9 @@
 # uvtrace - plain GNU make. `make help` lists the targets.
 #
 # User flags (CFLAGS, CXXFLAGS, LDFLAGS, CPPFLAGS) are kept apart from the
-# flags uvtrace requires, so `make CFLAGS=-O3` cannot drop -ffp-contract=off.
+# flags uvtrace requires, which come after them on every command line: so
+# `make CFLAGS='-O3 -ffp-contract=fast'` cannot turn contraction on or change
+# the language standard (tests/make-check.sh checks it).
 
 SHELL := /bin/bash
 .SHELLFLAGS := -o pipefail -c
@@ -23,10 +25,18 @@ CXXFLAGS ?= -O2 -g
 
 # REAL=double (default) or REAL=float: the precision of uvt_real.
 REAL ?= double
+# The two precisions lay out every struct differently, so they are two
+# libraries that install side by side: libuvtrace (uvtrace.pc, the command
+# uvtrace) and libuvtrace-float (uvtrace-float.pc, uvtrace-float). Both use
+# the same headers and the same OpenImageIO module, which holds no uvt_real.
 ifeq ($(REAL),float)
   REAL_DEF := -DUVT_REAL_FLOAT=1
+  LIBNAME := uvtrace-float
+  OTHER_LIBNAME := uvtrace
 else ifeq ($(REAL),double)
   REAL_DEF :=
+  LIBNAME := uvtrace
+  OTHER_LIBNAME := uvtrace-float
 else
   $(error REAL must be double or float, not '$(REAL)')
 endif
@@ -98,8 +108,10 @@ ifeq ($(WITH_OIIO),1)
   OIIO_MODULE := $(MODULE)
 endif
 
-STATIC := $(B)/libuvtrace.a
-SHARED := $(B)/libuvtrace.so.$(VERSION)
+STATIC := $(B)/lib$(LIBNAME).a
+SHARED := $(B)/lib$(LIBNAME).so.$(VERSION)
+SONAME := lib$(LIBNAME).so.$(SOVERSION)
+PC := $(B)/$(LIBNAME).pc
 CLI := $(B)/uvtrace
 
 CLI_SRC := $(wildcard cli/*.c)
@@ -118,7 +130,7 @@ EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRC))
 
 HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
-.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers install uninstall \
+.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make install uninstall \
         test-install run deps bench fuzz clean help textures
 .DEFAULT_GOAL := all
 
@@ -131,22 +143,29 @@ examples: $(EXAMPLE_BIN)
 # A change of configuration (precision, OpenImageIO found after `make deps`,
 # flags) rebuilds everything: every object depends on this stamp, which is
 # rewritten only when the configuration differs from the last build's.
-CONFIG := REAL=$(REAL) SAN=$(SAN) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) WERROR=$(WERROR)
+CONFIG := REAL=$(REAL) SAN=$(SAN) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) CXXFLAGS=$(CXXFLAGS) WERROR=$(WERROR)
 STAMP := $(B)/config.stamp
 ifneq ($(shell cat $(STAMP) 2>/dev/null),$(CONFIG))
   $(shell mkdir -p $(B) && echo '$(CONFIG)' > $(STAMP))
 endif
 
+# The library is compiled with -fvisibility=hidden: only the declarations
+# the public headers wrap in UVT_API_BEGIN/UVT_API_END (uvtrace/base.h) are
+# exported from libuvtrace.so; the uvt__ internals are not.
 $(B)/obj/%.o: lib/%.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -fvisibility=hidden -c $< -o $@
 
 $(B)/obj/imageio_oiio.o: lib/imageio_oiio.cpp $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
-	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden $(CXXFLAGS) -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden -c $< -o $@
 
 # The module: every OpenImageIO symbol resolved now (-z defs; not with the
-# sanitizers, whose runtime comes from the program).
-$(MODULE): $(B)/obj/imageio_oiio.o
-	$(CXX) -shared $(SAN_FLAGS) $(LDFLAGS) -o $@ $< $(OIIO_LIBS) $(if $(filter 1,$(SAN)),,-Wl,-z,defs)
+# sanitizers, whose runtime comes from the program). It exports only its
+# entry point: -fvisibility=hidden cannot hide the template code that
+# OpenImageIO's headers mark visible, so a version script keeps the rest
+# local.
+$(MODULE): $(B)/obj/imageio_oiio.o | $(B)
+	printf '{ global: uvt__oiio_module_v1; local: *; };\n' > $(B)/oiio-module.map
+	$(CXX) -shared $(SAN_FLAGS) $(LDFLAGS) -Wl,--version-script=$(B)/oiio-module.map -o $@ $< $(OIIO_LIBS) $(if $(filter 1,$(SAN)),,-Wl,-z,defs)
 
 # Anything linked with the library (the command, tests, examples) finds the
 # module beside it at run time, so it is built with the library.
@@ -155,26 +174,26 @@ $(STATIC): $(LIB_OBJ) | $(OIIO_MODULE)
 	$(AR) rcs $@ $^
 
 $(SHARED): $(LIB_OBJ)
-	$(CC) -shared -Wl,-soname,libuvtrace.so.$(SOVERSION) $(SAN_FLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
-	ln -sf libuvtrace.so.$(VERSION) $(B)/libuvtrace.so.$(SOVERSION)
-	ln -sf libuvtrace.so.$(SOVERSION) $(B)/libuvtrace.so
+	$(CC) -shared -Wl,-soname,$(SONAME) $(SAN_FLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
+	ln -sf lib$(LIBNAME).so.$(VERSION) $(B)/$(SONAME)
+	ln -sf $(SONAME) $(B)/lib$(LIBNAME).so
 
 $(B)/cli/%.o: cli/%.c $(HEADERS) $(wildcard cli/*.h) $(STAMP) | $(B)/cli
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(if $(filter 1,$(WITH_GLFW)),-DUVT_WITH_GLFW=1 $(GLFW_CFLAGS)) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(if $(filter 1,$(WITH_GLFW)),-DUVT_WITH_GLFW=1 $(GLFW_CFLAGS)) $(CFLAGS) $(REQ_CFLAGS) -c $< -o $@
 
 $(CLI): $(CLI_OBJ) $(STATIC)
-	$(CC) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(GLFW_LIBS) $(LIBS)
+	$(CC) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) $(GLFW_LIBS) $(LIBS)
 
 $(B)/tests/%: tests/%.c tests/check.h tests/testutil.h $(STATIC) $(STAMP) | $(B)/tests
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(TEST_LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(TEST_LIBS)
 
 $(B)/examples/%: examples/%.c $(STATIC) $(STAMP) | $(B)/examples
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
 
 # The program that draws the generated textures (textures/README.md).
 $(B)/tools/make_textures: textures/make_textures.c $(STATIC) $(STAMP)
 	@mkdir -p $(B)/tools
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $< -o $@ $(STATIC) $(LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
 
 # Redraws textures/uv_grid.png, checker*.png and their PPM copies.
 textures: $(B)/tools/make_textures
@@ -193,6 +212,7 @@ test:
 	@$(MAKE) --no-print-directory test-cli
 	@$(MAKE) --no-print-directory test-preview
 	@$(MAKE) --no-print-directory test-install
+	@$(MAKE) --no-print-directory check-make
 	@tests/sum-results.sh build/results.txt
 
 test-one: $(TEST_BIN) $(CLI)
@@ -235,53 +255,104 @@ check-headers: | $(B)
 $(B):
 	mkdir -p $@
 
-uvtrace.pc: uvtrace.pc.in include/uvtrace/version.h Makefile
+# The .pc file is a build product written for the PREFIX/LIBDIR of this
+# `make install` (FORCE: rewritten by every install, never left over from
+# an earlier one with another prefix).
+FORCE:
+$(PC): uvtrace.pc.in FORCE | $(B)
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+	    -e 's|@NAME@|$(LIBNAME)|' -e 's|@REAL@|$(REAL)|' \
 	    -e 's|@VERSION@|$(VERSION)|' -e 's|@CFLAGS@|$(REAL_DEF)|' -e 's|@MODULE_NAME@|$(MODULE_NAME)|' \
 	    -e 's|@LIBS_PRIVATE@|$(strip -lm -pthread $(DL_LIBS))|' $< > $@
 
-install: lib cli uvtrace.pc
+# After an install as root into a folder the dynamic linker searches (the
+# system's, or one listed in /etc/ld.so.conf*), ldconfig makes the new
+# library visible to programs at once. Elsewhere (DESTDIR, PREFIX=$$HOME/.local)
+# `make install` says what a program then needs.
+LDCONFIG ?= ldconfig
+LD_DIRS := /lib /usr/lib /lib64 /usr/lib64 $(shell cat /etc/ld.so.conf /etc/ld.so.conf.d/*.conf 2>/dev/null | grep '^/')
+RUN_LDCONFIG := $(and $(if $(DESTDIR),,1),$(filter 0,$(shell id -u)),$(filter $(LIBDIR),$(LD_DIRS)))
+PC_DIRS := $(subst :, ,$(shell pkg-config --variable pc_path pkg-config 2>/dev/null))
+CLI_INSTALLED := $(if $(filter float,$(REAL)),uvtrace-float,uvtrace)
+
+install: lib cli $(PC)
 	install -d $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCLUDEDIR)/uvtrace $(DESTDIR)$(BINDIR) $(DESTDIR)$(PKGCONFIGDIR)
 	install -m 644 include/uvtrace.h $(DESTDIR)$(INCLUDEDIR)/uvtrace.h
 	install -m 644 $(wildcard include/uvtrace/*.h) $(DESTDIR)$(INCLUDEDIR)/uvtrace/
-	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/libuvtrace.a
-	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(VERSION)
-	ln -sf libuvtrace.so.$(VERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION)
-	ln -sf libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so
-	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/uvtrace
+	install -m 644 $(STATIC) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).a
+	install -m 755 $(SHARED) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so.$(VERSION)
+	ln -sf lib$(LIBNAME).so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so
+	install -m 755 $(CLI) $(DESTDIR)$(BINDIR)/$(CLI_INSTALLED)
 ifeq ($(WITH_OIIO),1)
 	install -m 755 $(MODULE) $(DESTDIR)$(LIBDIR)/$(MODULE_NAME)
 endif
-	install -m 644 uvtrace.pc $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
+	install -m 644 $(PC) $(DESTDIR)$(PKGCONFIGDIR)/$(LIBNAME).pc
+ifneq ($(RUN_LDCONFIG),)
+	$(LDCONFIG)
+else ifneq ($(DESTDIR),)
+else ifneq ($(filter $(LIBDIR),$(LD_DIRS)),)
+	@echo "installed lib$(LIBNAME) into $(LIBDIR): run 'sudo ldconfig' so that programs find it"
+else
+	@echo "installed lib$(LIBNAME) into $(LIBDIR), which the dynamic linker does not search:"
+	@echo "  run programs with LD_LIBRARY_PATH=$(LIBDIR), or link them with -Wl,-rpath,$(LIBDIR)"
+endif
+ifeq ($(DESTDIR),)
+	@$(if $(filter $(PKGCONFIGDIR),$(PC_DIRS)),:,echo "pkg-config does not search $(PKGCONFIGDIR): export PKG_CONFIG_PATH=$(PKGCONFIGDIR)")
+endif
 
+# The headers and the OpenImageIO module are shared with the other
+# precision's library: they stay while its .pc file is installed.
 uninstall:
-	rm -f $(DESTDIR)$(INCLUDEDIR)/uvtrace.h $(addprefix $(DESTDIR)$(INCLUDEDIR)/uvtrace/,$(notdir $(wildcard include/uvtrace/*.h)))
-	-rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null
-	rm -f $(DESTDIR)$(LIBDIR)/libuvtrace.a $(DESTDIR)$(LIBDIR)/libuvtrace.so \
-	      $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libuvtrace.so.$(VERSION) \
-	      $(DESTDIR)$(LIBDIR)/$(MODULE_NAME) \
-	      $(DESTDIR)$(BINDIR)/uvtrace $(DESTDIR)$(PKGCONFIGDIR)/uvtrace.pc
+	rm -f $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).a $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so \
+	      $(DESTDIR)$(LIBDIR)/$(SONAME) $(DESTDIR)$(LIBDIR)/lib$(LIBNAME).so.$(VERSION) \
+	      $(DESTDIR)$(BINDIR)/$(CLI_INSTALLED) $(DESTDIR)$(PKGCONFIGDIR)/$(LIBNAME).pc
+	if [ ! -f $(DESTDIR)$(PKGCONFIGDIR)/$(OTHER_LIBNAME).pc ]; then \
+	  rm -f $(DESTDIR)$(INCLUDEDIR)/uvtrace.h $(addprefix $(DESTDIR)$(INCLUDEDIR)/uvtrace/,$(notdir $(wildcard include/uvtrace/*.h))) \
+	        $(DESTDIR)$(LIBDIR)/$(MODULE_NAME); \
+	  rmdir $(DESTDIR)$(INCLUDEDIR)/uvtrace 2>/dev/null || true; \
+	fi
+
+# The Makefile itself: the required flags win over the user's, and `make
+# help` names every .PHONY target.
+check-make:
+	@echo "== the Makefile: required flags after the user's, make help complete"
+	@tests/make-check.sh | tee -a build/results.txt
 
 # Installs into a temporary DESTDIR, builds an example against it through
 # pkg-config, runs it, uninstalls, and checks nothing is left behind.
 test-install:
 	@echo "== install / uninstall into a temporary DESTDIR"
-	@tests/install-test.sh | tee -a build/results.txt
+	@SAN=$(SAN) tests/install-test.sh | tee -a build/results.txt
 
 help:
-	@echo "make              build the library, the uvtrace command and the examples"
-	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
-	@echo "make test         run every test, in double and float precision"
-	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
-	@echo "make bench        speed against error, beside Embree and OpenImageIO -> BENCHMARKS.md (QUICK=1: under a minute)"
-	@echo "make deps         install OpenImageIO, GLFW and the test tools with apt-get"
-	@echo "make install      install into PREFIX=$(PREFIX) (DESTDIR honoured)"
-	@echo "make REAL=float   build everything in single precision (build/float)"
-	@echo "make SIMD=portable  the BVH's box tests in plain C99, not SSE2 (build/double-portable)"
+	@echo "make all          build the library, the uvtrace command and the examples (also plain make)"
+	@echo "make lib          only the libraries (static, shared) and the OpenImageIO module"
+	@echo "make cli          only the uvtrace command"
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
-	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
+	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
+	@echo "make REAL=float   build everything in single precision (build/float, libuvtrace-float)"
+	@echo "make SIMD=portable  the BVH's box tests in plain C99, not SSE2 (build/double-portable)"
+	@echo "make test         run every test, in double and float precision; ends with the total"
+	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
+	@echo "make test-one     the unit tests of one precision (REAL=double or float)"
+	@echo "make test-cli     the command-line tests"
+	@echo "make test-preview the preview window's tests (GLFW, under xvfb)"
+	@echo "make test-install install both precisions into a temporary DESTDIR, build against them, uninstall"
+	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
+	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
+	@echo "make test-tsan    the renderer under ThreadSanitizer"
+	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"
 	@echo "make mutate       plant each bug of tests/mutation/ alone; fails if the tests miss one (MUTANTS=names)"
+	@echo "make bench        speed against error, beside Embree and OpenImageIO -> BENCHMARKS.md (QUICK=1: under a minute)"
+	@echo "make bench-build  only build one precision's benchmark programs (what make bench runs)"
+	@echo "make textures     redraw the generated textures (UV grid, checkerboards)"
+	@echo "make deps         install OpenImageIO, GLFW and the test tools with apt-get"
+	@echo "make install      install into PREFIX=$(PREFIX) (DESTDIR honoured; REAL=float: libuvtrace-float)"
+	@echo "make uninstall    remove what make install installed (same PREFIX, DESTDIR, REAL)"
+	@echo "make clean        remove build/ and the demo images"
+	@echo "make help         this list"
 
 clean:
 	rm -rf build uvtrace.pc demo.png demo.ppm
@@ -357,22 +428,22 @@ BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BEN
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
 	@$(MAKE) --no-print-directory bench-build REAL=float SAN=0
-	@BENCH_FLAGS='$(REQ_CFLAGS) $(CFLAGS)' CC='$(CC)' CXX='$(CXX)' tests/bench/run.sh $(BUILD) $(QUICK)
+	@BENCH_FLAGS='$(CFLAGS) $(REQ_CFLAGS)' CC='$(CC)' CXX='$(CXX)' tests/bench/run.sh $(BUILD) $(QUICK)
 
 bench-build: $(BENCH_BIN)
 
 $(BENCH_B)/common.o: tests/bench/common.c tests/bench/common.h $(HEADERS) $(STAMP) | $(BENCH_B)
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -c $< -o $@
 
 $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_filter $(BENCH_B)/ray_batch: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
-	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(REQ_CFLAGS) $(CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
+	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)
-	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 # Filtered lookups (issue 9), beside OpenImageIO's TextureSystem when installed.
 $(BENCH_B)/bench_mip: tests/bench/bench_mip.cpp $(BENCH_B)/common.o $(STATIC)
-	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(REQ_CXXFLAGS) $(CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 $(BENCH_B):
 	mkdir -p $@
