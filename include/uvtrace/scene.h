@@ -14,6 +14,7 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+UVT_API_BEGIN
 
 /* A pinhole camera. Pixel (px, py) with (0, 0) the top-left corner of the
  * image and (width, height) the bottom-right, continuous coordinates:
@@ -267,6 +268,7 @@ uvt_status uvt_scene_add_triangle(uvt_scene *scene, const uvt_vec3 p[3], const u
 uvt_status uvt_scene_add_quad(uvt_scene *scene, const uvt_vec3 p[4], const uvt_vec2 uv[4],
                               int material, uvt_diag *diag);
 
+UVT_API_END
 #ifdef __cplusplus
 }
 #endif
