@@ -147,12 +147,13 @@ static bool check_coverage(const piece_file *pf, int n)
 static void normalize_depth(uvt_image *img)
 {
     size_t k, n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
+    size_t C = (size_t)img->channels;
     float max = 0.0f;
     for (k = 0; k < n; k++)
-        if (isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
+        if (k % C < 3 && isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
     for (k = 0; k < n; k++) {
         float d = img->data[k];
-        img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
+        if (k % C < 3) img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
     }
 }
 
@@ -164,7 +165,10 @@ static void report_diag(const char *path, uvt_diag *diag, uvt_status st)
     cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
 }
 
-/* Loads piece i's image and copies it into full. */
+/* Loads piece i's image and copies it into full. full is allocated by the
+ * first piece: 4 channels when that piece has an alpha channel (2 or 4
+ * channels: the coverage that uvtrace render writes into PNG, EXR, TIFF),
+ * else 3. */
 static bool paste(const piece_file *pf, unsigned flags, uvt_image *full)
 {
     const int *r = pf->p.region;
@@ -191,6 +195,14 @@ static bool paste(const piece_file *pf, unsigned flags, uvt_image *full)
                   r[2] - r[0], r[3] - r[1]);
         uvt_image_free(&img);
         return false;
+    }
+    if (!full->data) {
+        st = uvt_image_new(full, pf->p.full_w, pf->p.full_h, img.channels == 2 || img.channels == 4 ? 4 : 3);
+        if (st != UVT_OK) {
+            cli_error("%dx%d: %s", pf->p.full_w, pf->p.full_h, uvt_strerror(st));
+            uvt_image_free(&img);
+            return false;
+        }
     }
     for (y = 0; y < img.height; y++)
         for (x = 0; x < img.width; x++)
@@ -242,11 +254,6 @@ int cli_assemble_main(int argc, char **argv)
         }
     if (!check_coverage(pf, n)) goto done;
 
-    st = uvt_image_new(&full, pf[0].p.full_w, pf[0].p.full_h, 3);
-    if (st != UVT_OK) {
-        cli_error("%dx%d: %s", pf[0].p.full_w, pf[0].p.full_h, uvt_strerror(st));
-        goto done;
-    }
     flags = pf[0].p.aov == UVT_AOV_COLOR ? 0 : UVT_IO_RAW;
     for (i = 0; i < n; i++)
         if (!paste(&pf[i], flags, &full)) goto done;

@@ -107,6 +107,11 @@ void cli_lod_color(float lod, float rgb[3]);
  * floats (.pfm, .exr, .hdr)? Everything else is taken as 8-bit sRGB. */
 bool cli_path_is_float(const char *path);
 
+/* Is the extension of path (case-insensitive) one whose file has an alpha
+ * channel that uvtrace render fills with the coverage of the data AOVs
+ * (.png, .exr, .tif, .tiff; not .ppm, .pfm, .jpg, .hdr)? */
+bool cli_path_has_alpha(const char *path);
+
 /* ---- The subcommands' command lines (cli/args.c) ------------------------
  * Each cli_<cmd>_parse takes the arguments after the subcommand's name
  * (argv[0] is the first of them), fills *args (defaults first, so args

@@ -152,18 +152,21 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
            (int)e->sampler.filter, wrap_name(e->sampler.wrap_u), wrap_name(e->sampler.wrap_v));
     printf("   (u, v) = (%.17g, %.17g); less whole wrap periods: (%.17g, %.17g)\n",
            (double)e->sh.uv.x, (double)e->sh.uv.y, (double)e->uv_reduced.x, (double)e->uv_reduced.y);
-    printf("   x = u W = %.17g,   y = (1 - v) H = %.17g\n", (double)e->tex_x, (double)e->tex_y);
+    printf("   x = u W = %.17g,   y = v H = %.17g (rows from the bottom)\n", (double)e->tex_x, (double)e->tex_y);
     if (e->n_texels == 0) {
         printf("   %s: a footprint over the MIP pyramid (mip.h, footprint.h); the renderer used\n"
                "   level %.9g; the texels are not listed one by one for this filter\n",
                filter_name(e->sampler.filter), (double)e->lod);
     } else if (e->n_texels == 1) {
-        printf("   nearest: column floor(x) = %d -> %d, row floor(y) = %d -> %d after the wrap\n",
-               e->texel_raw[0][0], e->texel[0][0], e->texel_raw[0][1], e->texel[0][1]);
+        printf("   nearest: column floor(x) = %d -> %d, row floor(y) = %d from the bottom, stored row\n"
+               "   H - 1 - %d = %d -> %d after the wrap\n",
+               e->texel_raw[0][0], e->texel[0][0], e->tex_height - 1 - e->texel_raw[0][1],
+               e->tex_height - 1 - e->texel_raw[0][1], e->texel_raw[0][1], e->texel[0][1]);
     } else {
-        printf("   bilinear: x - 0.5 = %.9g -> i0 = %d, fx = %.9g;  y - 0.5 = %.9g -> j0 = %d, fy = %.9g\n",
+        printf("   bilinear: x - 0.5 = %.9g -> i0 = %d, fx = %.9g;  y - 0.5 = %.9g -> r0 = %d, fy = %.9g\n"
+               "   (rows r0 and r0 + 1 from the bottom: stored rows %d and %d before the wrap)\n",
                (double)e->tex_x - 0.5, e->texel_raw[0][0], (double)e->fx, (double)e->tex_y - 0.5,
-               e->texel_raw[0][1], (double)e->fy);
+               e->tex_height - 1 - e->texel_raw[0][1], (double)e->fy, e->texel_raw[0][1], e->texel_raw[2][1]);
     }
     for (k = 0; k < e->n_texels; k++) {
         uvt_color t = e->texel_value[k];
@@ -177,7 +180,7 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
         printf("\n");
     }
     if (e->n_texels == 4)
-        printf("   blend: top = lerp(T00, T10, fx), bottom = lerp(T01, T11, fx), lerp(top, bottom, fy)\n");
+        printf("   blend: lower = lerp(T00, T10, fx), upper = lerp(T01, T11, fx), lerp(lower, upper, fy)\n");
     printf("   (an 8-bit sRGB texture was decoded when loaded: linear = ((k / 255 + 0.055) / 1.055)^2.4,\n"
            "    or k / 255 / 12.92 for k / 255 <= 0.04045; 'raw' textures are k / 255)\n");
     printf("   the renderer sampled (%.9g, %.9g, %.9g)%s\n\n", (double)e->tex_color.r,

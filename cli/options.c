@@ -197,18 +197,30 @@ bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, in
     return true;
 }
 
-bool cli_path_is_float(const char *path)
+/* Whether path's extension (case-insensitive) is one of the n in ext. */
+static bool ext_is_one_of(const char *path, const char *const *ext, size_t n)
 {
-    static const char *const float_ext[] = {"pfm", "exr", "hdr"};
     const char *dot = strrchr(path, '.');
     const char *slash = strrchr(path, '/');
     size_t k;
 
     if (!dot || (slash && dot < slash)) return false;
-    for (k = 0; k < sizeof float_ext / sizeof float_ext[0]; k++) {
-        const char *e = float_ext[k], *p = dot + 1;
+    for (k = 0; k < n; k++) {
+        const char *e = ext[k], *p = dot + 1;
         while (*e && *p && tolower((unsigned char)*p) == *e) e++, p++;
         if (*e == '\0' && *p == '\0') return true;
     }
     return false;
+}
+
+bool cli_path_is_float(const char *path)
+{
+    static const char *const float_ext[] = {"pfm", "exr", "hdr"};
+    return ext_is_one_of(path, float_ext, sizeof float_ext / sizeof float_ext[0]);
+}
+
+bool cli_path_has_alpha(const char *path)
+{
+    static const char *const alpha_ext[] = {"png", "exr", "tif", "tiff"};
+    return ext_is_one_of(path, alpha_ext, sizeof alpha_ext / sizeof alpha_ext[0]);
 }

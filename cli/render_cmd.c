@@ -108,16 +108,18 @@ static void report(const char *file, uvt_diag *diag, uvt_status st)
     cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
 }
 
-/* For 8-bit output of the depth AOV: depth / (largest finite depth). */
+/* For 8-bit output of the depth AOV: depth / (largest finite depth), on
+ * the three depth channels (a 4th, the coverage alpha, stays as it is). */
 static void normalize_depth(uvt_image *img)
 {
     size_t k, n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
+    size_t C = (size_t)img->channels;
     float max = 0.0f;
     for (k = 0; k < n; k++)
-        if (isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
+        if (k % C < 3 && isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
     for (k = 0; k < n; k++) {
         float d = img->data[k];
-        img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
+        if (k % C < 3) img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
     }
 }
 
@@ -219,6 +221,9 @@ int cli_render_main(int argc, char **argv)
     opt.spp = ra.spp;
     opt.threads = ra.threads;
     opt.aov = ra.aov;
+    /* alpha = coverage (render.h) for the data AOVs; a colour image's miss
+     * is already the background colour, and its edge pixels blend that in */
+    opt.coverage = ra.aov != UVT_AOV_COLOR && cli_path_has_alpha(ra.out);
     opt.cancel = cli_cancel_flag();
     memset(&prog, 0, sizeof prog);
     prog.last_percent = -1;

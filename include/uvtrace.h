@@ -38,12 +38,17 @@
  *     P(a, b) = (1-a)(1-b) p0 + a(1-b) p1 + a b p2 + (1-a) b p3,
  *     and per-vertex (u, v) are interpolated with the same weights.
  *  6. Texture space: (0, 0) is the image's bottom-left corner, (1, 1) its
- *     top-right; u runs along rows, v up the image. Images are stored rows
- *     top to bottom, so v is flipped on the way to a row:
- *         x = u W,   y = (1 - v) H   (continuous texel coordinates),
- *     and texel (i, j) has its centre at u = (i + 0.5) / W,
- *     v = 1 - (j + 0.5) / H. Nearest takes texel (floor(x), floor(y));
- *     bilinear blends the four texels around (x - 0.5, y - 0.5).
+ *     top-right; u runs along rows, v up the image. The same rule on both
+ *     axes: x = u W from the left, y = v H from the bottom (continuous
+ *     texel coordinates), and column i covers x in [i, i + 1), row r from
+ *     the bottom y in [r, r + 1), each closed at its low end. Images are
+ *     stored rows top to bottom, so row r is stored row j = H - 1 - r, and
+ *     texel (i, j) has its centre at u = (i + 0.5) / W, v = 1 - (j + 0.5) / H.
+ *     Nearest takes column floor(x), row floor(y), each wrapped; bilinear
+ *     blends the four texels around (x - 0.5, y - 0.5). So v = 0 is the
+ *     bottom row in every wrap mode, and v = 1 is the bottom row under
+ *     repeat, the top row under clamp and mirror (as u = 1 is the left
+ *     column under repeat, the right one under clamp and mirror).
  *  7. Colours are linear RGBA floats inside the library. 8-bit files are
  *     sRGB-encoded: decoded when read and encoded when written (unless a
  *     file is a data texture, UVT_IO_RAW). Float files (PFM, EXR, HDR) are

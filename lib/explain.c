@@ -74,42 +74,10 @@ static void face_corners(const uvt_scene *scene, uvt_explain *e)
 }
 
 /* ---- the texture lookup, step by step (image.h) ---------------------------
- * The addressing (period reduction, index wrap) is image.c's own, shared
- * through image_internal.h; the two steps below that image.c keeps to
- * itself follow its definitions, and the result is checked. */
-
-/* floor of the exact product s n (a rounded product that lands on an
- * integer may come from just below it: the fma recovers the error). */
-static int floor_product(uvt_real s, uvt_real n)
-{
-    uvt_real p = s * n;
-    int i = (int)uvt_floor(p);
-    if (p == (uvt_real)i && uvt_fma(s, n, -p) < 0) i--;
-    return i;
-}
-
-static int ceil_product(uvt_real s, uvt_real n)
-{
-    uvt_real p = s * n;
-    int i = (int)ceil(p);
-    if (p == (uvt_real)i && uvt_fma(s, n, -p) > 0) i++;
-    return i;
-}
-
-/* Bilinear position on one axis: i0 = floor(t), f = t - i0, snapped onto a
- * texel centre within tau = 4 n epsilon (image.h). */
-static void axis_from(uvt_real t, int n, int *i0, uvt_real *f)
-{
-    uvt_real tau = 4 * (uvt_real)n * UVT_REAL_EPSILON;
-    *i0 = (int)uvt_floor(t);
-    *f = t - (uvt_real)*i0;
-    if (*f <= tau) {
-        *f = 0;
-    } else if (*f >= 1 - tau) {
-        (*i0)++;
-        *f = 0;
-    }
-}
+ * The addressing (period reduction, nearest index, bilinear position and
+ * snap, index wrap) is image.c's own, shared through image_internal.h, so
+ * there is one copy of it; the blend is written out again from image.h and
+ * the result is checked against the renderer's. */
 
 static float lerp(float a, float b, float f)
 {
@@ -135,29 +103,28 @@ static void texture_lookup(const uvt_image *img, uvt_explain *e)
     e->tex_height = img->height;
     e->uv_reduced = uvt_v2(su, sv);
     e->tex_x = su * W;
-    e->tex_y = H - sv * H;
+    e->tex_y = sv * H;
     if (s.filter == UVT_FILTER_TRILINEAR || s.filter == UVT_FILTER_EWA) {
         e->n_texels = 0; /* a footprint over a pyramid: not spelled out */
         e->lookup_matches = false;
         return;
     }
+    /* Rows are counted from the bottom (r) and reported as stored rows,
+     * H - 1 - r, unwrapped: the flip commutes with every wrap mode. */
     if (s.filter != UVT_FILTER_BILINEAR) {
-        /* x = u W -> floor; floor(y) = floor(H - v H) = H - ceil(v H). */
         e->n_texels = 1;
-        e->texel_raw[0][0] = floor_product(su, W);
-        e->texel_raw[0][1] = img->height - ceil_product(sv, H);
+        e->texel_raw[0][0] = uvt__floor_product(su, img->width);
+        e->texel_raw[0][1] = img->height - 1 - uvt__floor_product(sv, img->height);
         e->weight[0] = 1;
     } else {
-        int i0, j0;
-        uvt_real fx, fy;
-        axis_from(e->tex_x - UVT_R(0.5), img->width, &i0, &fx);
-        axis_from(e->tex_y - UVT_R(0.5), img->height, &j0, &fy);
-        e->fx = (float)fx;
-        e->fy = (float)fy;
+        uvt__axis ax = uvt__axis_at(uvt__texel_t(su, img->width), img->width);
+        uvt__axis ay = uvt__axis_at(uvt__texel_t(sv, img->height), img->height);
+        e->fx = (float)ax.f;
+        e->fy = (float)ay.f;
         e->n_texels = 4;
         for (k = 0; k < 4; k++) {
-            e->texel_raw[k][0] = i0 + (k & 1);
-            e->texel_raw[k][1] = j0 + (k >> 1);
+            e->texel_raw[k][0] = ax.i0 + (k & 1);
+            e->texel_raw[k][1] = img->height - 1 - (ay.i0 + (k >> 1));
         }
         e->weight[0] = (1 - e->fx) * (1 - e->fy);
         e->weight[1] = e->fx * (1 - e->fy);

@@ -89,55 +89,6 @@ static inline bool blends(uvt_filter f)
     return f == UVT_FILTER_BILINEAR || f == UVT_FILTER_TRILINEAR || f == UVT_FILTER_EWA;
 }
 
-/* floor(s n) for the exact product. The rounded product p can only cross an
- * integer boundary by landing on it (rounding is monotonic and integers up
- * to 3n are representable), so the floor is wrong only when p is an integer
- * and the exact product is below it; fma(s, n, -p) is that rounding error,
- * exactly. Example in double: s = 1.0 / 3 (just below 1/3), n = 3: p = 1.0,
- * error -5.6e-17, so the index is 0, not 1. */
-static int floor_product(uvt_real s, uvt_real n)
-{
-    uvt_real p = s * n;
-    int i = uvt__floor_int(p);
-    if (p == (uvt_real)i && uvt_fma(s, n, -p) < 0) i--;
-    return i;
-}
-
-/* ceil(s n) for the exact product, by the same argument. */
-static int ceil_product(uvt_real s, uvt_real n)
-{
-    uvt_real p = s * n;
-    int i = uvt__ceil_int(p);
-    if (p == (uvt_real)i && uvt_fma(s, n, -p) > 0) i++;
-    return i;
-}
-
-/* A bilinear position on one axis: lower texel index (unwrapped) and the
- * fraction towards the next one. */
-typedef struct axis_pos {
-    int i0;
-    uvt_real f;
-} axis_pos;
-
-/* From t = (continuous coordinate - 0.5), bounded: i0 = floor(t), f = t - i0,
- * with f snapped onto a texel centre when within tau = 4 n epsilon of it
- * (image.h explains why). */
-static axis_pos axis_from(uvt_real t, int n)
-{
-    axis_pos a;
-    int i = uvt__floor_int(t);
-    uvt_real tau = 4 * (uvt_real)n * UVT_REAL_EPSILON;
-    a.i0 = i;
-    a.f = t - (uvt_real)i;
-    if (a.f <= tau) {
-        a.f = 0;
-    } else if (a.f >= 1 - tau) {
-        a.i0++;
-        a.f = 0;
-    }
-    return a;
-}
-
 /* a + f (b - a) for f != 0 (the callers handle f = 0, where the result is
  * a): exact for a == b (also when a == b is infinite, where b - a would be
  * NaN, or a signed zero, where -0 + 0 would give +0). Both values are
@@ -170,21 +121,19 @@ static inline void blend_channels(float *v, const uvt_image *img, int i0, int i1
     }
 }
 
-/* The bilinear blend of the four texels at columns i0, i0 + 1 and rows
- * j0, j0 + 1 (unwrapped), first along the rows, then between them.
+/* The bilinear blend of the four texels at stored columns i0, i1 and
+ * stored rows j0, j1 (wrapped): first along the rows, then between them,
+ * v = lerp(lerp(T(i0, j0), T(i1, j0), fx), lerp(T(i0, j1), T(i1, j1), fx), fy).
  * Speed: the blend runs on the stored channels and expands to RGBA once at
  * the end, instead of expanding four texels and blending four channels.
  * It is the same value: uvt__expand() only copies a channel (gray into r, g, b)
  * or adds a constant alpha of 1, and blending copies of one value gives
- * copies of one result, while blending 1 with 1 gives 1 (a == b). Row
- * j0 + 1 is not read when fy = 0, column i0 + 1 not when fx = 0. */
-static uvt_color blend4(const uvt_image *img, uvt_sampler s, axis_pos ax, axis_pos ay)
+ * copies of one result, while blending 1 with 1 gives 1 (a == b). Row j1
+ * is not read when fy = 0, column i1 not when fx = 0. */
+static uvt_color blend4(const uvt_image *img, int i0, int i1, int j0, int j1, float fx, float fy)
 {
-    int W = img->width, H = img->height, C = img->channels;
-    int i0 = uvt__wrap_index(ax.i0, W, s.wrap_u), i1 = uvt__wrap_index(ax.i0 + 1, W, s.wrap_u);
-    int j0 = uvt__wrap_index(ay.i0, H, s.wrap_v), j1 = j0;
-    float fx = (float)ax.f, fy = (float)ay.f, v[4];
-    if (fy != 0) j1 = uvt__wrap_index(ay.i0 + 1, H, s.wrap_v);
+    int C = img->channels;
+    float v[4];
     if (C == 3) blend_channels(v, img, i0, i1, j0, j1, fx, fy, 3);
     else if (C == 4) blend_channels(v, img, i0, i1, j0, j1, fx, fy, 4);
     else blend_channels(v, img, i0, i1, j0, j1, fx, fy, C);
@@ -193,23 +142,31 @@ static uvt_color blend4(const uvt_image *img, uvt_sampler s, axis_pos ax, axis_p
 
 uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv)
 {
-    uvt_real su, sv, W, H;
+    uvt_real su, sv;
+    int W, H;
     if (!uvt__image_ok(img)) return UVT_COLOR_MISSING;
-    W = (uvt_real)img->width;
-    H = (uvt_real)img->height;
+    W = img->width;
+    H = img->height;
     su = uvt__reduce_uv(uvt__finite_or_zero(uv.x), sampler.wrap_u);
     sv = uvt__reduce_uv(uvt__finite_or_zero(uv.y), sampler.wrap_v);
     if (!blends(sampler.filter)) {
-        /* x = u W -> floor; y = (1 - v) H = H - v H -> floor(y) = H - ceil(v H). */
-        int i = uvt__wrap_index(floor_product(su, W), img->width, sampler.wrap_u);
-        int j = uvt__wrap_index(img->height - ceil_product(sv, H), img->height, sampler.wrap_v);
+        /* column floor(u W); row from the bottom floor(v H), stored H - 1 - it */
+        int i = uvt__wrap_index(uvt__floor_product(su, W), W, sampler.wrap_u);
+        int j = H - 1 - uvt__wrap_index(uvt__floor_product(sv, H), H, sampler.wrap_v);
         return uvt__expand(uvt_image_texel(img, i, j), img->channels);
     } else {
-        /* x - 0.5 = u W - 0.5 and y - 0.5 = (H - v H) - 0.5; reducing u or
-         * v by whole periods moved x and y by whole multiples of W, H. */
-        axis_pos ax = axis_from(su * W - UVT_R(0.5), img->width);
-        axis_pos ay = axis_from((H - sv * H) - UVT_R(0.5), img->height);
-        return blend4(img, sampler, ax, ay);
+        /* u W - 0.5 and v H - 0.5 (rows from the bottom); reducing u or v
+         * by whole periods moved them by whole multiples of W, H. Rows r0
+         * and r0 + 1 from the bottom are stored rows H - 1 - r0, H - 2 - r0. */
+        uvt__axis ax = uvt__axis_at(uvt__texel_t(su, W), W);
+        uvt__axis ay = uvt__axis_at(uvt__texel_t(sv, H), H);
+        float fx = (float)ax.f, fy = (float)ay.f;
+        int i0 = uvt__wrap_index(ax.i0, W, sampler.wrap_u), i1 = i0, j0, j1;
+        if (fx != 0) i1 = uvt__wrap_index(ax.i0 + 1, W, sampler.wrap_u);
+        j0 = H - 1 - uvt__wrap_index(ay.i0, H, sampler.wrap_v);
+        j1 = j0;
+        if (fy != 0) j1 = H - 1 - uvt__wrap_index(ay.i0 + 1, H, sampler.wrap_v);
+        return blend4(img, i0, i1, j0, j1, fx, fy);
     }
 }
 
@@ -224,9 +181,14 @@ uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec
         int j = uvt__wrap_index((int)uvt_floor(sy), img->height, sampler.wrap_v);
         return uvt__expand(uvt_image_texel(img, i, j), img->channels);
     } else {
-        axis_pos ax = axis_from(sx - UVT_R(0.5), img->width);
-        axis_pos ay = axis_from(sy - UVT_R(0.5), img->height);
-        return blend4(img, sampler, ax, ay);
+        uvt__axis ax = uvt__axis_at((double)sx - 0.5, img->width);
+        uvt__axis ay = uvt__axis_at((double)sy - 0.5, img->height);
+        float fx = (float)ax.f, fy = (float)ay.f;
+        int i0 = uvt__wrap_index(ax.i0, img->width, sampler.wrap_u), i1 = i0;
+        int j0 = uvt__wrap_index(ay.i0, img->height, sampler.wrap_v), j1 = j0;
+        if (fx != 0) i1 = uvt__wrap_index(ax.i0 + 1, img->width, sampler.wrap_u);
+        if (fy != 0) j1 = uvt__wrap_index(ay.i0 + 1, img->height, sampler.wrap_v);
+        return blend4(img, i0, i1, j0, j1, fx, fy);
     }
 }
 

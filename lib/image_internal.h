@@ -112,23 +112,74 @@ static inline int uvt__wrap_index(int k, int n, uvt_wrap wrap)
     }
 }
 
-/* floor(x) and ceil(x) as integers for |x| < 2^31 (every caller's x is
- * bounded by a few image sizes, UVT_IMAGE_MAX_DIM at most): truncate, then
- * step once toward -inf (+inf) when the truncation went the other way. The
- * same integer as floor() / ceil(), but without SSE4.1's roundsd (not in
- * the x86-64 baseline) GCC expands those into about 17 instructions with
- * branches. The sign of a zero is lost, which no caller can see: they keep
- * the integer and compare the value with ==. */
-static inline int uvt__floor_int(uvt_real x)
+/* ------------------------------------------------------------------------
+ * Texel coordinates (CONVENTIONS 6): the same rule on both axes. A reduced
+ * texture coordinate s (u, or v) on an axis of n texels has the continuous
+ * coordinate s n, counted from the left (u) or from the BOTTOM (v); texel k
+ * of the axis covers [k, k + 1), closed at its low end on both axes. A row
+ * counted from the bottom, r, is stored row n - 1 - r; the flip may be made
+ * before or after wrapping (k -> n - 1 - k commutes with every wrap mode).
+ * Everything here is computed exactly or in double, whatever uvt_real is:
+ * in the float build s n is exact in double (24 + 17 bits), so a small v
+ * keeps its low bits (the old y = (1 - v) H in float lost them).
+ */
+
+/* floor(x) as an integer for |x| < 2^31 (every caller's x is bounded by a
+ * few image sizes, UVT_IMAGE_MAX_DIM at most): truncate, then step once
+ * toward -inf when the truncation went the other way. The same integer as
+ * floor(), but without SSE4.1's roundsd (not in the x86-64 baseline) GCC
+ * expands that into about 17 instructions with branches. */
+static inline int uvt__floor_int_d(double x)
 {
     int i = (int)x;
-    return (uvt_real)i > x ? i - 1 : i;
+    return (double)i > x ? i - 1 : i;
 }
 
-static inline int uvt__ceil_int(uvt_real x)
+/* The nearest index floor(s n) of the exact product, unwrapped. In the
+ * float build the double product is exact. In double, the rounded product p
+ * can only cross an integer by landing on it (rounding is monotonic and the
+ * integers up to 3n are representable), so floor(p) is wrong only when p is
+ * an integer and the exact product is below it; fma(s, n, -p) is that
+ * rounding error, exactly. Example: s = 1.0 / 3 (just below 1/3), n = 3:
+ * p = 1.0, error -5.6e-17, so the index is 0, not 1. */
+static inline int uvt__floor_product(uvt_real s, int n)
 {
-    int i = (int)x;
-    return (uvt_real)i < x ? i + 1 : i;
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    return uvt__floor_int_d((double)s * (double)n);
+#else
+    double p = s * (double)n;
+    int i = uvt__floor_int_d(p);
+    if (p == (double)i && fma(s, (double)n, -p) < 0) i--;
+    return i;
+#endif
 }
+
+/* The bilinear position on one axis: t = (continuous coordinate) - 0.5, in
+ * double; i0 = floor(t) (unwrapped) and f = t - i0, snapped onto a texel
+ * centre when within tau = 4 n UVT_REAL_EPSILON of it (image.h explains
+ * why): f <= tau -> 0, f >= 1 - tau -> i0 + 1 with f = 0. */
+typedef struct uvt__axis {
+    int i0;
+    double f;
+} uvt__axis;
+
+static inline uvt__axis uvt__axis_at(double t, int n)
+{
+    uvt__axis a;
+    double tau = 4 * (double)n * (double)UVT_REAL_EPSILON;
+    a.i0 = uvt__floor_int_d(t);
+    a.f = t - (double)a.i0;
+    if (a.f <= tau) {
+        a.f = 0;
+    } else if (a.f >= 1 - tau) {
+        a.i0++;
+        a.f = 0;
+    }
+    return a;
+}
+
+/* t = s n - 0.5 for a reduced texture coordinate: one rounding in double
+ * in the float build (the product is exact), two in the double build. */
+static inline double uvt__texel_t(uvt_real s, int n) { return (double)s * (double)n - 0.5; }
 
 #endif

@@ -294,7 +294,7 @@ EWA_INLINE float ewa_weight(float r2)
 }
 
 /* floor and ceil of a bounded double as int (see image_internal.h's
- * uvt__floor_int: floor() and ceil() are calls or long sequences without
+ * uvt__floor_int_d: floor() and ceil() are calls or long sequences without
  * SSE4.1). */
 static inline int floor_i(double x)
 {
@@ -418,6 +418,9 @@ static void level_pos(const uvt_mipmap *m, const mip_at *at, int l, double *cx, 
         *cx = (double)at->r * (W / m->levels[0].width) - 0.5;
         *cy = (double)at->s * (H / m->levels[0].height) - 0.5;
     } else {
+        /* in stored rows (y down): y = H - v H, v H counted from the bottom
+         * (CONVENTIONS 6); the EWA sum is continuous, so a row boundary
+         * needs no rule here, and v H is exact in double in the float build */
         *cx = (double)at->r * W - 0.5;
         *cy = (H - (double)at->s * H) - 0.5;
     }
@@ -518,7 +521,8 @@ uvt_color uvt_mipmap_sample(const uvt_mipmap *m, uvt_sampler sampler, uvt_vec2 u
     if (!filtered(sampler.filter)) return uvt_image_sample(&m->levels[0], sampler, uv);
     W = m->levels[0].width;
     H = m->levels[0].height;
-    /* Texels per pixel; y = (1 - v) H runs down, so dy = -dv H. */
+    /* Texels per pixel in stored rows, which run down while v runs up:
+     * dy = -dv H. */
     ax = (double)fp.duv_dx.x * W;
     ay = -(double)fp.duv_dx.y * H;
     bx = (double)fp.duv_dy.x * W;

@@ -62,6 +62,7 @@ void uvt_render_options_init(uvt_render_options *opt)
     opt->progress_user = NULL;
     opt->cancel = NULL;
     opt->region[0] = opt->region[1] = opt->region[2] = opt->region[3] = 0;
+    opt->coverage = 0;
 }
 
 /* ---- construction ------------------------------------------------------- */
@@ -486,16 +487,18 @@ uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *r
     return finite_or_zero(shade(r, rd, sh, tr));
 }
 
-uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
-                                     uvt_aov aov)
+/* The value of one sample, and whether its ray hit (*hit, for coverage). */
+static uvt_vec3 sample_value(const uvt_renderer *r, const uvt_ray_differential *rd, uvt_aov aov, bool *hit)
 {
     uvt_scene_hit sh;
     uvt_vec3 c = uvt_v3(0, 0, 0);
     uvt_ray ray;
+    *hit = false;
     if (!r || !rd) return c;
     ray = rd->ray;
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh))
         return aov == UVT_AOV_COLOR ? finite_or_zero(r->scene->background) : c;
+    *hit = true;
     switch (aov) {
     case UVT_AOV_COLOR: c = shade(r, rd, &sh, NULL); break;
     case UVT_AOV_UV: c = uvt_v3(wrap01(sh.uv.x), wrap01(sh.uv.y), 0); break;
@@ -522,6 +525,13 @@ uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differ
     }
     }
     return finite_or_zero(c);
+}
+
+uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+                                     uvt_aov aov)
+{
+    bool hit;
+    return sample_value(r, rd, aov, &hit);
 }
 
 uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
@@ -619,21 +629,26 @@ static float to_pixel_float(double v)
     return (float)v;
 }
 
+/* The pixel's AOV into px[0..2] and, when coverage, the fraction of its
+ * samples that hit into px[3]. */
 static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, uvt_aov aov, int x,
-                        int y, float rgb[3])
+                        int y, float *px, bool coverage)
 {
     double sum[3] = {0, 0, 0};
-    int k;
+    int k, hits = 0;
     for (k = 0; k < spp; k++) {
         uvt_ray_differential rd = uvt__sample_ray(cam, x, y, k, spp);
-        uvt_vec3 c = uvt_render_ray_differential(r, &rd, aov);
+        bool hit;
+        uvt_vec3 c = sample_value(r, &rd, aov, &hit);
         sum[0] += c.x;
         sum[1] += c.y;
         sum[2] += c.z;
+        hits += hit;
     }
-    rgb[0] = to_pixel_float(sum[0] / spp);
-    rgb[1] = to_pixel_float(sum[1] / spp);
-    rgb[2] = to_pixel_float(sum[2] / spp);
+    px[0] = to_pixel_float(sum[0] / spp);
+    px[1] = to_pixel_float(sum[1] / spp);
+    px[2] = to_pixel_float(sum[2] / spp);
+    if (coverage) px[3] = (float)((double)hits / spp);
 }
 
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
@@ -647,7 +662,7 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
         opt = &def;
     }
     pixel_value(r, camera, opt->spp < 1 ? 1 : opt->spp > UVT_RENDER_MAX_SPP ? UVT_RENDER_MAX_SPP : opt->spp,
-                opt->aov, x, y, rgb);
+                opt->aov, x, y, rgb, false);
     return uvt_v3(rgb[0], rgb[1], rgb[2]);
 }
 
@@ -674,7 +689,7 @@ static void render_tile(render_job *job, int tile)
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++)
             pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, job->x0 + x, job->y0 + y,
-                        uvt_image_texel(job->out, x, y));
+                        uvt_image_texel(job->out, x, y), job->out->channels == 4);
 }
 
 static void *render_worker(void *arg)
@@ -733,7 +748,7 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
         if (x0 < 0 || y0 < 0 || x1 <= x0 || y1 <= y0 || x1 > camera->width || y1 > camera->height)
             return UVT_ERR_ARG;
     }
-    st = uvt_image_new(out, x1 - x0, y1 - y0, 3);
+    st = uvt_image_new(out, x1 - x0, y1 - y0, opt->coverage ? 4 : 3);
     if (st) return st;
 
     job.r = r;

@@ -182,6 +182,26 @@ static void texture_space(void)
     CHECK(c.r == 2.5f);                  /* the middle: mean of four */
     c = uvt_image_sample(&img, bil, uvt_v2(UVT_R(0.5), UVT_R(0.25)));
     CHECK(c.r == 3.5f);                  /* halfway along the bottom row */
+    /* The same rule on both axes: a texel's interval is closed at its low
+     * end, column floor(u W) from the left, row floor(v H) from the bottom.
+     * (0, 0) is the bottom-left texel in every wrap mode (the old rule,
+     * y = (1 - v) H floored from the top, gave the top-left under repeat);
+     * (1, 1) the bottom-left under repeat, the top-right under clamp and
+     * mirror; v = 0.5 exactly starts the top row, as u = 0.5 the right
+     * column (the old rule gave the bottom row). */
+    {
+        static const uvt_wrap w3[3] = { UVT_WRAP_REPEAT, UVT_WRAP_CLAMP, UVT_WRAP_MIRROR };
+        static const float at11[3] = { 3, 2, 2 };
+        int w;
+        for (w = 0; w < 3; w++) {
+            uvt_sampler s = { UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP, 0 };
+            s.wrap_u = s.wrap_v = w3[w];
+            CHECK(uvt_image_sample(&img, s, uvt_v2(0, 0)).r == 3);
+            CHECK(uvt_image_sample(&img, s, uvt_v2(1, 1)).r == at11[w]);
+            CHECK(uvt_image_sample(&img, s, uvt_v2(UVT_R(0.5), UVT_R(0.25))).r == 4);
+            CHECK(uvt_image_sample(&img, s, uvt_v2(UVT_R(0.25), UVT_R(0.5))).r == 1);
+        }
+    }
     uvt_image_free(&img);
     CHECK(img.data == NULL && img.width == 0);
     uvt_image_free(&img);                /* twice is harmless */

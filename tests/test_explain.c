@@ -220,9 +220,12 @@ static void test_worked_example(void)
     cam = s.camera;
 
     /* The centre pixel (2, 2): px = py = 2.5, the ray <0 0 -1> hits
-     * (0, 0, 1) at t = 3: theta = -pi/2, phi = pi/2, (u, v) = (0.25, 0.5):
-     * x = 0.5, y = 1 on the 2 x 2 texture, texel (0, 1) = 0.75. The light
-     * at distance 2 gives 4 / 4 x 0.75 x 1 = 0.75. */
+     * (0, 0, 1) at t = 3: theta = -pi/2, phi = pi/2, (u, v) = (0.25, 0.5)
+     * (v exactly 0.5 in both builds): x = u W = 0.5, y = v H = 1 on the
+     * 2 x 2 texture: row 1 from the bottom, its interval [1, 2) closed at
+     * the low end as for the columns, so stored row 0, texel (0, 0) = 0.25
+     * (the old rule, y = (1 - v) H floored from the top, read row 1 = 0.75).
+     * The light at distance 2 gives 4 / 4 x 0.25 x 1 = 0.25. */
     CHECK_INT(uvt_render_explain(r, &cam, NULL, 2, 2, 0, &e), UVT_OK);
     CHECK_NEAR(e.px, 2.5, 0);
     CHECK_NEAR(e.sx, 0, 1e-15);
@@ -233,20 +236,22 @@ static void test_worked_example(void)
     CHECK_NEAR(e.theta, -3.14159265358979323846 / 2, 4 * UVT_REAL_EPSILON);
     CHECK_NEAR(e.phi, 3.14159265358979323846 / 2, 4 * UVT_REAL_EPSILON);
     CHECK_NEAR(e.sh.uv.x, 0.25, 4 * UVT_REAL_EPSILON);
-    CHECK_NEAR(e.sh.uv.y, 0.5, 4 * UVT_REAL_EPSILON);
+    CHECK_NEAR(e.sh.uv.y, 0.5, 0);
     CHECK_INT(e.n_texels, 1);
     CHECK_INT(e.texel[0][0], 0);
-    CHECK_INT(e.texel[0][1], 1);
-    CHECK_NEAR(e.tex_color.r, 0.75, 0);
+    CHECK_INT(e.texel_raw[0][1], 0);
+    CHECK_INT(e.texel[0][1], 0);
+    CHECK_NEAR(e.tex_y, 1, 0);
+    CHECK_NEAR(e.tex_color.r, 0.25, 0);
     CHECK(e.lookup_matches);
     CHECK_INT((int)e.n_lights, 1);
     CHECK_INT(e.lights[0].outcome, UVT_EXPLAIN_LIT);
     CHECK_NEAR(e.lights[0].distance, 2, 16 * UVT_REAL_EPSILON);
     CHECK_NEAR(e.lights[0].falloff, 0.25, 16 * UVT_REAL_EPSILON);
     CHECK_NEAR(e.lights[0].n_dot_l, 1, 16 * UVT_REAL_EPSILON);
-    CHECK_NEAR(e.color.x, 0.75, 64 * UVT_REAL_EPSILON);
-    CHECK_INT(e.rgb8[0], uvt_quantize8(0.75f, 0)); /* 225 */
-    CHECK_INT(e.rgb8[0], 225);
+    CHECK_NEAR(e.color.x, 0.25, 64 * UVT_REAL_EPSILON);
+    CHECK_INT(e.rgb8[0], uvt_quantize8(0.25f, 0)); /* 1.055 0.25^(1/2.4) - 0.055 = 0.5371 -> 137 */
+    CHECK_INT(e.rgb8[0], 137);
     uvt_explain_free(&e);
     CHECK(e.lights == NULL);
 

@@ -55,6 +55,9 @@ static uvt_sampler sampler(uvt_filter f, uvt_wrap wu, uvt_wrap wv)
     return s;
 }
 
+/* floor(s n) of the exact product, in binary128. */
+static int floor_ref(uvt_real s, int n) { return (int)floorq((quad)s * n); }
+
 static int same_color(uvt_color a, uvt_color b)
 {
     return a.r == b.r && a.g == b.g && a.b == b.b && a.a == b.a;
@@ -96,20 +99,40 @@ static qcolor ref_texel(const uvt_image *img, int i, int j)
     return q;
 }
 
-/* Sample at exact continuous texel coordinates (x right, y down); yfloor is
- * floor(y), passed apart because the caller may know it exactly when y
- * itself is rounded. */
-static qcolor ref_sample_xy(const uvt_image *img, uvt_sampler s, quad x, quad y, quad yfloor)
+/* image.h's snap of a bilinear fraction, on the exact fraction: f <= tau
+ * -> 0, f >= 1 - tau -> the next texel with f = 0, tau = 4 N epsilon. */
+static void ref_snap(quad *i0, quad *f, int n)
+{
+    quad tau = 4 * (quad)n * (quad)eps;
+    if (*f <= tau) *f = 0;
+    else if (*f >= 1 - tau) *i0 += 1, *f = 0;
+}
+
+/* The stored row of row k: k itself (pixel coordinates, y down), or
+ * H - 1 - wrap(k) when k counts from the bottom (texture space). */
+static int ref_row(quad k, int H, uvt_wrap w, int from_bottom)
+{
+    int r = ref_wrap(k, H, w);
+    return from_bottom ? H - 1 - r : r;
+}
+
+/* Sample at exact continuous texel coordinates: x to the right, y down
+ * (from_bottom = 0) or up from the bottom (from_bottom = 1), the same rule
+ * on both axes: texel k covers [k, k + 1). */
+static qcolor ref_sample_xy(const uvt_image *img, uvt_sampler s, quad x, quad y, int from_bottom)
 {
     int W = img->width, H = img->height, c;
     qcolor r, t00, t10, t01, t11;
     if (s.filter == UVT_FILTER_NEAREST)
-        return ref_texel(img, ref_wrap(floorq(x), W, s.wrap_u), ref_wrap(yfloor, H, s.wrap_v));
+        return ref_texel(img, ref_wrap(floorq(x), W, s.wrap_u), ref_row(floorq(y), H, s.wrap_v, from_bottom));
     {
         quad xs = x - (quad)0.5, ys = y - (quad)0.5, i0 = floorq(xs), j0 = floorq(ys);
         quad fx = xs - i0, fy = ys - j0;
-        int a0 = ref_wrap(i0, W, s.wrap_u), a1 = ref_wrap(i0 + 1, W, s.wrap_u);
-        int b0 = ref_wrap(j0, H, s.wrap_v), b1 = ref_wrap(j0 + 1, H, s.wrap_v);
+        int a0, a1, b0, b1;
+        ref_snap(&i0, &fx, W);
+        ref_snap(&j0, &fy, H);
+        a0 = ref_wrap(i0, W, s.wrap_u), a1 = ref_wrap(i0 + 1, W, s.wrap_u);
+        b0 = ref_row(j0, H, s.wrap_v, from_bottom), b1 = ref_row(j0 + 1, H, s.wrap_v, from_bottom);
         t00 = ref_texel(img, a0, b0);
         t10 = ref_texel(img, a1, b0);
         t01 = ref_texel(img, a0, b1);
@@ -123,17 +146,14 @@ static qcolor ref_sample_xy(const uvt_image *img, uvt_sampler s, quad x, quad y,
 
 static qcolor ref_sample(const uvt_image *img, uvt_sampler s, uvt_real u, uvt_real v)
 {
-    /* y = (1 - v) H. For a tiny v (a subnormal) 1 - v rounds to 1 even in
-     * binary128, so floor(y) is taken as H - ceil(v H), which is exact. */
+    /* x = u W, y = v H from the bottom: exact in binary128 (53 + 17 bits) */
     quad qu = is_finite_q(u) ? (quad)u : 0, qv = is_finite_q(v) ? (quad)v : 0;
-    quad y = (1 - qv) * img->height;
-    return ref_sample_xy(img, s, qu * img->width, y, img->height - ceilq(qv * img->height));
+    return ref_sample_xy(img, s, qu * img->width, qv * img->height, 1);
 }
 
 static qcolor ref_sample_px(const uvt_image *img, uvt_sampler s, uvt_real x, uvt_real y)
 {
-    quad qy = is_finite_q(y) ? (quad)y : 0;
-    return ref_sample_xy(img, s, is_finite_q(x) ? (quad)x : 0, qy, floorq(qy));
+    return ref_sample_xy(img, s, is_finite_q(x) ? (quad)x : 0, is_finite_q(y) ? (quad)y : 0, 0);
 }
 
 static double color_diff(uvt_color g, qcolor w)
@@ -146,13 +166,16 @@ static double color_diff(uvt_color g, qcolor w)
     return d;
 }
 
-/* Bilinear tolerance, derived in image.h's terms: each fraction is off by
- * at most a few N epsilon (product and subtraction roundings plus the
- * 4 N epsilon snap), times the largest step between texels (values are in
- * [0, 1] here), plus the float lerps. */
+/* Bilinear tolerance against the reference above, which applies the snap
+ * to the exact fractions: the texel coordinates are computed in double in
+ * both builds (one or two roundings, 2^-53 relative), so each fraction is
+ * off by about N 2^-52 texels before it is rounded to float; then the two
+ * float lerps, a few FLT_EPSILON for values in [0, 1]. The old float build
+ * formed (1 - v) H in float: a fraction off by N FLT_EPSILON, 4096 FLT_EPSILON
+ * on a 4096-texel axis, which this bound rejects. */
 static double bilinear_tol(const uvt_image *img)
 {
-    return 8.0 * (double)(img->width + img->height) * (double)eps + 8.0 * FLT_EPSILON;
+    return 8.0 * FLT_EPSILON + 8.0 * (double)(img->width + img->height) * DBL_EPSILON;
 }
 
 /* ---------------------------------------------------------------------
@@ -287,10 +310,11 @@ static void test_worked_numbers(void)
     CHECK(uvt_image_sample(&img, nc, uvt_v2(UVT_R(0.5), UVT_R(0.75))).r == 2);
     CHECK(uvt_image_sample(&img, bc, uvt_v2(UVT_R(0.5), UVT_R(0.5))).r == 2.5f);
     CHECK(uvt_image_sample(&img, bc, uvt_v2(UVT_R(0.5), UVT_R(0.25))).r == 3.5f);
-    /* NaN is 0: the corner (0, 0); bottom-left under clamp and mirror, top-left under repeat */
+    /* NaN is 0: the corner (0, 0), the bottom-left texel in every wrap mode
+     * (before the rule was the same on both axes, repeat gave the top-left, 1) */
     CHECK(uvt_image_sample(&img, nc, uvt_v2((uvt_real)NAN, (uvt_real)NAN)).r == 3);
     CHECK(uvt_image_sample(&img, nm, uvt_v2((uvt_real)NAN, (uvt_real)NAN)).r == 3);
-    CHECK(uvt_image_sample(&img, nr, uvt_v2((uvt_real)NAN, (uvt_real)NAN)).r == 1);
+    CHECK(uvt_image_sample(&img, nr, uvt_v2((uvt_real)NAN, (uvt_real)NAN)).r == 3);
     uvt_image_free(&img);
     /* W = 4 row: u = -0.25, 1, 1024.3 -> columns (repeat, clamp, mirror) */
     CHECK_INT(uvt_image_new(&img, 4, 1, 1), UVT_OK);
@@ -306,6 +330,79 @@ static void test_worked_numbers(void)
                 CHECK_INT((int)c.r, want[k][w]);
             }
     }
+    uvt_image_free(&img);
+}
+
+/* The same texel rule on both axes (CONVENTIONS 6): texel k of an axis of
+ * N covers [k / N, (k + 1) / N), closed at its low end, in u (from the left)
+ * and in v (from the bottom). On a 3 x 4 image whose value is the row
+ * counted from the bottom (10 r) plus the column: v = 0 is the bottom row in
+ * every wrap mode; v = 1 is the bottom row under repeat, the top row under
+ * clamp and mirror; v = k / 4 exactly starts row k. Every v check here
+ * failed with the old rule, which floored y = (1 - v) H from the top. */
+static void test_same_rule_both_axes(void)
+{
+    uvt_image img;
+    int i, j, w, k;
+    CHECK_INT(uvt_image_new(&img, 3, 4, 1), UVT_OK);
+    for (j = 0; j < 4; j++)
+        for (i = 0; i < 3; i++) img.data[j * 3 + i] = (float)(10 * (3 - j) + i);
+    for (w = 0; w < 3; w++) {
+        uvt_sampler sm = sampler(UVT_FILTER_NEAREST, wraps[w], wraps[w]);
+        /* v = 0 and -0: the bottom row, like u = 0 is the left column */
+        CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(0, 0)).r, 0);
+        CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(-UVT_R(0.0), -UVT_R(0.0))).r, 0);
+        /* v = k / 4 exactly: row k from the bottom; just below: row k - 1
+         * (the same as u = k / 3 and just below it, on the columns) */
+        for (k = 1; k < 4; k++) {
+            uvt_real v = (uvt_real)k / 4, vb = next_real(v, 0);
+            CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(UVT_R(0.5), v)).r, 10 * k + 1);
+            CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(UVT_R(0.5), vb)).r, 10 * (k - 1) + 1);
+        }
+        for (k = 1; k < 3; k++) {
+            uvt_real u = (uvt_real)k / 3, ub = next_real(u, 0);
+            int want = floor_ref(u, 3);
+            CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(u, UVT_R(0.1))).r, want);
+            CHECK_INT((int)uvt_image_sample(&img, sm, uvt_v2(ub, UVT_R(0.1))).r, floor_ref(ub, 3));
+        }
+    }
+    /* v = 1 (and u = 1): repeat wraps to the bottom row (left column),
+     * clamp and mirror give the top row (right column) */
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                    uvt_v2(1, 1)).r, 0);
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                    uvt_v2(1, 1)).r, 32);
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_MIRROR, UVT_WRAP_MIRROR),
+                                    uvt_v2(1, 1)).r, 32);
+    /* mirror: v = 2 is the bottom row again, v = 1.25 the row below the top */
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_MIRROR, UVT_WRAP_MIRROR),
+                                    uvt_v2(UVT_R(0.5), 2)).r, 1);
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_MIRROR, UVT_WRAP_MIRROR),
+                                    uvt_v2(UVT_R(0.5), UVT_R(1.25))).r, 21);
+    /* repeat: v = -0.25 is row 3 (the top), as u = -1/3 is column 2 */
+    CHECK_INT((int)uvt_image_sample(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                    uvt_v2(UVT_R(0.5), UVT_R(-0.25))).r, 31);
+    /* Bilinear, v H - 0.5 from the bottom: v = 0.125 is the bottom row's
+     * centre, exactly; v = 0.25 halfway between rows 0 and 1 (from the
+     * bottom); v = 0 under repeat: halfway between the bottom row and the
+     * top row (wrapped), under clamp the bottom row. */
+    {
+        uvt_sampler br = sampler(UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_REPEAT);
+        uvt_sampler bc = sampler(UVT_FILTER_BILINEAR, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP);
+        uvt_real uc = UVT_R(0.5); /* column 1's centre */
+        CHECK(uvt_image_sample(&img, bc, uvt_v2(uc, UVT_R(0.125))).r == 1.0f);
+        CHECK(uvt_image_sample(&img, bc, uvt_v2(uc, UVT_R(0.25))).r == 6.0f);
+        CHECK(uvt_image_sample(&img, br, uvt_v2(uc, 0)).r == 16.0f);
+        CHECK(uvt_image_sample(&img, bc, uvt_v2(uc, 0)).r == 1.0f);
+    }
+    /* uvt_image_sample_px (y down from the top) keeps its definition:
+     * y = 0 is the top row, y = 4 wraps to it under repeat */
+    CHECK_INT((int)uvt_image_sample_px(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                       uvt_v2(0, 0)).r, 30);
+    CHECK_INT((int)uvt_image_sample_px(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                       uvt_v2(0, 4)).r, 30);
+    CHECK_INT((int)uvt_image_sample_px(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                       uvt_v2(0, 4)).r, 0);
     uvt_image_free(&img);
 }
 
@@ -796,6 +893,7 @@ int main(void)
 {
     test_f_image();
     test_worked_numbers();
+    test_same_rule_both_axes();
     test_centres_exact();
     test_hard_coordinates();
     measure_naive_floor();

@@ -652,7 +652,10 @@ static void test_ewa_weights(void)
             /* the level's ellipse Q = S J J^T S + I */
             quad qa = (quad)(ax * ax + bx * bx) * sx * sx + 1, qb = (quad)(ax * ay + bx * by) * sx * sy,
                  qc = (quad)(ay * ay + by * by) * sy * sy + 1, det = qa * qc - qb * qb;
-            quad cx = (quad)u * L->width - (quad)0.5, cy = (1 - (quad)v) * L->height - (quad)0.5, sum = 0, wsum = 0;
+            /* centre from the bottom, v H - 0.5 (CONVENTIONS 6); row j from
+             * the bottom is stored row H - 1 - wrap(j); the footprint's y
+             * runs down, so dy from the bottom is minus the stored one */
+            quad cx = (quad)u * L->width - (quad)0.5, cy = (quad)v * L->height - (quad)0.5, sum = 0, wsum = 0;
             float lod = -1;
             uvt_color got;
             /* footprint in uv: x texels per pixel = du W, y = -dv H */
@@ -665,10 +668,10 @@ static void test_ewa_weights(void)
             }
             for (j = -L->height; j < 2 * L->height; j++)
                 for (i = -L->width; i < 2 * L->width; i++) {
-                    quad dx = i - cx, dy = j - cy, r2 = (qc * dx * dx - 2 * qb * dx * dy + qa * dy * dy) / det;
+                    quad dx = i - cx, dy = -(j - cy), r2 = (qc * dx * dx - 2 * qb * dx * dy + qa * dy * dy) / det;
                     if (r2 < 1) {
                         quad wt = expq(-2 * r2) - expq(-2);
-                        sum += wt * L->data[(size_t)ref_wrap(j, L->height, ewa.wrap_v) * L->width +
+                        sum += wt * L->data[(size_t)(L->height - 1 - ref_wrap(j, L->height, ewa.wrap_v)) * L->width +
                                             (size_t)ref_wrap(i, L->width, ewa.wrap_u)];
                         wsum += wt;
                     }
@@ -680,6 +683,73 @@ static void test_ewa_weights(void)
     /* float weights and sums of at most ~ 200 terms of values in [0, 1):
      * a few hundred float epsilons at most */
     CHECK_NEAR(worst, 0, 2e-5);
+    uvt_image_free(&img);
+}
+
+/* The levels follow the texel rule of level 0 (CONVENTIONS 6), the same
+ * on both axes: trilinear with a footprint of exactly 2^l texels reads
+ * level l alone, bilinearly around (u W_l - 0.5, v H_l - 0.5) with v
+ * counted from the bottom, checked against binary128 (with image.h's snap
+ * of the exact fractions) at v near 0, where the old float build formed
+ * (1 - v) H in float and lost the low bits of v (an error of about
+ * H FLT_EPSILON on an H-texel level: measured 9 FLT_EPSILON, against the 4
+ * allowed here for the two float lerps). Nearest through the pyramid: v = 0 under repeat is the bottom row
+ * (the old rule read the top one). */
+static quad ref_level_bilinear(const uvt_image *L, uvt_wrap wu, uvt_wrap wv, quad u, quad v)
+{
+    quad xs = u * L->width - (quad)0.5, ys = v * L->height - (quad)0.5, i0 = floorq(xs), j0 = floorq(ys);
+    quad fx = xs - i0, fy = ys - j0, tx = 4 * (quad)L->width * UVT_REAL_EPSILON,
+         ty = 4 * (quad)L->height * UVT_REAL_EPSILON, t[2][2];
+    int a, b;
+    if (fx <= tx) fx = 0;
+    else if (fx >= 1 - tx) i0 += 1, fx = 0;
+    if (fy <= ty) fy = 0;
+    else if (fy >= 1 - ty) j0 += 1, fy = 0;
+    for (b = 0; b < 2; b++)
+        for (a = 0; a < 2; a++)
+            t[b][a] = L->data[(size_t)(L->height - 1 - ref_wrap((long)j0 + b, L->height, wv)) * L->width +
+                              (size_t)ref_wrap((long)i0 + a, L->width, wu)];
+    return (1 - fy) * ((1 - fx) * t[0][0] + fx * t[0][1]) + fy * ((1 - fx) * t[1][0] + fx * t[1][1]);
+}
+
+static void test_level_rows(void)
+{
+    uvt_image img;
+    uvt_mipmap m;
+    int w, k, l;
+    double worst = 0, tol = 4 * FLT_EPSILON + 8 * 512 * DBL_EPSILON;
+    CHECK_INT(uvt_image_new(&img, 256, 256, 1), UVT_OK);
+    fill_random(&img);
+    for (w = 0; w < 3; w++) {
+        uvt_sampler tri = sampler(UVT_FILTER_TRILINEAR, wraps[w], wraps[w]);
+        CHECK_INT(uvt_mipmap_build(&m, &img, wraps[w], wraps[w]), UVT_OK);
+        for (k = 0; k < 3000; k++) {
+            const uvt_image *L;
+            double sc, d;
+            uvt_real u = (uvt_real)rng_unit(), v = (uvt_real)(rng_unit() * (k & 1 ? 0.01 : 1));
+            float lod = -1;
+            uvt_color got;
+            l = 1 + rng_int(4);
+            L = &m.levels[l];
+            sc = (double)(1 << l) / 256;
+            got = uvt_mipmap_sample(&m, tri, uvt_v2(u, v), footprint(sc, 0, 0, sc), &lod);
+            CHECK_NEAR(lod, l, 0);
+            d = fabs((double)((quad)got.r - ref_level_bilinear(L, wraps[w], wraps[w], (quad)u, (quad)v)));
+            if (d > worst) worst = d;
+        }
+        uvt_mipmap_free(&m);
+    }
+    CHECK_NEAR(worst, 0, tol);
+    printf("# levels 1-4 of a 256 x 256 pyramid, trilinear at integer lod vs binary128: worst %.3g (%.2f FLT_EPSILON)\n",
+           worst, worst / FLT_EPSILON);
+    /* nearest through the pyramid, v = 0 and u = 0 under repeat: the
+     * bottom-left texel (stored row 255), like clamp and mirror */
+    for (w = 0; w < 3; w++) {
+        uvt_sampler near = sampler(UVT_FILTER_NEAREST, wraps[w], wraps[w]);
+        CHECK_INT(uvt_mipmap_build(&m, &img, wraps[w], wraps[w]), UVT_OK);
+        CHECK(uvt_mipmap_sample(&m, near, uvt_v2(0, 0), footprint(0, 0, 0, 0), NULL).r == img.data[255 * 256]);
+        uvt_mipmap_free(&m);
+    }
     uvt_image_free(&img);
 }
 
@@ -771,6 +841,7 @@ int main(void)
     test_degenerate_footprints();
     test_level_choice();
     test_ewa_weights();
+    test_level_rows();
     test_checker_minified();
     test_uv_px_agree();
     (void)rng_int;

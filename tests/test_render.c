@@ -438,8 +438,9 @@ static void test_face_uv(void)
             }
             /* Colour: the nearest texel, unless the uv is near a texel border. */
             {
-                ld tx = u * 4, ty = (1 - v) * 3;
-                int ix = (int)floorl(tx), iy = (int)floorl(ty);
+                /* column floor(u W), row floor(v H) from the bottom = stored row H - 1 - it */
+                ld tx = u * 4, ty = v * 3;
+                int ix = (int)floorl(tx), iy = 2 - (int)floorl(ty);
                 if (fabsl(tx - floorl(tx + 0.5L)) > 1e-3L && fabsl(ty - floorl(ty + 0.5L)) > 1e-3L) {
                     const float *want = texels[iy * 4 + ix];
                     checked_c++;
@@ -1360,6 +1361,75 @@ static void test_uv_aov_ends(void)
  * beyond the edge, so the shadow test alone cannot hide the light here (a
  * silhouette edge); only the side test does. A light from the front,
  * travelling along -z (l = +z), adds n . l = 0.2 / |(1, 0, 0.2)| = 0.19612. */
+/* Coverage (render.h): with opt.coverage the image has a 4th channel, the
+ * fraction of the pixel's samples whose ray hit. Reference: each sample's
+ * hit as uvt_render_explain traces it again (the same sample positions).
+ * The three AOV channels are bit for bit those of the 3-channel render, and
+ * a miss in the uv AOV, (0, 0, 0), is told apart from a hit by alpha 0. */
+static void test_coverage(void)
+{
+    static const uvt_aov aovs[3] = { UVT_AOV_UV, UVT_AOV_DEPTH, UVT_AOV_COLOR };
+    uvt_scene s;
+    uvt_sphere_object so;
+    uvt_material mat = material(1, 1, 1);
+    uvt_renderer *r = NULL;
+    uvt_camera cam;
+    int a, spp, x, y, bad = 0, bad_rgb = 0, partial = 0, zeros = 0, ones = 0;
+    scene_empty(&s);
+    so.sphere.center = uvt_v3(0, 0, -3);
+    so.sphere.radius = 1;
+    so.material = 0;
+    s.spheres = &so;
+    s.n_spheres = 1;
+    s.materials = &mat;
+    s.n_materials = 1;
+    CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+    cam = make_camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 60, 20, 14);
+    for (a = 0; a < 3; a++)
+        for (spp = 1; spp <= 4; spp += 3) {
+            uvt_image img3, img4;
+            uvt_render_options opt;
+            uvt_render_options_init(&opt);
+            CHECK_INT(opt.coverage, 0);
+            opt.aov = aovs[a];
+            opt.spp = spp;
+            opt.threads = 2;
+            CHECK_INT(uvt_render(r, &cam, &opt, &img3), UVT_OK);
+            opt.coverage = 1;
+            CHECK_INT(uvt_render(r, &cam, &opt, &img4), UVT_OK);
+            CHECK_INT(img3.channels, 3);
+            CHECK_INT(img4.channels, 4);
+            for (y = 0; y < img4.height; y++)
+                for (x = 0; x < img4.width; x++) {
+                    const float *p3 = uvt_image_texel(&img3, x, y), *p4 = uvt_image_texel(&img4, x, y);
+                    int k, hits = 0;
+                    for (k = 0; k < spp; k++) {
+                        uvt_explain e;
+                        CHECK_INT(uvt_render_explain(r, &cam, &opt, x, y, k, &e), UVT_OK);
+                        hits += e.hit;
+                        uvt_explain_free(&e);
+                    }
+                    if (memcmp(p3, p4, 3 * sizeof(float)) != 0) bad_rgb++;
+                    if (p4[3] != (float)hits / (float)spp) {
+                        if (bad++ < 3)
+                            fprintf(stderr, "    pixel (%d, %d) spp %d: alpha %g, %d of %d samples hit\n", x, y,
+                                    spp, (double)p4[3], hits, spp);
+                    }
+                    partial += p4[3] > 0 && p4[3] < 1;
+                    zeros += p4[3] == 0;
+                    ones += p4[3] == 1;
+                }
+            uvt_image_free(&img3);
+            uvt_image_free(&img4);
+        }
+    CHECK_INT(bad, 0);
+    CHECK_INT(bad_rgb, 0);
+    CHECK(partial > 0 && zeros > 0 && ones > 0); /* the test sees edges, background and surface */
+    printf("coverage: alpha = the fraction of hits in every pixel; %d edge, %d background, %d covered pixel(s)\n",
+           partial, zeros, ones);
+    uvt_renderer_free(r);
+}
+
 static void test_light_side(void)
 {
     uvt_vec3 pos[3], nrm[3];
@@ -1429,6 +1499,7 @@ int main(void)
     test_strata();
     test_uv_aov_ends();
     test_light_side();
+    test_coverage();
     test_threads_and_nan();
     test_cancel_and_errors();
     return check_done();

@@ -99,9 +99,9 @@ typedef struct uvt_explain {
     uvt_sampler sampler;
     int tex_width, tex_height;
     uvt_vec2 uv_reduced;   /* (u, v) after removing whole wrap periods */
-    uvt_real tex_x, tex_y; /* x = u W, y = (1 - v) H of the reduced (u, v) */
+    uvt_real tex_x, tex_y; /* x = u W, y = v H (rows from the bottom) of the reduced (u, v) */
     int n_texels;          /* 1 (nearest), 4 (bilinear), 0 (a filtered mode) */
-    int texel_raw[4][2];   /* unwrapped column, row of each texel */
+    int texel_raw[4][2];   /* unwrapped column, stored row (H - 1 - row from the bottom) */
     int texel[4][2];       /* after the wrap: the texel read */
     uvt_color texel_value[4];
     float weight[4];       /* bilinear: (1-fx)(1-fy), fx(1-fy), (1-fx)fy, fx fy */

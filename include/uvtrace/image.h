@@ -2,33 +2,40 @@
  * of the pipeline, (u, v) -> texel -> colour.
  *
  * TEXTURE SPACE (CONVENTIONS 6 in uvtrace.h). (u, v) = (0, 0) is the
- * image's bottom-left corner, (1, 1) its top-right. Rows are stored top to
- * bottom, so v is flipped on the way to a row. The continuous texel
- * coordinates of (u, v) are
+ * image's bottom-left corner, (1, 1) its top-right. The same rule holds on
+ * both axes: on an axis of N texels the continuous coordinate is s N (s = u
+ * counted from the left, s = v counted from the BOTTOM), and texel k of the
+ * axis covers [k, k + 1), closed at its low end, that is s in
+ * [k / N, (k + 1) / N). With W columns and H rows,
  *
- *     x = u W,   y = (1 - v) H,
+ *     x = u W,   y = v H   (y from the bottom),
  *
- * and texel (i, j) (column i, stored row j) covers [i, i+1) x [j, j+1), with
- * its centre at x = i + 0.5, y = j + 0.5, that is
- *
- *     u = (i + 0.5) / W,   v = 1 - (j + 0.5) / H.
+ * column i covers x in [i, i+1) and row r (from the bottom) y in [r, r+1),
+ * centres u = (i + 0.5) / W, v = (r + 0.5) / H. Rows are stored top to
+ * bottom, so row r from the bottom is stored row j = H - 1 - r; the flip is
+ * made on the integer index, after the wrap (k -> N - 1 - k commutes with
+ * every wrap mode, so before would give the same row).
  *
  * Worked numbers for a 6 x 5 image: texel (0, 0), the first one stored, is
- * the top-left one, centre (u, v) = (0.0833, 0.9); texel (5, 4), the last one
- * stored, is the bottom-right one, centre (0.9167, 0.1); (u, v) = (0.5, 0.5)
- * is x = 3, y = 2.5, the left edge of texel (3, 2).
+ * the top-left one (row 4 from the bottom), centre (u, v) = (0.0833, 0.9);
+ * texel (5, 4), the last one stored, is the bottom-right one (row 0),
+ * centre (0.9167, 0.1); (u, v) = (0.5, 0.5) is x = 3, y = 2.5: column 3,
+ * row 2 from the bottom = stored row 2. v = 0.4 is y = 2 exactly: the low
+ * edge of row 2 (stored row 2), as u = 0.5 is the left edge of column 3.
  *
  * FILTERS.
- *   Nearest:  texel (floor(x), floor(y)), each index then wrapped.
- *             u = 0.49 on W = 2: x = 0.98 -> column 0; u = 0.5 -> column 1.
+ *   Nearest:  column floor(x), row floor(y) from the bottom, each index
+ *             then wrapped, the row then flipped to its stored index.
+ *             u = 0.49 on W = 2: x = 0.98 -> column 0; u = 0.5 -> column 1;
+ *             likewise v = 0.49 on H = 2: the bottom row, v = 0.5 the top.
  *   Bilinear: the four texels around (x - 0.5, y - 0.5) (pbrt's texel
- *             addressing): i0 = floor(x - 0.5), fx = (x - 0.5) - i0, the
- *             same for y, columns i0 and i0 + 1 and rows j0 and j0 + 1, each
- *             index wrapped, blended with the lerp form a + f (b - a), first
- *             along the rows, then between them:
- *                 top = lerp(T(i0, j0), T(i0+1, j0), fx)
- *                 bot = lerp(T(i0, j0+1), T(i0+1, j0+1), fx)
- *                 colour = lerp(top, bot, fy)
+ *             addressing, on both axes): i0 = floor(x - 0.5),
+ *             fx = (x - 0.5) - i0, the same for y with rows r0 and r0 + 1
+ *             from the bottom, each index wrapped, blended with the lerp
+ *             form a + f (b - a), first along the rows, then between them:
+ *                 lower = lerp(T(i0, r0), T(i0+1, r0), fx)
+ *                 upper = lerp(T(i0, r0+1), T(i0+1, r0+1), fx)
+ *                 colour = lerp(lower, upper, fy)
  *             u = 0.5 on W = 2: x - 0.5 = 0.5 -> the mean of columns 0 and 1;
  *             u = 0.25 -> x - 0.5 = 0 -> exactly column 0.
  *             The lerp form reproduces a constant texture exactly (b - a is
@@ -38,10 +45,11 @@
  *             absolute error of about UVT_REAL_EPSILON, that is N epsilon
  *             texels on an axis of N texels. So a fraction within
  *             4 N UVT_REAL_EPSILON of a texel centre is snapped onto it
- *             (f < tau -> 0; f > 1 - tau -> the next texel with f = 0). This
- *             is what makes u = (i + 0.5) / W, although rounded, return
+ *             (f <= tau -> 0; f >= 1 - tau -> the next texel with f = 0).
+ *             This is what makes u = (i + 0.5) / W, although rounded, return
  *             texel i exactly. tau is 5.8e-11 texels for N = 65536 in double,
- *             4.9e-4 for N = 1024 in float.
+ *             4.9e-4 for N = 1024 in float. The snap is part of the
+ *             definition: the accuracy below is stated against it.
  *
  * WRAP MODES, per axis, applied to the integer texel index k on an axis of
  * N texels (the "straightforward definitions"):
@@ -58,9 +66,14 @@
  *   uvt_filter behaves as UVT_FILTER_NEAREST.
  * Worked numbers, W = 4, nearest: u = -0.25 gives x = -1, column -1, which
  * is 3 (repeat), 0 (clamp), 0 (mirror); u = 1 gives x = 4, column 4: 0, 3, 3;
- * u = 1024.3 gives column 4097: 1, 3, 1.
+ * u = 1024.3 gives column 4097: 1, 3, 1. Rows, by the same rule: v = 0 is
+ * row 0, the bottom row, in every mode; v = 1 is row H: the bottom row again
+ * under repeat, the top row under clamp and mirror (mirror reflects row H
+ * onto row H - 1); v = 2 is row 2H: bottom (repeat), top (clamp), bottom
+ * (mirror); v = -0.25 on H = 4 is row -1: the top row under repeat, the
+ * bottom row under clamp and mirror.
  *
- * HOW IT STAYS EXACT (NUMERICS.md, "Texture sampling"). (int)-0.25 is 0 in C
+ * HOW IT STAYS EXACT. (int)-0.25 is 0 in C
  * and -1 % 4 is -1, so indices are floored in floating point and wrapped with
  * a mathematical mod. Far from the origin an ulp of u is a large part of a
  * texel, so u is first reduced by whole periods, which is exact (fmod is
@@ -68,15 +81,20 @@
  * clamp to [-1, 2] for clamp; only then is it multiplied by W. The nearest
  * index is floor of the exact product u W even when the rounded product
  * lands on an integer (the rounding error is recovered with an fma and the
- * index corrected): it equals a binary128 evaluation of the definitions
- * above for every finite input. Every index is wrapped last, as an integer,
- * so no input reads outside the image.
+ * index corrected; in the float build the product is formed in double,
+ * where it is exact): it equals a binary128 evaluation of the definitions
+ * above for every finite input. The bilinear coordinates u W - 0.5 and
+ * v H - 0.5 are formed in double in both builds (in float they would lose
+ * the low bits of a small v or u), so the float build's bilinear error
+ * against binary128 is that of its float lerps: 1.1 FLT_EPSILON at most
+ * measured (tests/bench/bench_prim.c, 200000 lookups; the float build's
+ * old y = (1 - v) H in float: 1660). Every index is wrapped last, as an
+ * integer, so no input reads outside the image.
  *
  * DEGENERATE INPUT, defined and tested:
  *   - a non-finite u or v (NaN, +inf, -inf) is treated as 0 before wrapping.
- *     (u, v) = (0, 0) is the bottom-left corner, x = 0, y = H: the
- *     bottom-left texel (0, H-1) under clamp and mirror, but texel (0, 0)
- *     (the top-left) under repeat, where y = H wraps to row 0.
+ *     (u, v) = (0, 0) is the bottom-left corner, x = 0, y = 0: the
+ *     bottom-left texel, stored (0, H-1), in every wrap mode.
  *   - a NULL image, NULL data, a size < 1 or above UVT_IMAGE_MAX_DIM, or a
  *     channel count outside 1..4 samples as UVT_COLOR_MISSING, opaque
  *     magenta (1, 0, 1, 1), the conventional "missing texture" colour.
@@ -195,10 +213,14 @@ bool uvt_filter_parse(const char *name, uvt_filter *out);
 uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv);
 
 /* The same sampling at continuous pixel coordinates xy = (x, y): x to the
- * right, y DOWN, in texels, texel (i, j) covering [i, i+1) x [j, j+1). In
- * exact arithmetic it is uvt_image_sample(img, sampler, (x / W, 1 - y / H));
- * here there is no division to round: the periods are W and H (2W, 2H for
- * mirror) and fmod reduces by them exactly. (2.5, 0.5) on a 6 x 5 image is
+ * right, y DOWN, in texels, texel (i, j) covering [i, i+1) x [j, j+1) (the
+ * same rule, on stored rows). It is uvt_image_sample(img, sampler,
+ * (x / W, 1 - y / H)) in exact arithmetic wherever y is not an integer;
+ * on a row boundary y = j the two differ, since v = 1 - j / H is the low
+ * edge of stored row j - 1 counted from the bottom: pixel coordinates
+ * close each row at its top, texture space at its bottom. There is no
+ * division to round: the periods are W and H (2W, 2H for mirror) and fmod
+ * reduces by them exactly; x - 0.5 and y - 0.5 are formed in double. (2.5, 0.5) on a 6 x 5 image is
  * the centre of texel (2, 0) in both filters. Non-finite x or y is treated
  * as 0 (the top-left corner of the image). The warp (warp.h) samples this
  * way. */

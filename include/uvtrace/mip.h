@@ -63,7 +63,8 @@
  * vectors are the footprint: they span the parallelogram of texture the
  * pixel stands for. In texels of level 0 they are
  *     a = (du/dx W, -dv/dx H),   b = (du/dy W, -dv/dy H)
- * (y = (1 - v) H runs down the rows, hence the minus: CONVENTIONS 6).
+ * (stored rows run down the image while v runs up, hence the minus; the
+ * levels address their texels by the rule of CONVENTIONS 6 as level 0 does).
  *
  * TRILINEAR (isotropic). The footprint's size is its larger axis,
  * L = max(|a|, |b|) texels, and the level is lod = log2(L): L texels of

@@ -96,7 +96,21 @@ extern "C" {
  *                        cli/render_cmd.c.)
  * With several samples per pixel every AOV is the mean over the samples
  * (a miss counts as the background colour for COLOR, as 0 otherwise), so an
- * edge pixel of the depth AOV is the mean depth, not any one surface's. */
+ * edge pixel of the depth AOV is the mean depth, not any one surface's.
+ * COVERAGE, for every AOV: with uvt_render_options.coverage set, the image
+ * gets a fourth channel, alpha = the fraction of the pixel's samples whose
+ * ray hit a surface (0 for the background, 1 inside a surface, 3/4 at a
+ * silhouette where one of 4 samples misses). It is what tells a miss from
+ * a hit that has the same value: a hit at (u, v) = (0, 0) in the uv AOV, a
+ * normal of <-1 -1 -1>, a sphere's barycentric 0, a lod of 0. The other
+ * channels do not change. Per AOV: uv, normal, depth, barycentric, lod:
+ * alpha 0 marks the misses, whose value 0 is also a possible hit value;
+ * color: the alpha is the same fraction, but a miss already has its own
+ * value (the background), and an edge pixel's colour is the mean of the
+ * surface's and the background's, not a colour to composite with that
+ * alpha. uvtrace render writes the alpha into the files that have one (PNG,
+ * EXR, TIFF) for every AOV but color, whose files stay opaque RGB; PPM and
+ * PFM have no alpha channel, so there it is never written. */
 typedef enum uvt_aov {
     UVT_AOV_COLOR,
     UVT_AOV_UV,
@@ -146,7 +160,10 @@ bool uvt_aov_parse(const char *name, uvt_aov *out);
  *              whole image. Worked: a 100 x 50 camera with region
  *              {32, 16, 64, 50} gives a 32 x 34 image whose pixel (0, 0) is
  *              full pixel (32, 16). The tiles (and the progress counts)
- *              are those of the window, starting at its top-left corner. */
+ *              are those of the window, starting at its top-left corner.
+ *   coverage   0 (the default): the image has 3 channels, the AOV. Non-zero:
+ *              4 channels, the AOV and the coverage alpha described above
+ *              (k / spp for k of spp samples hitting). */
 typedef struct uvt_render_options {
     int spp;
     int threads;
@@ -155,13 +172,14 @@ typedef struct uvt_render_options {
     void *progress_user;
     const volatile int *cancel;
     int region[4];
+    int coverage;
 } uvt_render_options;
 
 #define UVT_RENDER_MAX_SPP 65536
 #define UVT_RENDER_TILE 32 /* tiles are UVT_RENDER_TILE pixels square */
 
 /* spp 1, threads 0, aov UVT_AOV_COLOR, no progress, no cancel, region
- * {0, 0, 0, 0} (the whole image). */
+ * {0, 0, 0, 0} (the whole image), coverage 0 (3 channels). */
 void uvt_render_options_init(uvt_render_options *opt);
 
 /* Build statistics of the bounding volume hierarchy. A node is 32 bytes in
@@ -300,7 +318,8 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
 
 /* Renders camera->width x camera->height pixels (or opt->region's window of
- * them) into *out, which this function allocates (3 channels, linear float RGB, rows top to bottom; free
+ * them) into *out, which this function allocates (3 channels, linear float RGB, rows top to bottom,
+ * and a 4th, the coverage alpha, when opt->coverage is set; free
  * with uvt_image_free). The camera is passed apart from the scene so that a
  * preview can move it without rebuilding the BVH; scene->camera is not used.
  * opt NULL means the defaults. Returns

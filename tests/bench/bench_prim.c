@@ -14,8 +14,9 @@
  * against a binary128 (__float128) reference of the same rounded inputs:
  * max and p99.99, wrong hit/miss decisions, leaks and NaNs.
  *
- * Usage: bench_prim [--quick] [--csv FILE]. The table goes to stdout, the
- * progress to stderr, one CSV row per (variant, inputs) to FILE.
+ * Usage: bench_prim [--quick] [--sampling] [--csv FILE] (--sampling: only
+ * the texture lookups). The table goes to stdout, the progress to stderr,
+ * one CSV row per (variant, inputs) to FILE.
  */
 #include <math.h>
 #include <quadmath.h>
@@ -967,31 +968,43 @@ static void k_samp_bil(const void *in_, size_t n)
 }
 
 /* Reference in binary128 with wrap = repeat (CONVENTIONS 6): x = u W,
- * y = (1 - v) H of the wrapped coordinates; nearest texel (floor x, floor y),
- * bilinear around (x - 0.5, y - 0.5). Returns channel ch; *ix = the
+ * y = v H counted from the bottom, the same rule on both axes; nearest
+ * texel (floor x, floor y), bilinear around (x - 0.5, y - 0.5) with image.h's
+ * snap of the exact fractions (f <= 4 N epsilon -> 0, f >= 1 - 4 N epsilon
+ * -> the next texel), which is part of the definition. Row r from the
+ * bottom is stored row H - 1 - (r mod H). Returns channel ch; *ix = the
  * nearest texel's index (for decisions). */
-static Q tex_at(long i, long j, int ch)
+static Q tex_at(long i, long r, int ch)
 {
-    long W = tex.width, H = tex.height;
+    long W = tex.width, H = tex.height, j;
     i = ((i % W) + W) % W;
-    j = ((j % H) + H) % H;
+    j = H - 1 - ((r % H) + H) % H;
     return (Q)tex.data[((size_t)j * (size_t)W + (size_t)i) * 3 + (size_t)ch];
+}
+
+static void samp_snap(Q *i0, Q *f, int n)
+{
+    Q tau = 4 * (Q)n * (Q)UVT_REAL_EPSILON;
+    if (*f <= tau) *f = 0;
+    else if (*f >= 1 - tau) *i0 += 1, *f = 0;
 }
 
 static Q samp_reference(int bil, uvt_vec2 uv, int ch, long *ix)
 {
-    /* Without wrapping first: u W and H - v H are exact in binary128 for
+    /* Without wrapping first: u W and v H are exact in binary128 for
      * |u|, |v| up to 1e4, and the integer indices are wrapped afterwards. */
-    Q x = (Q)uv.x * tex.width, y = (Q)tex.height - (Q)uv.y * tex.height;
+    Q x = (Q)uv.x * tex.width, y = (Q)uv.y * tex.height;
     if (!bil) {
-        /* floor(H - v H) = H - ceil(v H): no rounding even for a subnormal v */
-        long i = (long)floorq(x), j = tex.height - (long)ceilq((Q)uv.y * tex.height);
-        (void)y;
-        *ix = (((j % tex.height) + tex.height) % tex.height) * tex.width + ((i % tex.width) + tex.width) % tex.width;
-        return tex_at(i, j, ch);
+        long i = (long)floorq(x), r = (long)floorq(y);
+        *ix = (tex.height - 1 - ((r % tex.height) + tex.height) % tex.height) * tex.width +
+              ((i % tex.width) + tex.width) % tex.width;
+        return tex_at(i, r, ch);
     } else {
         Q xs = x - (Q)0.5, ys = y - (Q)0.5, fi = floorq(xs), fj = floorq(ys), fx = xs - fi, fy = ys - fj;
-        long i = (long)fi, j = (long)fj;
+        long i, j;
+        samp_snap(&fi, &fx, tex.width);
+        samp_snap(&fj, &fy, tex.height);
+        i = (long)fi, j = (long)fj;
         *ix = 0;
         return (1 - fy) * ((1 - fx) * tex_at(i, j, ch) + fx * tex_at(i + 1, j, ch)) +
                fy * ((1 - fx) * tex_at(i, j + 1, ch) + fx * tex_at(i + 1, j + 1, ch));
@@ -1089,9 +1102,10 @@ int main(int argc, char **argv)
 {
     const char *csv_path = NULL;
     size_t n;
-    int i;
+    int i, sampling_only = 0;
     for (i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--quick")) bench_quick = 1;
+        else if (!strcmp(argv[i], "--sampling")) sampling_only = 1; /* only the texture lookups */
         else if (!strcmp(argv[i], "--csv") && i + 1 < argc) csv_path = argv[++i];
     }
     if (csv_path) {
@@ -1105,11 +1119,13 @@ int main(int argc, char **argv)
            UVT_REAL_NAME, bench_reps());
     printf("%-15s %-22s %-14s %8s %17s %11s %11s %-9s %7s %6s %5s %6s\n", "primitive", "variant", "inputs", "ns",
            "[min max]", "err max", "err p99.99", "unit", "wrong", "leaks", "NaN", "hits");
-    bench_sphere(n);
-    bench_triangle(n);
-    bench_quad(n);
-    bench_inverse(n);
-    bench_sphere_uv(n);
+    if (!sampling_only) {
+        bench_sphere(n);
+        bench_triangle(n);
+        bench_quad(n);
+        bench_inverse(n);
+        bench_sphere_uv(n);
+    }
     bench_sampling(n);
     if (csv) fclose(csv);
     return 0;

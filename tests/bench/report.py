@@ -660,10 +660,11 @@ if oi:
     w("On OIIO: its TextureSystem looks texels up through a tile cache (per-thread tile pointers, a hash on a "
       "miss) and computes in float. Its API takes (s, t) as float, so in the double build the lookups it gets "
       "are the double (u, v) rounded to float: up to 3e-8 x 1024 texels of position, times the texture's "
-      "gradient, which is the size of the double build's max diff. In the float build the larger max diff is "
-      "uvtrace's own rounding: y = (1 - v) H in float loses the low bits of a small v (bench_prim's float "
-      "bilinear error against binary128 on the same kind of inputs: %s float eps). A swapped V or a half-texel "
-      "shift would instead give differences of the order of the texture's contrast (0.2 and more)." %
+      "gradient, which is the size of the double build's max diff. uvtrace forms its texel coordinates "
+      "u W - 0.5 and v H - 0.5 in double in both builds (bench_prim's float bilinear error against binary128 "
+      "on the same kind of inputs: %s float eps), so in the float build the rest is the (s, t) handed to "
+      "OIIO, t = 1 - v formed in float (it loses the low bits of a small v), and OIIO's float arithmetic. "
+      "A swapped V or a half-texel shift would instead give differences of the order of the texture's contrast (0.2 and more)." %
       (f(pf[0]["err_max"]) if pf else "?"))
     w("")
 

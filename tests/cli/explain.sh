@@ -147,7 +147,7 @@ assert got == list(want), (got, want)
 uvt explain examples/scenes/sphere_map.scene --pixel 320 240
 missing=
 for s in "1. the camera ray" "dir = normalize(w + a r + b s)" "2. the hit" "sphere 0" "theta = atan2" \
-    "u = (theta + pi) / 2 pi" "v = phi / pi" "x = u W" "y = (1 - v) H" "bilinear:" "weight" \
+    "u = (theta + pi) / 2 pi" "v = phi / pi" "x = u W" "y = v H" "bilinear:" "weight" \
     "blend to exactly" "albedo" "light 0" "n . l" "8-bit sRGB"; do
     grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
 done

@@ -536,6 +536,43 @@ if [ $oiio -eq 1 ]; then
     # and the EXR: identity to PFM gives the same floats as rendering to PFM.
     uvt warp "$tmp/g.exr" "$tmp/g_exr.pfm" --affine 1 0 0 0 1 0 --filter nearest
     if [ $rc -eq 0 ] && cmp -s "$tmp/g_exr.pfm" "$tmp/g.pfm"; then ok; else bad "warp reads .exr: same floats as .pfm"; fi
+    # Coverage alpha (render.h, README): the data AOVs get an alpha channel in
+    # .exr and .png (the fraction of samples that hit: 0 at a miss, 1 inside),
+    # the colour AOV and .pfm stay RGB, and tiles assemble with their alpha.
+    # The channels are read with OpenImageIO's own tools, where installed.
+    if command -v oiiotool >/dev/null 2>&1; then
+        uvt render $G -o "$tmp/uv.exr" --aov uv --spp 4 --quiet
+        r1=$rc
+        uvt render $G -o "$tmp/uv.png" --aov uv --spp 4 --quiet
+        r2=$rc
+        uvt render $G -o "$tmp/uv.pfm" --aov uv --spp 4 --quiet
+        r3=$rc
+        if [ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ $r3 -eq 0 ] &&
+            oiiotool --info "$tmp/uv.exr" | grep -q "4 channel" &&
+            oiiotool --info "$tmp/uv.png" | grep -q "4 channel" &&
+            oiiotool --info "$tmp/g.exr" | grep -q "3 channel" &&
+            [ "$(head -c 2 "$tmp/uv.pfm")" = "PF" ] &&
+            oiiotool "$tmp/uv.exr" --ch A --printstats 2>/dev/null | grep -q "Stats Min: 0.000000 (float)" &&
+            oiiotool "$tmp/uv.exr" --ch A --printstats 2>/dev/null | grep -q "Stats Max: 1.000000 (float)"; then
+            ok
+        else
+            bad "--aov uv: an alpha channel (coverage 0..1) in .exr and .png, none in .pfm or for color"
+        fi
+        uvt render $G -o "$tmp/uv_1.exr" --aov uv --spp 4 --quiet --tile 1/2
+        r1=$rc
+        uvt render $G -o "$tmp/uv_2.exr" --aov uv --spp 4 --quiet --tile 2/2
+        r2=$rc
+        uvt assemble -o "$tmp/uv_all.exr" "$tmp/uv_1.exr" "$tmp/uv_2.exr" --quiet
+        if [ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ $rc -eq 0 ] &&
+            oiiotool --info "$tmp/uv_all.exr" | grep -q "4 channel" &&
+            oiiotool "$tmp/uv_all.exr" "$tmp/uv.exr" --diff >/dev/null 2>&1; then
+            ok
+        else
+            bad "--aov uv in two tiles assembles to the whole render, alpha included (rc $r1 $r2 $rc)"
+        fi
+    else
+        skip "coverage alpha in .exr/.png: oiiotool not installed to read the channels"
+    fi
 else
     skip "OpenImageIO round trips (.png, .exr): this build has no OpenImageIO"
 fi
