@@ -1,7 +1,7 @@
 /* image.c - float images, texture sampling with wrap modes, and the sRGB
  * transfer functions. The conventions and the worked numbers are in
- * include/uvtrace/image.h; the numerical hazards are NUMERICS.md's
- * "Texture sampling". */
+ * include/uvtrace/image.h; the numerical hazards are docs/NUMERICS.md,
+ * "Sampling the texture". */
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>

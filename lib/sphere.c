@@ -4,7 +4,7 @@
  * The robust test follows Haines, Guenther and Akenine-Moeller, "Precision
  * Improvements for Ray/Sphere Intersection", Ray Tracing Gems (2019), ch. 7,
  * plus error-free products (fused multiply-add) for f.f - r^2 and f.d; the
- * error analysis is in include/uvtrace/sphere.h and NUMERICS.md.
+ * error analysis is in include/uvtrace/sphere.h and docs/NUMERICS.md.
  */
 #include <math.h>
 

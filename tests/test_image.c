@@ -36,7 +36,7 @@ static uint64_t rng_next(void)
 static double rng_unit(void) { return (double)(rng_next() >> 11) * (1.0 / 9007199254740992.0); }
 static int rng_int(int n) { return (int)(rng_next() % (uint64_t)n); }
 
-/* Rounds on purpose through a volatile (NUMERICS.md: GCC 12 SLP). */
+/* Rounds on purpose through a volatile (docs/NUMERICS.md: GCC 12 SLP). */
 static uvt_real to_real(double d)
 {
     volatile uvt_real r = (uvt_real)d;

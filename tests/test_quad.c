@@ -70,7 +70,7 @@ static double rnd(double lo, double hi)
 {
     return lo + (hi - lo) * ((double)(rng_next() >> 11) * (1.0 / 9007199254740992.0));
 }
-/* Rounds to uvt_real on purpose, through a volatile (NUMERICS.md: GCC 12's
+/* Rounds to uvt_real on purpose, through a volatile (docs/NUMERICS.md: GCC 12's
  * SLP vectorizer can drop adjacent round trips). */
 static uvt_real to_real(Q x)
 {

@@ -5,7 +5,7 @@
  *
  * Every reference is computed in __float128 from the very uvt_real inputs the
  * library sees, so the figures measure the algorithm, not the input rounding.
- * Lines starting "measured:" are figures for the notes (NUMERICS.md); they
+ * Lines starting "measured:" are figures for the notes (docs/NUMERICS.md); they
  * are printed, not asserted, when they describe the textbook/chapter forms.
  */
 #include <quadmath.h>
@@ -36,7 +36,7 @@ static double rng_unit(void) { return (double)(rng_next() >> 11) * (1.0 / 900719
 static double rng_range(double lo, double hi) { return lo + (hi - lo) * rng_unit(); }
 
 /* Rounds a binary128 value to uvt_real through a volatile, so that no
- * optimisation can skip the rounding (NUMERICS.md, the GCC 12 SLP bug). */
+ * optimisation can skip the rounding (docs/NUMERICS.md, the GCC 12 SLP bug). */
 static uvt_real to_real(quad x)
 {
     volatile uvt_real r = (uvt_real)x;

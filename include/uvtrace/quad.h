@@ -247,7 +247,7 @@ bool uvt_quad_inverse(uvt_quad q, uvt_vec3 p, uvt_vec2 *ab);
  *     lerp(lerp(v0, v1, alpha), lerp(v3, v2, alpha), beta),
  * a + t (b - a) each: a constant is reproduced exactly, and so are the corner
  * values at the corners (the four-weight sum (1-a)(1-b) v0 + ... is inexact
- * for a constant in about a third of the cases; NUMERICS.md).
+ * for a constant in about a third of the cases; docs/NUMERICS.md).
  *   uv = (0,0) (1,0) (1,1) (0,1) at (0.75, 0.25) -> (0.75, 0.25);
  *   values 1, 2, 4, 8 at (0.5, 0.5) -> 3.75, the mean;
  *   values 1, 2, 4, 8 at (0.25, 0.75): weights 0.1875, 0.0625, 0.1875,

@@ -39,7 +39,7 @@
  *     both read u = 0.
  *   - The poles (x = cx and z = cz), where theta is undefined: u = 0.5.
  *
- * WHY NOT acos (NUMERICS.md)
+ * WHY NOT acos (docs/NUMERICS.md)
  *
  * acos(w) is ill-conditioned near w = +-1, i.e. at the poles: a point at
  * polar angle phi has -y / r = cos phi = 1 - phi^2 / 2, which rounds to 1 as

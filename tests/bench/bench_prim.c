@@ -155,7 +155,7 @@ HIT_KERNEL(k_sph_text, sph_case, uvt_sphere_hit_textbook(in[i].s, in[i].r, 0, UV
 /* Inputs: "random": unit-size spheres 2 to 10 away, impact parameters 0 to
  * 1.2 r; "far": unit sphere at D = 1e3 .. 1e6 (log-uniform), impact 0 to
  * 1.2; "ground": R = 1e6 with the eye 1 above it, rays from 60 degrees
- * above the horizon to straight down (NUMERICS.md). */
+ * above the horizon to straight down (docs/NUMERICS.md). */
 static void sph_generate(int set, sph_case *c, size_t n, uint64_t seed)
 {
     bench_rng g;

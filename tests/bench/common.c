@@ -91,7 +91,7 @@ void bench_progress(const char *fmt, ...)
     va_end(ap);
 }
 
-/* Rounds to float through a volatile (NUMERICS.md: the SLP vectorizer can
+/* Rounds to float through a volatile (docs/NUMERICS.md: the SLP vectorizer can
  * drop adjacent float round trips at -O2). */
 static uvt_real to_float_real(double x)
 {

@@ -406,7 +406,7 @@ w("## 1. Primitives: speed and error on the same inputs")
 w("")
 w("ns per call: median of the repetitions [min max], one thread, after a warm-up. Error against a binary128 "
   "(`__float128`) evaluation of the same rounded inputs: **ulp** = distance of o + t d (with the returned t) "
-  "from the true surface, in ulps of the coordinates' magnitude (the geometric residual of NUMERICS.md); "
+  "from the true surface, in ulps of the coordinates' magnitude (the geometric residual of docs/NUMERICS.md); "
   "**eps** = absolute error of (alpha, beta) or (u, v) in units of UVT_REAL_EPSILON; **float eps** = "
   "colour error in units of FLT_EPSILON. *wrong* = hit/miss decisions (or preimages, or u = 1 seam "
   "outputs, or colours off by more than 1/1024) that differ from the reference outside an ambiguity band "
