@@ -246,8 +246,9 @@ check-headers: | $(B)
 	  $(CXX) $(PUB_CPPFLAGS) -x c++ -std=c++11 -Wall -Wextra -Werror $(REAL_DEF) -fsyntax-only $(B)/hdr.c || exit 1; \
 	done; \
 	printf '#include "uvtrace.h"\nint uvt_header_check_;\n' > $(B)/hdr.c; \
-	if $(CC) $(PUB_CPPFLAGS) -ffast-math -fsyntax-only $(B)/hdr.c 2>/dev/null; then \
-	  echo "FAIL: uvtrace.h compiled under -ffast-math (it must refuse with #error)"; \
+	if $(CC) $(PUB_CPPFLAGS) -ffast-math -fsyntax-only $(B)/hdr.c 2>/dev/null || \
+	   $(CC) $(PUB_CPPFLAGS) -ffinite-math-only -fsyntax-only $(B)/hdr.c 2>/dev/null; then \
+	  echo "FAIL: uvtrace.h compiled under -ffast-math or -ffinite-math-only (it must refuse with #error)"; \
 	  echo "headers: $(words $(HEADERS)) passed, 1 failed" | tee -a build/results.txt; exit 1; \
 	fi; \
 	echo "headers: $$(( $(words $(HEADERS)) + 1 )) passed, 0 failed" | tee -a build/results.txt

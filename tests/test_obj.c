@@ -1516,7 +1516,7 @@ static bool write_text(const char *path, const char *text)
  * override, and the MTL errors with their file:line:column. */
 static void test_mtl_scene(void)
 {
-    char dir[] = "/tmp/uvt_test_mtl_XXXXXX";
+    char dir[200];
     char p_obj[256], p_mtl[256], p_tex[256], p_scn[256], p_sub[256], want[300];
     const char *obj = "mtllib sub/m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\n"
                       "f 1 2 3\nusemtl tex\nf 1/1 2/2 3/3\nusemtl shiny\nf 1 3 4\nf 1 2 3 4\n";
@@ -1526,7 +1526,7 @@ static void test_mtl_scene(void)
     uvt_scene s;
     uvt_diag d;
     FILE *f;
-    if (!mkdtemp(dir)) {
+    if (!test_tmp_template(dir, sizeof dir, "uvt_test_mtl") || !mkdtemp(dir)) {
         printf("SKIP MTL scene: mkdtemp failed\n");
         return;
     }

@@ -13,12 +13,13 @@
 #include <stdbool.h>
 #include <stddef.h>
 
-/* -ffast-math (also implied by -Ofast) lets the compiler assume that no
- * value is NaN or infinite and reassociate sums: every finiteness test and
- * every "never NaN" promise in these headers, and the watertight triangle
- * test's exact signs, would silently stop holding (docs/NUMERICS.md). */
-#ifdef __FAST_MATH__
-#error "uvtrace must not be compiled with -ffast-math or -Ofast: it relies on IEEE NaN, infinity and rounding"
+/* -ffast-math (also implied by -Ofast) and -ffinite-math-only let the
+ * compiler assume that no value is NaN or infinite (and -ffast-math
+ * reassociate sums): every finiteness test and every "never NaN" promise in
+ * these headers, and the watertight triangle test's exact signs, would
+ * silently stop holding (docs/NUMERICS.md). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "uvtrace must not be compiled with -ffast-math, -Ofast or -ffinite-math-only: it relies on IEEE NaN, infinity and rounding"
 #endif
 
 /* Symbol visibility. libuvtrace is built with -fvisibility=hidden, so only
