@@ -46,7 +46,7 @@ static uvt_status render_aov(const uvt_renderer *r, const uvt_camera *cam, uvt_a
 
 typedef struct counts {
     long pixels, hits, misses, textured, bilinear, nearest, filtered, spheres, triangles, quads, lit,
-        shadowed;
+        shadowed, skipped;
 } counts;
 
 static void check_scene(const char *path, counts *c)
@@ -56,14 +56,24 @@ static void check_scene(const char *path, counts *c)
     uvt_camera cam;
     uvt_image img[3];
     uvt_diag diag;
+    uvt_status st;
     int x, y, k, bad_uv = 0, bad_bary = 0, bad_color = 0, bad_lookup = 0, bad_corner = 0,
                  bad_sphere = 0, bad_sample = 0;
     const uvt_aov aovs[3] = {UVT_AOV_UV, UVT_AOV_BARYCENTRIC, UVT_AOV_COLOR};
 
     memset(&diag, 0, sizeof diag);
-    if (uvt_scene_load(path, &scene, &diag) != UVT_OK) {
+    st = uvt_scene_load(path, &scene, &diag);
+    if (st != UVT_OK) {
+        /* Only a build without OpenImageIO may skip a scene (its PNG
+         * textures); any other failure to load is a failure. */
         char msg[1024];
-        printf("SKIP %s: %s\n", path, uvt_diag_format(&diag, msg, sizeof msg));
+        if (st == UVT_ERR_UNSUPPORTED) {
+            printf("SKIP %s: %s\n", path, uvt_diag_format(&diag, msg, sizeof msg));
+            c->skipped++;
+        } else {
+            printf("    %s: %s\n", path, uvt_diag_format(&diag, msg, sizeof msg));
+            CHECK(st == UVT_OK);
+        }
         return;
     }
     CHECK_INT(uvt_renderer_new(&scene, &r), UVT_OK);
@@ -356,7 +366,9 @@ int main(void)
            c.pixels, c.hits, c.spheres, c.triangles, c.quads, c.misses, c.textured, c.bilinear,
            c.nearest, c.filtered, c.lit, c.shadowed);
     /* The scenes must exercise every kind of step, or the test proves little. */
-    if (c.pixels > 0) {
+    if (c.skipped > 0)
+        printf("SKIP coverage of every kind of step: %ld scene(s) need OpenImageIO\n", c.skipped);
+    else {
         CHECK(c.spheres > 100 && c.triangles > 100 && c.quads > 100 && c.misses > 100);
         CHECK(c.bilinear > 100 && c.nearest > 100 && c.lit > 100 && c.shadowed > 10);
     }
