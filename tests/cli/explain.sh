@@ -91,6 +91,11 @@ sys.exit(1 if problems else 0)
 PY
 
 # ---- every example scene: explain == render ---------------------------------
+# A build without OpenImageIO cannot read the PNG textures of some example
+# scenes: those scenes (and the checks that need them) are skipped, and say so.
+if "$UVT" --version | grep -q OpenImageIO; then oiio=1; else oiio=0; fi
+skip() { echo "SKIP $1"; }
+skipped=0
 hits=0
 misses=0
 for scene in examples/scenes/*.scene tests/cli/golden/golden.scene; do
@@ -99,8 +104,15 @@ for scene in examples/scenes/*.scene tests/cli/golden/golden.scene; do
     w=$(($1 / 4)) h=$(($2 / 4))
     base=$tmp/$(basename "$scene" .scene)
     for aov in uv barycentric color; do
-        "$UVT" render "$scene" -o "$base.$aov.pfm" --aov $aov --size "${w}x$h" --quiet 2>"$tmp/err" ||
-            { bad "$scene: render --aov $aov"; continue 2; }
+        if ! "$UVT" render "$scene" -o "$base.$aov.pfm" --aov $aov --size "${w}x$h" --quiet 2>"$tmp/err"; then
+            if [ $oiio = 0 ] && grep -q "need OpenImageIO" "$tmp/err"; then
+                skip "$scene: its textures need OpenImageIO"
+                skipped=1
+            else
+                bad "$scene: render --aov $aov"
+            fi
+            continue 2
+        fi
     done
     for f in "50 50" "30 60" "70 40" "75 75" "10 10"; do
         set -- $f
@@ -115,7 +127,9 @@ for scene in examples/scenes/*.scene tests/cli/golden/golden.scene; do
         if grep -q '"hit": null' "$tmp/e.json"; then misses=$((misses + 1)); else hits=$((hits + 1)); fi
     done
 done
-if [ $hits -ge 15 ] && [ $misses -ge 2 ]; then ok; else bad "the pixels should hit ($hits) and miss ($misses)"; fi
+if [ $skipped = 1 ]; then
+    skip "hits and misses over every scene: some scenes need OpenImageIO"
+elif [ $hits -ge 15 ] && [ $misses -ge 2 ]; then ok; else bad "the pixels should hit ($hits) and miss ($misses)"; fi
 
 # ---- supersampled: sample K of --spp N ------------------------------------------
 G=tests/cli/golden/golden.scene
@@ -144,6 +158,7 @@ assert got == list(want), (got, want)
 ' "$tmp/e4.json" "$tmp/g4.pfm"; then ok; else bad "--spp 4: color.pixel is the 4-sample pixel"; fi
 
 # ---- text ------------------------------------------------------------------------
+if [ $oiio = 1 ]; then
 uvt explain examples/scenes/sphere_map.scene --pixel 320 240
 missing=
 for s in "1. the camera ray" "dir = normalize(w + a r + b s)" "2. the hit" "sphere 0" "theta = atan2" \
@@ -164,6 +179,9 @@ for s in "quad: mesh" "(alpha, beta) =" "(u3, v3) =" "weights (1-alpha)(1-beta)"
     grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "text for a quad pixel (exit $rc), missing:$missing"; fi
+else
+    skip "text for sphere, triangle and quad pixels: their scenes' textures need OpenImageIO"
+fi
 uvt explain $G --pixel 0 0
 if [ $rc -eq 0 ] && grep -q "the ray hits nothing: the pixel gets the background (0.3, 0.4, 0.6)" "$tmp/out"; then ok; else bad "a miss says so and prints the background"; fi
 
