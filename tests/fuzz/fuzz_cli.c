@@ -134,7 +134,7 @@ static void fuzz_preview(const fuzz_argv *fa, int argc, char **argv)
         fuzz_need(fuzz_valid_aov(pa.aov));
         fuzz_need(pa.n_keys >= 0 && (pa.n_keys == 0 || pa.keys != NULL));
         for (k = 0; k < pa.n_keys; k++)
-            fuzz_need(pa.keys[k].cmd > CLI_PREVIEW_NONE && pa.keys[k].cmd <= CLI_PREVIEW_ZOOM_OUT);
+            fuzz_need(pa.keys[k].cmd > CLI_PREVIEW_NONE && pa.keys[k].cmd <= CLI_PREVIEW_FILTER_NEXT);
     }
     cli_preview_args_free(&pa); /* on every outcome: a leak is a finding */
     fuzz_need(pa.keys == NULL);
