@@ -187,6 +187,9 @@ $(CLI): $(CLI_OBJ) $(STATIC)
 $(B)/tests/%: tests/%.c tests/check.h tests/testutil.h $(STATIC) $(STAMP) | $(B)/tests
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(TEST_LIBS)
 
+# test_regress.c includes the fuzz harnesses and the CLI's parsers
+$(B)/tests/test_regress: $(wildcard tests/fuzz/*.c) $(wildcard cli/*.c) $(wildcard cli/*.h)
+
 $(B)/examples/%: examples/%.c $(STATIC) $(STAMP) | $(B)/examples
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
 
