@@ -142,21 +142,6 @@ static bool check_coverage(const piece_file *pf, int n)
     return false;
 }
 
-/* For 8-bit output of the depth AOV, as `uvtrace render` does it:
- * depth / (largest finite depth of the image). */
-static void normalize_depth(uvt_image *img)
-{
-    size_t k, n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
-    size_t C = (size_t)img->channels;
-    float max = 0.0f;
-    for (k = 0; k < n; k++)
-        if (k % C < 3 && isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
-    for (k = 0; k < n; k++) {
-        float d = img->data[k];
-        if (k % C < 3) img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
-    }
-}
-
 static void report_diag(const char *path, uvt_diag *diag, uvt_status st)
 {
     char msg[1024];
@@ -257,7 +242,7 @@ int cli_assemble_main(int argc, char **argv)
     flags = pf[0].p.aov == UVT_AOV_COLOR ? 0 : UVT_IO_RAW;
     for (i = 0; i < n; i++)
         if (!paste(&pf[i], flags, &full)) goto done;
-    if (pf[0].p.aov == UVT_AOV_DEPTH && !cli_path_is_float(aa.out)) normalize_depth(&full);
+    if (!cli_path_is_float(aa.out)) cli_aov_to_8bit(&full, pf[0].p.aov);
     memset(&diag, 0, sizeof diag);
     st = uvt_image_save(aa.out, &full, flags, &diag);
     if (st != UVT_OK) {

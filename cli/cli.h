@@ -98,10 +98,17 @@ bool cli_parse_real(const char *cmd, const char *what, const char *s, double *ou
 bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, int *h);
 
 /* The colour of MIP level lod in 8-bit pictures of the lod AOV (raw,
- * linear values; cli/render_cmd.c): 0 dark blue, 1 blue, 2 cyan, 3 green,
+ * linear values; cli/aov8.c): 0 dark blue, 1 blue, 2 cyan, 3 green,
  * 4 yellow, 5 orange, 6 red, 7 magenta, 8 and above white, fractional
  * levels blended linearly; NaN and negative read as 0. */
 void cli_lod_color(float lod, float rgb[3]);
+
+/* img, rendered for aov, made ready for an 8-bit file, in place: depth
+ * divided by the largest finite depth on its first three channels (0 when
+ * there is none), lod colour-coded with cli_lod_color; other AOVs are left
+ * as they are. `uvtrace render`, `uvtrace assemble` and the preview's S key
+ * all write 8-bit AOVs through it. */
+void cli_aov_to_8bit(uvt_image *img, uvt_aov aov);
 
 /* Is the extension of path (case-insensitive) one whose file holds linear
  * floats (.pfm, .exr, .hdr)? Everything else is taken as 8-bit sRGB. */

@@ -443,7 +443,8 @@ static void pv_default_save_name(pv_ui *ui, char *buf, size_t size)
 }
 
 /* S: the shown frame through uvt_image_save with `uvtrace render`'s rules:
- * colour sRGB, the data AOVs raw, 8-bit depth divided by its maximum. */
+ * colour sRGB, the data AOVs raw, 8-bit depth and lod through
+ * cli_aov_to_8bit. */
 static void pv_save(pv_ui *ui)
 {
     char path[4096];
@@ -464,25 +465,15 @@ static void pv_save(pv_ui *ui)
         pv_default_save_name(ui, path, sizeof path);
     img = &f->image;
     flags = f->view.aov == UVT_AOV_COLOR ? 0u : UVT_IO_RAW;
-    if (f->view.aov == UVT_AOV_DEPTH && !cli_path_is_float(path)) {
-        size_t k, n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
-        float max = pv_max_finite(img);
+    if ((f->view.aov == UVT_AOV_DEPTH || f->view.aov == UVT_AOV_LOD) && !cli_path_is_float(path)) {
+        size_t bytes = (size_t)img->width * (size_t)img->height * (size_t)img->channels * sizeof(float);
         if (uvt_image_new(&copy, img->width, img->height, img->channels) != UVT_OK) {
             cli_error("preview: out of memory");
             ui->status = CLI_EXIT_FAIL;
             return;
         }
-        for (k = 0; k < n; k++) copy.data[k] = pv_depth_scaled(img->data[k], max);
-        img = &copy;
-    }
-    if (f->view.aov == UVT_AOV_LOD && !cli_path_is_float(path)) {
-        size_t k, n = (size_t)img->width * (size_t)img->height;
-        if (uvt_image_new(&copy, img->width, img->height, 3) != UVT_OK) {
-            cli_error("preview: out of memory");
-            ui->status = CLI_EXIT_FAIL;
-            return;
-        }
-        for (k = 0; k < n; k++) cli_lod_color(img->data[k * (size_t)img->channels], copy.data + 3 * k);
+        memcpy(copy.data, img->data, bytes);
+        cli_aov_to_8bit(&copy, f->view.aov);
         img = &copy;
     }
     memset(&diag, 0, sizeof diag);

@@ -11,7 +11,7 @@
  *                    depth divided by the largest finite depth in the image
  *                    (the background, depth 0, stays black), also raw; the
  *                    lod AOV colour-coded, one colour per MIP level
- *                    (lod_colors below), blended linearly between levels.
+ *                    (cli/aov8.c), blended linearly between levels.
  *
  * OUT is checked before the scene is loaded and again, with the image's
  * size, before the render starts (uvt_image_save_check: the folder, the
@@ -108,60 +108,6 @@ static void report(const char *file, uvt_diag *diag, uvt_status st)
     if (diag->file[0] == '\0') snprintf(diag->file, sizeof diag->file, "%s", file);
     if (diag->message[0] == '\0') snprintf(diag->message, sizeof diag->message, "%s", uvt_strerror(st));
     cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
-}
-
-/* For 8-bit output of the depth AOV: depth / (largest finite depth), on
- * the three depth channels (a 4th, the coverage alpha, stays as it is). */
-static void normalize_depth(uvt_image *img)
-{
-    size_t k, n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
-    size_t C = (size_t)img->channels;
-    float max = 0.0f;
-    for (k = 0; k < n; k++)
-        if (k % C < 3 && isfinite(img->data[k]) && img->data[k] > max) max = img->data[k];
-    for (k = 0; k < n; k++) {
-        float d = img->data[k];
-        if (k % C < 3) img->data[k] = (max > 0.0f && isfinite(d)) ? d / max : 0.0f;
-    }
-}
-
-/* For 8-bit output of the lod AOV: the classic picture of coloured MIP
- * levels. Level k gets lod_colors[k] (raw values), a fractional level the
- * linear blend of its two neighbours; level 8 and above is white. */
-static const float lod_colors[][3] = {
-    {0.0f, 0.0f, 0.5f}, /* 0 dark blue: the full-resolution texture */
-    {0.0f, 0.3f, 1.0f}, /* 1 blue */
-    {0.0f, 0.8f, 0.8f}, /* 2 cyan */
-    {0.0f, 0.8f, 0.0f}, /* 3 green */
-    {0.9f, 0.9f, 0.0f}, /* 4 yellow */
-    {1.0f, 0.5f, 0.0f}, /* 5 orange */
-    {0.9f, 0.0f, 0.0f}, /* 6 red */
-    {0.8f, 0.0f, 0.8f}, /* 7 magenta */
-    {1.0f, 1.0f, 1.0f}  /* 8 and more: white */
-};
-
-void cli_lod_color(float lod, float rgb[3])
-{
-    size_t i, last = sizeof lod_colors / sizeof lod_colors[0] - 1;
-    float f;
-    int c;
-    if (!(lod > 0)) lod = 0;
-    if (lod > (float)last) lod = (float)last;
-    i = (size_t)lod;
-    if (i >= last) i = last - 1;
-    f = lod - (float)i;
-    for (c = 0; c < 3; c++) rgb[c] = lod_colors[i][c] + f * (lod_colors[i + 1][c] - lod_colors[i][c]);
-}
-
-static void colorize_lod(uvt_image *img)
-{
-    size_t k, n = (size_t)img->width * (size_t)img->height;
-    for (k = 0; k < n; k++) {
-        float *px = img->data + k * (size_t)img->channels, rgb[3];
-        int c;
-        cli_lod_color(px[0], rgb);
-        for (c = 0; c < 3 && c < img->channels; c++) px[c] = rgb[c];
-    }
 }
 
 /* ---- The command ----------------------------------------------------------- */
@@ -265,8 +211,7 @@ int cli_render_main(int argc, char **argv)
         bool is_float = cli_path_is_float(ra.out);
         flags = 0;
         if (ra.aov != UVT_AOV_COLOR) flags = UVT_IO_RAW;
-        if (ra.aov == UVT_AOV_DEPTH && !is_float) normalize_depth(&img);
-        if (ra.aov == UVT_AOV_LOD && !is_float) colorize_lod(&img);
+        if (!is_float) cli_aov_to_8bit(&img, ra.aov);
         memset(&diag, 0, sizeof diag);
         st = cli_save(ra.out, &img, flags, &diag);
         if (st != UVT_OK) {

@@ -80,7 +80,7 @@ same() {
 
 # ---- bit for bit, every AOV, float and 8-bit ----------------------------
 pieces_match "pfm-color" pfm color 5
-for aov in uv normal depth barycentric; do
+for aov in uv normal depth barycentric lod; do
     pieces_match "pfm-$aov" pfm $aov 3
 done
 pieces_match "ppm-color" ppm color 3
@@ -90,6 +90,8 @@ done
 # depth in 8 bits is scaled by the whole image's largest depth: the pieces
 # are float, the assembled file 8-bit.
 pieces_match "ppm-depth-from-pfm" ppm depth 4 pfm
+# and the lod AOV in 8 bits is colour-coded, from float pieces as well
+pieces_match "ppm-lod-from-pfm" ppm lod 2 pfm
 # the colour of 8-bit pieces, assembled to a float file, is the colour of
 # the 8-bit codes: not compared; 8-bit pieces into 8-bit OUT are above.
 pieces_match "pfm-one-piece" pfm color 1
