@@ -2,7 +2,7 @@
  * (internal, not installed; used by render.c).
  *
  * Build, in two steps.
- *  1. A binary tree by the binned surface area heuristic (Wald, "On fast
+ *  1. (bvh_build.c) A binary tree by the binned surface area heuristic (Wald, "On fast
  *     Construction of SAH-based Bounding Volume Hierarchies", IEEE RT
  *     2007): 16 bins over the centroid bounds per axis, cost
  *     UVT__BVH_TRAVERSE_COST per traversal step and 1 per face test, leaves
@@ -170,6 +170,24 @@ typedef struct uvt__bvh {
     size_t bytes;     /* nodes, prims and faces */
     uvt_real scale; /* max |coordinate| of every vertex (0 for no faces) */
 } uvt__bvh;
+
+/* Step 1 of the build (bvh_build.c): the binary SAH tree over all n faces
+ * of scene->meshes. nodes[0] is the root (n_nodes of them, n_leaves
+ * leaves, depth max_depth); a leaf's faces are prims[offset .. offset +
+ * count - 1], so prims lists every face in leaf order. scale: the largest
+ * |coordinate| of any vertex. Paired with uvt__bvh_binary_free. */
+typedef struct uvt__bvh_binary {
+    uvt__bvh_node *nodes;
+    size_t n_nodes, n_leaves;
+    int max_depth;
+    uvt__bvh_prim *prims;
+    double scale;
+} uvt__bvh_binary;
+
+uvt_status uvt__bvh_build_binary(const uvt_scene *scene, const size_t *first_global, size_t n,
+                                 uvt__bvh_binary *out);
+
+void uvt__bvh_binary_free(uvt__bvh_binary *bin);
 
 /* Builds over every face of scene->meshes (indices already validated).
  * global number of face f of mesh m = first_global[m] + f. On failure *bvh
