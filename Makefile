@@ -130,7 +130,7 @@ EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRC))
 
 HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
-.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make install uninstall \
+.PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make check-layout install uninstall \
         test-install run deps bench fuzz clean help textures
 .DEFAULT_GOAL := all
 
@@ -216,6 +216,7 @@ test:
 	@$(MAKE) --no-print-directory test-preview
 	@$(MAKE) --no-print-directory test-install
 	@$(MAKE) --no-print-directory check-make
+	@$(MAKE) --no-print-directory check-layout
 	@tests/sum-results.sh build/results.txt
 
 test-one: $(TEST_BIN) $(CLI)
@@ -323,6 +324,12 @@ check-make:
 	@echo "== the Makefile: required flags after the user's, make help complete"
 	@tests/make-check.sh | tee -a build/results.txt
 
+# The source tree's layout: one header per step of the pipeline, no
+# duplicated rules, citations that resolve (tests/layout/*.check).
+check-layout:
+	@echo "== the layout: headers per pipeline step, citations, names"
+	@tests/layout/run.sh | tee -a build/results.txt
+
 # Installs into a temporary DESTDIR, builds an example against it through
 # pkg-config, runs it, uninstalls, and checks nothing is left behind.
 test-install:
@@ -345,6 +352,7 @@ help:
 	@echo "make test-install install both precisions into a temporary DESTDIR, build against them, uninstall"
 	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
 	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
+	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
 	@echo "make test-tsan    the renderer under ThreadSanitizer"
 	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"
