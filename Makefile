@@ -131,7 +131,7 @@ EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRC))
 HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
 .PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make check-layout install uninstall \
-        test-install run deps bench fuzz clean help textures
+        test-install run deps bench fuzz clean help textures tables
 .DEFAULT_GOAL := all
 
 all: lib cli examples $(B)/tools/make_textures
@@ -197,6 +197,13 @@ $(B)/examples/%: examples/%.c $(STATIC) $(STAMP) | $(B)/examples
 $(B)/tools/make_textures: textures/make_textures.c $(STATIC) $(STAMP)
 	@mkdir -p $(B)/tools
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $< -o $@ $(STATIC) $(LIBS)
+
+# Rewrites the constant tables of the math core, lib/srgb8_table.h and
+# lib/ewa_table.h, from binary128 (lib/tables/gen_tables.c).
+tables:
+	@mkdir -p $(B)/tools
+	$(CC) -std=c99 -O2 lib/tables/gen_tables.c -o $(B)/tools/gen_tables -lquadmath
+	$(B)/tools/gen_tables lib
 
 # Redraws textures/uv_grid.png, checker*.png and their PPM copies.
 textures: $(B)/tools/make_textures
@@ -353,6 +360,7 @@ help:
 	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
 	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
 	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
+	@echo "make tables       rewrite lib/srgb8_table.h and lib/ewa_table.h from binary128"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
 	@echo "make test-tsan    the renderer under ThreadSanitizer"
 	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"

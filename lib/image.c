@@ -3,12 +3,12 @@
  * include/uvtrace/image.h; the numerical hazards are docs/NUMERICS.md,
  * "Sampling the texture". */
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
 #include "image_internal.h"
+#include "srgb8_table.h"
 
 uvt_status uvt_image_new(uvt_image *img, int width, int height, int channels)
 {
@@ -218,17 +218,20 @@ float uvt_linear_to_srgb(float v)
     return (float)(l <= 0.0031308 ? 12.92 * l : 1.055 * pow(l, 1.0 / 2.4) - 0.055);
 }
 
-static float srgb8_table[256];
-static pthread_once_t srgb8_once = PTHREAD_ONCE_INIT;
+/* A static constant table (lib/srgb8_table.h, written by
+ * lib/tables/gen_tables.c from binary128), so the math core needs no
+ * run-time initialisation and no POSIX threads. */
+float uvt_srgb8_to_linear(unsigned char v) { return uvt__srgb8_table[v]; }
 
-static void srgb8_build(void)
+unsigned char uvt_quantize8(float v, unsigned flags)
 {
-    int k;
-    for (k = 0; k < 256; k++) srgb8_table[k] = (float)srgb_to_linear_d(k / 255.0);
-}
-
-float uvt_srgb8_to_linear(unsigned char v)
-{
-    pthread_once(&srgb8_once, srgb8_build);
-    return srgb8_table[v];
+    bool raw = (flags & UVT_IO_RAW) != 0;
+    if (!(v > 0.0f)) return 0; /* also NaN */
+    if (v > 1.0f) v = 1.0f;
+    if (!raw) {
+        v = uvt_linear_to_srgb(v);
+        if (!(v > 0.0f)) return 0;
+        if (v > 1.0f) v = 1.0f;
+    }
+    return (unsigned char)(v * 255.0f + 0.5f);
 }

@@ -3,11 +3,11 @@
  * include/uvtrace/mip.h. Texels are addressed by image_internal.h, the same
  * code as uvt_image_sample, so a level obeys CONVENTIONS 6 exactly. */
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "image_internal.h"
+#include "ewa_table.h"
 #include "internal.h"
 #include "uvtrace/mip.h"
 
@@ -264,33 +264,22 @@ static uvt_color blend_levels(uvt_color a, uvt_color b, float f)
 /* The EWA weight of a texel at squared elliptical radius r2 < 1: a Gaussian
  * exp(-alpha r2) shifted down to reach 0 on the ellipse (Heckbert 1989,
  * section 3.5.8; alpha = 2 as in pbrt-v4's MIPMap::EWA). It is read from a
- * table of EWA_TABLE + 1 values at r2 = k / EWA_TABLE, computed in double
- * once (pthread_once), and interpolated linearly: the interpolation error
- * is at most h^2 / 8 max |w''| = alpha^2 / (8 EWA_TABLE^2) = 4.8e-7 (h =
+ * table of EWA_TABLE + 1 values at r2 = k / EWA_TABLE, a static constant
+ * (lib/ewa_table.h, written by lib/tables/gen_tables.c in binary128: no
+ * run-time initialisation, so no POSIX threads), and interpolated
+ * linearly: the interpolation error is at most h^2 / 8 max |w''| = alpha^2 / (8 EWA_TABLE^2) = 4.8e-7 (h =
  * 1 / 1024), and the lookup costs a few instructions instead of expf's
  * thirty, half of the EWA loop (callgrind). */
-#define EWA_ALPHA 2.0
-#define EWA_TABLE 1024
-
-static float ewa_table[EWA_TABLE + 2];
-static pthread_once_t ewa_once = PTHREAD_ONCE_INIT;
-
-static void ewa_table_build(void)
-{
-    int k;
-    for (k = 0; k <= EWA_TABLE; k++)
-        ewa_table[k] = (float)(exp(-EWA_ALPHA * (double)k / EWA_TABLE) - exp(-EWA_ALPHA));
-    ewa_table[EWA_TABLE + 1] = 0; /* r2 just below 1 may index EWA_TABLE */
-}
+#define EWA_TABLE UVT__EWA_TABLE
 
 EWA_INLINE float ewa_weight(float r2)
 {
     float f = r2 * (float)EWA_TABLE, t;
     int k;
-    if (!(f > 0)) return ewa_table[0]; /* r2 <= 0: rounding, the centre */
+    if (!(f > 0)) return uvt__ewa_table[0]; /* r2 <= 0: rounding, the centre */
     k = (int)f;
     t = f - (float)k;
-    return ewa_table[k] + t * (ewa_table[k + 1] - ewa_table[k]);
+    return uvt__ewa_table[k] + t * (uvt__ewa_table[k + 1] - uvt__ewa_table[k]);
 }
 
 /* floor and ceil of a bounded double as int (see image_internal.h's
@@ -489,7 +478,6 @@ static uvt_color mip_filtered(const uvt_mipmap *m, uvt_sampler s, const mip_at *
         }
         *lod_out = (float)lod;
         l = (int)lod;
-        pthread_once(&ewa_once, ewa_table_build);
         sx = (double)m->levels[l].width / m->levels[0].width;
         sy = (double)m->levels[l].height / m->levels[0].height;
         level_pos(m, at, l, &cx, &cy);

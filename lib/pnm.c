@@ -408,19 +408,6 @@ uvt_status uvt_image_decode_pnm(const void *data, size_t size, const char *name,
     return UVT_OK;
 }
 
-unsigned char uvt_quantize8(float v, unsigned flags)
-{
-    bool raw = (flags & UVT_IO_RAW) != 0;
-    if (!(v > 0.0f)) return 0; /* also NaN */
-    if (v > 1.0f) v = 1.0f;
-    if (!raw) {
-        v = uvt_linear_to_srgb(v);
-        if (!(v > 0.0f)) return 0;
-        if (v > 1.0f) v = 1.0f;
-    }
-    return (unsigned char)(v * 255.0f + 0.5f);
-}
-
 /* A float that every reader accepts: NaN -> 0, +-inf -> +-FLT_MAX. */
 static float pnm_finite(float v)
 {

@@ -5,19 +5,13 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "image_internal.h"
 #include "internal.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/warp.h"
 
 static bool real_finite(uvt_real s) { return s - s == 0; }
 static bool v2_finite(uvt_vec2 p) { return real_finite(p.x) && real_finite(p.y); }
-
-static bool image_ok(const uvt_image *img)
-{
-    return img && img->data && img->width >= 1 && img->height >= 1 &&
-           img->width <= UVT_IMAGE_MAX_DIM && img->height <= UVT_IMAGE_MAX_DIM &&
-           img->channels >= 1 && img->channels <= 4;
-}
 
 /* Whether the float arrays of a and b overlap (compared as addresses). */
 static bool storage_overlaps(const uvt_image *a, const uvt_image *b)
@@ -52,7 +46,8 @@ static uvt_status warp_core(const uvt_image *in, uvt_image *out, uvt_sampler sam
     int i, j;
     bool filt = filtered(sampler.filter);
     uvt_mipmap mip;
-    if (!image_ok(in) || !image_ok(out) || (!map && !jacobian) || storage_overlaps(in, out)) return UVT_ERR_ARG;
+    if (!uvt__image_ok(in) || !uvt__image_ok(out) || (!map && !jacobian) || storage_overlaps(in, out))
+        return UVT_ERR_ARG;
     memset(&mip, 0, sizeof mip);
     if (filt) {
         uvt_status st = uvt_mipmap_build(&mip, in, sampler.wrap_u, sampler.wrap_v);
@@ -482,7 +477,7 @@ static uvt_status warp_quad(const uvt_image *in, uvt_image *out, uvt_sampler sam
 {
     uvt_quad_warp q;
     int k;
-    if (!quad || !image_ok(in) || !image_ok(out)) return UVT_ERR_ARG;
+    if (!quad || !uvt__image_ok(in) || !uvt__image_ok(out)) return UVT_ERR_ARG;
     for (k = 0; k < 4; k++) q.corner[k] = quad[k];
     q.width = (uvt_real)(to_rect ? out->width : in->width);
     q.height = (uvt_real)(to_rect ? out->height : in->height);

@@ -841,7 +841,7 @@ static quad ref_to_srgb(quad l)
 
 static void test_srgb(void)
 {
-    int k, bad_table = 0, bad_trip = 0, bad_mono = 0;
+    int k, bad_table = 0, bad_trip = 0, bad_mono = 0, bad_nearest = 0, bad_quant = 0;
     double worst = 0;
     float prev;
     /* the 8-bit table against binary128, and the round trip */
@@ -851,11 +851,22 @@ static void test_srgb(void)
         double rel = want > 0 ? fabs((double)(((quad)l - want) / want)) : fabs((double)l);
         if (rel > worst) worst = rel;
         if (!(rel <= FLT_EPSILON)) bad_table++; /* within one rounding */
+        if (l != (float)want) bad_nearest++;    /* and the float nearest it */
+        if (uvt_quantize8(l, 0) != k) bad_quant++;
+        if (uvt_quantize8((float)k / 255.0f, UVT_IO_RAW) != k) bad_quant++;
         if ((int)lround(255.0 * (double)uvt_linear_to_srgb(l)) != k) bad_trip++;
         if (fabs((double)(uvt_srgb_to_linear((float)k / 255.0f) - l)) > 2 * FLT_EPSILON * (double)l + 1e-12) bad_table++;
     }
     CHECK_INT(bad_table, 0);
+    CHECK_INT(bad_nearest, 0);
     CHECK_INT(bad_trip, 0);
+    CHECK_INT(bad_quant, 0);
+    /* uvt_quantize8's worked numbers (image.h) */
+    CHECK_INT(uvt_quantize8(0.5f, 0), 188);
+    CHECK_INT(uvt_quantize8(0.5f, UVT_IO_RAW), 128);
+    CHECK_INT(uvt_quantize8(NAN, 0), 0);
+    CHECK_INT(uvt_quantize8(-1.0f, UVT_IO_RAW), 0);
+    CHECK_INT(uvt_quantize8(7.0f, 0), 255);
     printf("# sRGB 8-bit table: worst relative error %.3g (FLT_EPSILON %.3g)\n", worst, (double)FLT_EPSILON);
     /* known values */
     CHECK_NEAR(uvt_linear_to_srgb(0.5f), 0.735357, 1e-6);

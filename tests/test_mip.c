@@ -16,6 +16,7 @@
 
 #include "check.h"
 #include "testutil.h"
+#include "../lib/ewa_table.h"
 
 typedef __float128 quad;
 
@@ -626,6 +627,26 @@ static void test_level_choice(void)
     uvt_image_free(&img);
 }
 
+/* The EWA weight table, a static constant (lib/ewa_table.h): every entry
+ * is the float nearest exp(-2 k / 1024) - exp(-2) in binary128, the last
+ * two are 0, and the weights fall strictly from the centre to the rim. */
+static void test_ewa_table(void)
+{
+    int k, bad = 0, bad_mono = 0;
+    CHECK_INT((int)(sizeof uvt__ewa_table / sizeof uvt__ewa_table[0]), UVT__EWA_TABLE + 2);
+    for (k = 0; k <= UVT__EWA_TABLE; k++) {
+        quad w = expq(-(quad)UVT__EWA_ALPHA * k / UVT__EWA_TABLE) - expq(-(quad)UVT__EWA_ALPHA);
+        if (uvt__ewa_table[k] != (float)w) {
+            if (bad++ < 3) fprintf(stderr, "    ewa_table[%d] = %a, want %a\n", k, (double)uvt__ewa_table[k], (double)(float)w);
+        }
+        if (k > 0 && !(uvt__ewa_table[k] < uvt__ewa_table[k - 1])) bad_mono++;
+    }
+    CHECK_INT(bad, 0);
+    CHECK_INT(bad_mono, 0);
+    CHECK(uvt__ewa_table[UVT__EWA_TABLE] == 0 && uvt__ewa_table[UVT__EWA_TABLE + 1] == 0);
+    CHECK_NEAR(uvt__ewa_table[0], 0.8646647167633873, 1e-7); /* 1 - exp(-2) */
+}
+
 /* The EWA sum against its definition, written out here over every texel of
  * the level (no bounding box), in binary128. The lookups are placed where
  * lod is an integer, so one level is read. */
@@ -840,6 +861,7 @@ int main(void)
     test_constant_lookup();
     test_degenerate_footprints();
     test_level_choice();
+    test_ewa_table();
     test_ewa_weights();
     test_level_rows();
     test_checker_minified();

@@ -256,13 +256,26 @@ void uvt_image_set(uvt_image *img, int x, int y, uvt_color c);
 float uvt_srgb_to_linear(float v);
 float uvt_linear_to_srgb(float v);
 
-/* uvt_srgb_to_linear(v / 255) for an 8-bit code, from a 256-entry table
- * computed in double on first use (thread-safe: pthread_once), each entry
- * the float nearest the exact value within one rounding: 0 -> 0,
+/* uvt_srgb_to_linear(v / 255) for an 8-bit code, from a 256-entry static
+ * constant table (no initialisation, so thread-safe without locks), each
+ * entry the float nearest the exact value (checked against binary128): 0 -> 0,
  * 10 -> 0.003035, 128 -> 0.215861, 188 -> 0.502886, 255 -> 1. For
  * decoders: uvt_linear_to_srgb(uvt_srgb8_to_linear(k)) * 255, rounded,
  * gives k back for every k. */
 float uvt_srgb8_to_linear(unsigned char v);
+
+/* A flag of uvt_quantize8 and of the readers and writers of imageio.h: a
+ * data texture (normal maps, masks), whose integer values are not sRGB
+ * codes and are neither decoded nor encoded. */
+#define UVT_IO_RAW 1u
+
+/* The 8-bit code every 8-bit writer stores for a linear value v, the
+ * inverse of uvt_srgb8_to_linear: clamped to [0, 1] (NaN gives 0),
+ * sRGB-encoded unless flags has UVT_IO_RAW, then clamped again and
+ * rounded to nearest. 0.5 -> sRGB 0.7354 -> 187.5... -> 188; with
+ * UVT_IO_RAW 0.5 -> 127.5 -> 128. uvt_quantize8(uvt_srgb8_to_linear(k), 0)
+ * is k for every k. */
+unsigned char uvt_quantize8(float v, unsigned flags);
 
 UVT_API_END
 #ifdef __cplusplus

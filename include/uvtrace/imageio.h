@@ -140,14 +140,9 @@ extern "C" {
 #endif
 UVT_API_BEGIN
 
-/* Flags for uvt_image_load / uvt_image_save / uvt_image_decode_pnm. */
-#define UVT_IO_RAW 1u /* data texture: no sRGB decode/encode of integer values */
-
-/* The 8-bit code every 8-bit writer stores for a linear value v: clamped to
- * [0, 1] (NaN gives 0), sRGB-encoded unless flags has UVT_IO_RAW, then
- * clamped again and rounded to nearest.
- * 0.5 -> sRGB 0.7354 -> 187.5... -> 188; with UVT_IO_RAW 0.5 -> 127.5 -> 128. */
-unsigned char uvt_quantize8(float v, unsigned flags);
+/* The flags of uvt_image_load / uvt_image_save / uvt_image_decode_pnm:
+ * 0 or UVT_IO_RAW (a data texture), defined in image.h beside
+ * uvt_quantize8, the 8-bit code every 8-bit writer here stores. */
 
 /* Reads the image file at path into *img (rows top to bottom, 1-4 channels:
  * P5 and Pf give 1, P6 and PF give 3, OpenImageIO files keep their first
