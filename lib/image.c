@@ -193,6 +193,64 @@ uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec
 }
 
 /* ------------------------------------------------------------------------
+ * The textbook sampler (image.h, "THE TEXTBOOK VERSION"): the coordinate
+ * wrapped in uvt_real, scaled and floored in uvt_real, rows by (1 - v) H,
+ * the four-weight blend in float. The integer wrap at the end only keeps
+ * the reads inside the image (the indices are in [0, N] here).
+ */
+
+/* The textbook's wrap of a coordinate onto one period, in uvt_real:
+ * repeat s - floor(s) (which rounds to 1 for a tiny negative s), clamp to
+ * [0, 1], mirror by reflecting s - 2 floor(s / 2) at 1. */
+static uvt_real chapter_wrap(uvt_real s, uvt_wrap wrap)
+{
+    uvt_real t;
+    switch (wrap) {
+    case UVT_WRAP_REPEAT: return s - uvt_floor(s);
+    case UVT_WRAP_MIRROR:
+        t = s - 2 * uvt_floor(s / 2);
+        return t > 1 ? 2 - t : t;
+    default: return s < 0 ? 0 : s > 1 ? 1 : s;
+    }
+}
+
+uvt_color uvt_image_sample_chapter(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv)
+{
+    uvt_real x, y;
+    int W, H, i0, j0, i1, j1, c;
+    const float *t00, *t10, *t01, *t11;
+    float fx, fy, w00, w10, w01, w11, v[4];
+    if (!uvt__image_ok(img)) return UVT_COLOR_MISSING;
+    W = img->width;
+    H = img->height;
+    x = chapter_wrap(uvt__finite_or_zero(uv.x), sampler.wrap_u) * (uvt_real)W;
+    y = (1 - chapter_wrap(uvt__finite_or_zero(uv.y), sampler.wrap_v)) * (uvt_real)H;
+    i0 = (int)uvt_floor(x);
+    j0 = (int)uvt_floor(y);
+    if (!blends(sampler.filter))
+        return uvt__expand(uvt_image_texel(img, uvt__wrap_index(i0, W, sampler.wrap_u),
+                                           uvt__wrap_index(j0, H, sampler.wrap_v)),
+                           img->channels);
+    fx = (float)(x - (uvt_real)i0);
+    fy = (float)(y - (uvt_real)j0);
+    i1 = uvt__wrap_index(i0 + 1, W, sampler.wrap_u);
+    j1 = uvt__wrap_index(j0 + 1, H, sampler.wrap_v);
+    i0 = uvt__wrap_index(i0, W, sampler.wrap_u);
+    j0 = uvt__wrap_index(j0, H, sampler.wrap_v);
+    t00 = uvt_image_texel(img, i0, j0);
+    t10 = uvt_image_texel(img, i1, j0);
+    t01 = uvt_image_texel(img, i0, j1);
+    t11 = uvt_image_texel(img, i1, j1);
+    w00 = (1 - fx) * (1 - fy);
+    w10 = fx * (1 - fy);
+    w01 = (1 - fx) * fy;
+    w11 = fx * fy;
+    for (c = 0; c < img->channels; c++)
+        v[c] = w00 * t00[c] + w10 * t10[c] + w01 * t01[c] + w11 * t11[c];
+    return uvt__expand(v, img->channels);
+}
+
+/* ------------------------------------------------------------------------
  * sRGB (IEC 61966-2-1). Evaluated in double whatever uvt_real is: these are
  * colour values, always float in and out.
  */

@@ -824,6 +824,220 @@ static void test_new_limits(void)
 }
 
 /* ---------------------------------------------------------------------
+ * The textbook sampler, uvt_image_sample_chapter (image.h, "THE TEXTBOOK
+ * VERSION"): its own definitions in binary128 (its rounding error), and
+ * where it agrees with the exact sampler and where it differs. */
+
+/* The textbook's coordinate wrap, exactly. */
+static quad ref_chapter_wrap(quad s, uvt_wrap w)
+{
+    quad t;
+    if (w == UVT_WRAP_REPEAT) return s - floorq(s);
+    if (w == UVT_WRAP_MIRROR) {
+        t = s - 2 * floorq(s / 2);
+        return t > 1 ? 2 - t : t;
+    }
+    return s < 0 ? 0 : s > 1 ? 1 : s;
+}
+
+static qcolor ref_chapter(const uvt_image *img, uvt_sampler s, uvt_real u, uvt_real v)
+{
+    int W = img->width, H = img->height, c;
+    quad x = ref_chapter_wrap(is_finite_q(u) ? (quad)u : 0, s.wrap_u) * W;
+    quad y = (1 - ref_chapter_wrap(is_finite_q(v) ? (quad)v : 0, s.wrap_v)) * H;
+    quad i0 = floorq(x), j0 = floorq(y), fx = x - i0, fy = y - j0;
+    qcolor r, t00, t10, t01, t11;
+    if (s.filter == UVT_FILTER_NEAREST) return ref_texel(img, ref_wrap(i0, W, s.wrap_u), ref_wrap(j0, H, s.wrap_v));
+    t00 = ref_texel(img, ref_wrap(i0, W, s.wrap_u), ref_wrap(j0, H, s.wrap_v));
+    t10 = ref_texel(img, ref_wrap(i0 + 1, W, s.wrap_u), ref_wrap(j0, H, s.wrap_v));
+    t01 = ref_texel(img, ref_wrap(i0, W, s.wrap_u), ref_wrap(j0 + 1, H, s.wrap_v));
+    t11 = ref_texel(img, ref_wrap(i0 + 1, W, s.wrap_u), ref_wrap(j0 + 1, H, s.wrap_v));
+    for (c = 0; c < 4; c++)
+        r.c[c] = (1 - fx) * (1 - fy) * t00.c[c] + fx * (1 - fy) * t10.c[c] + (1 - fx) * fy * t01.c[c] +
+                 fx * fy * t11.c[c];
+    return r;
+}
+
+/* The worked numbers of image.h, on the 2 x 2 gray image 1 2 / 3 4. */
+static void test_chapter_worked(void)
+{
+    uvt_image img;
+    uvt_sampler n = sampler(UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT);
+    uvt_sampler b = sampler(UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT);
+    int k;
+    CHECK_INT(uvt_image_new(&img, 2, 2, 1), UVT_OK);
+    for (k = 0; k < 4; k++) img.data[k] = (float)(k + 1);
+    /* texel centres: x = 1, y = 1 is texel (1, 1) = 4 exactly; the centre
+     * of the top-left texel, x = y = 0.5, the mean of the four */
+    CHECK_NEAR(uvt_image_sample_chapter(&img, b, uvt_v2(UVT_R(0.5), UVT_R(0.5))).r, 4, 0);
+    CHECK_NEAR(uvt_image_sample(&img, b, uvt_v2(UVT_R(0.5), UVT_R(0.5))).r, 2.5, 0);
+    CHECK_NEAR(uvt_image_sample_chapter(&img, b, uvt_v2(UVT_R(0.25), UVT_R(0.75))).r, 2.5, 0);
+    CHECK_NEAR(uvt_image_sample(&img, b, uvt_v2(UVT_R(0.25), UVT_R(0.75))).r, 1, 0);
+    /* rows: v = 0.5 is y = 1, stored row 1 (bottom) here, the top row exact */
+    CHECK_NEAR(uvt_image_sample_chapter(&img, n, uvt_v2(UVT_R(0.25), UVT_R(0.5))).r, 3, 0);
+    CHECK_NEAR(uvt_image_sample(&img, n, uvt_v2(UVT_R(0.25), UVT_R(0.5))).r, 1, 0);
+    /* v = 0: y = H, wrapped to the top row under repeat; bottom under clamp */
+    CHECK_NEAR(uvt_image_sample_chapter(&img, n, uvt_v2(UVT_R(0.25), 0)).r, 1, 0);
+    CHECK_NEAR(uvt_image_sample(&img, n, uvt_v2(UVT_R(0.25), 0)).r, 3, 0);
+    CHECK_NEAR(uvt_image_sample_chapter(&img, sampler(UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP),
+                                        uvt_v2(UVT_R(0.25), 0)).r, 3, 0);
+    /* u = -1e-30: u - floor(u) = 1, x = W, column 0; exact column W - 1 */
+    CHECK_NEAR(uvt_image_sample_chapter(&img, n, uvt_v2(UVT_R(-1e-30), UVT_R(0.75))).r, 1, 0);
+    CHECK_NEAR(uvt_image_sample(&img, n, uvt_v2(UVT_R(-1e-30), UVT_R(0.75))).r, 2, 0);
+    /* v below half an ulp of 1: 1 - v = 1, the top row under repeat */
+    CHECK_NEAR(uvt_image_sample_chapter(&img, n, uvt_v2(UVT_R(0.75), UVT_R(1e-20))).r, 2, 0);
+    CHECK_NEAR(uvt_image_sample(&img, n, uvt_v2(UVT_R(0.75), UVT_R(1e-20))).r, 4, 0);
+    /* degenerate input as uvt_image_sample: NaN is 0, a NULL image magenta */
+    CHECK(same_color(uvt_image_sample_chapter(&img, n, uvt_v2(NAN, NAN)),
+                     uvt_image_sample_chapter(&img, n, uvt_v2(0, 0))));
+    CHECK(same_color(uvt_image_sample_chapter(NULL, b, uvt_v2(0, 0)), UVT_COLOR_MISSING));
+    uvt_image_free(&img);
+}
+
+/* Texel centres and boundaries, every wrap mode, several sizes. */
+static void test_chapter_agreement(void)
+{
+    static const int sizes[][2] = { { 1, 1 }, { 3, 5 }, { 4, 4 }, { 7, 2 }, { 64, 32 } };
+    int z, a, i, r, centre_bad = 0, row_shift_bad = 0, rows_checked = 0;
+    uvt_image img;
+    for (z = 0; z < 5; z++) {
+        int W = sizes[z][0], H = sizes[z][1];
+        CHECK_INT(uvt_image_new(&img, W, H, 1), UVT_OK);
+        for (i = 0; i < W * H; i++) img.data[i] = (float)i;
+        for (a = 0; a < 3; a++) {
+            uvt_sampler n = sampler(UVT_FILTER_NEAREST, wraps[a], wraps[(a + 1) % 3]);
+            /* nearest agrees on every texel centre */
+            for (r = 0; r < H; r++)
+                for (i = 0; i < W; i++) {
+                    uvt_vec2 uv = uvt_v2(((uvt_real)i + UVT_R(0.5)) / (uvt_real)W,
+                                         ((uvt_real)r + UVT_R(0.5)) / (uvt_real)H);
+                    if (!same_color(uvt_image_sample_chapter(&img, n, uv), uvt_image_sample(&img, n, uv)))
+                        centre_bad++;
+                }
+            /* on a row boundary v = r / H (exact for H a power of two) the
+             * textbook reads row r - 1 from the bottom, the exact one row r */
+            if ((H & (H - 1)) == 0)
+                for (r = 1; r < H; r++) {
+                    uvt_vec2 uv = uvt_v2(UVT_R(0.5) / (uvt_real)W, (uvt_real)r / (uvt_real)H);
+                    int got = (int)uvt_image_sample_chapter(&img, n, uv).r / W;   /* stored row */
+                    int exact = (int)uvt_image_sample(&img, n, uv).r / W;
+                    rows_checked++;
+                    if (got != H - r || exact != H - 1 - r) row_shift_bad++;
+                }
+        }
+        uvt_image_free(&img);
+    }
+    CHECK_INT(centre_bad, 0);
+    CHECK(rows_checked > 40);
+    CHECK_INT(row_shift_bad, 0);
+}
+
+/* Random lookups: the textbook against its binary128 definition (its own
+ * rounding), against the exact sampler at the same (u, v) (the half-texel
+ * shift) and at (u + 0.5 / W, v - 0.5 / H) (the shift removed). Returns
+ * the worst of each in *own, *same, *shifted. */
+static void chapter_errors(const uvt_image *img, uvt_wrap w, int n, double lo, double hi, double *own,
+                           double *same, double *shifted)
+{
+    uvt_sampler b = sampler(UVT_FILTER_BILINEAR, w, w);
+    int k;
+    *own = *same = *shifted = 0;
+    for (k = 0; k < n; k++) {
+        uvt_real u = to_real(lo + (hi - lo) * rng_unit()), v = to_real(lo + (hi - lo) * rng_unit());
+        uvt_color c = uvt_image_sample_chapter(img, b, uvt_v2(u, v));
+        qcolor q = ref_sample_xy(img, b, (quad)u * img->width + (quad)0.5, (quad)v * img->height - (quad)0.5, 1);
+        double e = color_diff(c, ref_chapter(img, b, u, v));
+        if (e > *own) *own = e;
+        e = color_diff(c, ref_sample(img, b, u, v));
+        if (e > *same) *same = e;
+        e = color_diff(c, q);
+        if (e > *shifted) *shifted = e;
+    }
+}
+
+static void test_chapter_measured(void)
+{
+    uvt_image img;
+    double own, same, shifted, exact_err = 0;
+    int a, k, bad = 0, total = 0, naive = 0, W;
+    /* a 64 x 48 random RGBA texture, every wrap mode, u, v in [0, 1) */
+    CHECK_INT(uvt_image_new(&img, 64, 48, 4), UVT_OK);
+    fill_distinct(&img);
+    for (a = 0; a < 3; a++) {
+        chapter_errors(&img, wraps[a], 20000, 0, 1, &own, &same, &shifted);
+        /* four float products and three sums of values in [0, 1) */
+        CHECK_NEAR(own / FLT_EPSILON, 0, 8 + 4.0 * 64 * eps / FLT_EPSILON);
+        /* the shift is the whole difference, up to both roundings and
+         * the exact sampler's snap (4 N eps texels) */
+        CHECK_NEAR(shifted / FLT_EPSILON, 0, 16 + 16.0 * 64 * eps / FLT_EPSILON);
+        CHECK(same > 0.05); /* half a texel of a random texture */
+        printf("measured: textbook bilinear (%s, 64x48 random RGBA): vs its binary128 definition %.2f FLT_EPSILON, "
+               "vs the exact sampler at the same (u, v) %.3f, at (u + 0.5/W, v - 0.5/H) %.2f FLT_EPSILON\n",
+               wrap_name[a], own / FLT_EPSILON, same, shifted / FLT_EPSILON);
+    }
+    uvt_image_free(&img);
+    /* a large texture: 65535 x 2 and 2 x 65535, alternating 0 and 1, so an
+     * error in the fraction is an error in the colour (65535, not 65536:
+     * s 65536 is exact in float, s 65535 is not) */
+    for (k = 0; k < 2; k++) {
+        int w = k ? 2 : 65535, h = k ? 65535 : 2, i;
+        uvt_sampler b = sampler(UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT);
+        CHECK_INT(uvt_image_new(&img, w, h, 1), UVT_OK);
+        for (i = 0; i < w * h; i++) img.data[i] = (float)((i % w + i / w) & 1);
+        chapter_errors(&img, UVT_WRAP_REPEAT, 20000, 0, 1, &own, &same, &shifted);
+        for (i = 0; i < 20000; i++) {
+            uvt_real u = to_real(rng_unit()), v = to_real(rng_unit());
+            double e = color_diff(uvt_image_sample(&img, b, uvt_v2(u, v)), ref_sample(&img, b, u, v));
+            if (e > exact_err) exact_err = e;
+        }
+        /* the fraction rounded in uvt_real: about N eps / 2 texels */
+        CHECK_NEAR(own, 0, 65536.0 * eps + 8 * FLT_EPSILON);
+        CHECK_NEAR(exact_err, 0, bilinear_tol(&img));
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+        CHECK(own > 100 * FLT_EPSILON); /* the hazard is real in float */
+#endif
+        printf("measured: textbook bilinear on a %dx%d 0/1 texture: %.3g (%.0f FLT_EPSILON) against its binary128 "
+               "definition; the exact sampler %.2f FLT_EPSILON\n",
+               w, h, own, own / FLT_EPSILON, exact_err / FLT_EPSILON);
+        uvt_image_free(&img);
+    }
+    /* nearest at the rounded texel boundaries k / W, W <= 300 (clamp): the
+     * textbook floor(fl(u W)) against floor of the exact product */
+    for (W = 1; W <= 300; W++) {
+        uvt_sampler n = sampler(UVT_FILTER_NEAREST, UVT_WRAP_CLAMP, UVT_WRAP_CLAMP);
+        CHECK_INT(uvt_image_new(&img, W, 1, 1), UVT_OK);
+        for (k = 0; k < W; k++) img.data[k] = (float)k;
+        for (k = 0; k < W; k++) {
+            uvt_real u = (uvt_real)k / (uvt_real)W;
+            int want = floor_ref(u, W), got = (int)uvt_image_sample_chapter(&img, n, uvt_v2(u, UVT_R(0.5))).r;
+            if (want > W - 1) want = W - 1;
+            total++;
+            if (got != want) naive++;
+            if ((int)ref_chapter(&img, n, u, UVT_R(0.5)).c[0] != want) bad++; /* the definition is right */
+        }
+        uvt_image_free(&img);
+    }
+    CHECK_INT(bad, 0);
+    printf("measured: textbook nearest at texel boundaries k/W, W <= 300: %d of %d read the next texel\n", naive,
+           total);
+    /* a constant texture: the four-weight blend is inexact, the lerps exact */
+    CHECK_INT(uvt_image_new(&img, 7, 5, 1), UVT_OK);
+    for (k = 0; k < 35; k++) img.data[k] = 0.7f;
+    bad = naive = 0;
+    for (k = 0; k < 20000; k++) {
+        uvt_vec2 uv = uvt_v2(to_real(rng_unit() * 4 - 2), to_real(rng_unit() * 4 - 2));
+        uvt_sampler b = sampler(UVT_FILTER_BILINEAR, wraps[k % 3], wraps[(k / 3) % 3]);
+        if (uvt_image_sample_chapter(&img, b, uv).r != 0.7f) naive++;
+        if (uvt_image_sample(&img, b, uv).r != 0.7f) bad++;
+    }
+    CHECK_INT(bad, 0);
+    CHECK(naive > 0);
+    printf("measured: constant texture 0.7: textbook blend inexact in %.1f%% of 20000 lookups, exact sampler in %d\n",
+           100.0 * naive / 20000, bad);
+    uvt_image_free(&img);
+}
+
+/* ---------------------------------------------------------------------
  * sRGB. */
 
 /* Exact decimal constants in binary128 (ISO C has no quad literals). */
@@ -915,5 +1129,8 @@ int main(void)
     test_channels();
     test_new_limits();
     test_srgb();
+    test_chapter_worked();
+    test_chapter_agreement();
+    test_chapter_measured();
     return check_done();
 }

@@ -227,6 +227,54 @@ uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 u
  * way. */
 uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec2 xy);
 
+/* THE TEXTBOOK VERSION, for teaching and comparison (as uvt_sphere_uv_chapter
+ * is for the sphere map). The chapter indexes the image with (u, v)
+ * directly, In[u][v], for u, v in [0, 1]. Read literally on a W x H image
+ * stored top to bottom, with the usual four-weight blend for bilinear:
+ *   wrap      s = u - floor(u) (repeat), u clamped to [0, 1] (clamp),
+ *             t = u - 2 floor(u / 2) then 2 - t if t > 1 (mirror); the
+ *             same for v; in uvt_real;
+ *   position  x = s W, y = (1 - t) H (stored rows, from the top), in
+ *             uvt_real;
+ *   nearest   texel (floor(x), floor(y));
+ *   bilinear  i0 = floor(x), fx = x - i0, the same for y, and
+ *             (1-fx)(1-fy) T(i0, j0) + fx (1-fy) T(i0+1, j0)
+ *               + (1-fx) fy T(i0, j0+1) + fx fy T(i0+1, j0+1), in float.
+ * The integer indices (0 .. N here) are then wrapped by the sampler's mode,
+ * so no read leaves the image; non-finite u or v is 0, an invalid image
+ * UVT_COLOR_MISSING, as for uvt_image_sample. Where the two differ, with
+ * worked numbers (2 x 2 gray image stored 1 2 / 3 4, repeat unless said):
+ *   - Texel centres. The textbook blend puts texel i at x = i, its corner;
+ *     the exact one at i + 0.5, its centre. So bilinear (0.5, 0.5) is 4
+ *     here, 2.5 exact; at the top-left texel's centre (0.25, 0.75) it is
+ *     2.5, the mean of all four, where the exact one gives 1. Inside
+ *     [0, 1] the textbook image is the exact one moved by half a texel:
+ *     textbook(u, v) = exact(u + 0.5 / W, v - 0.5 / H), up to rounding.
+ *     Nearest agrees on every texel centre.
+ *   - Rows from the bottom. Flipping the coordinate, (1 - v) H, closes a
+ *     row's interval at its top, not at its bottom: nearest at v = 0.5 is
+ *     the bottom row here, the top row exact (the row of v = r / H is row
+ *     r - 1 from the bottom, not r). And v = 0 gives y = H, which repeat
+ *     wraps to the TOP row; the exact one reads the bottom row.
+ *   - Wrap, and rounding near 1.0. s = u - floor(u) is 1.0 for a tiny
+ *     negative u (u = -1e-30: x = W, column 0 under repeat where the exact
+ *     one gives W - 1), and 1 - v is 1.0 for v below half an ulp of 1
+ *     (1e-20 in double, 1e-8 in float), so under repeat such a v reads
+ *     the top row. floor(x) of a product that rounded up onto an integer
+ *     reads the next texel (the exact sampler corrects it).
+ *   - Large textures in float. x = s W and 1 - v are rounded in float: on
+ *     an axis of N texels each rounding moves the fraction by up to
+ *     N FLT_EPSILON / 4 texels, so on a texture of alternating 0 and 1 the
+ *     colour is off by as much: measured 1.9e-3 along a row of 65535
+ *     texels, 3.8e-3 up a column of 65535 (two roundings), where the exact
+ *     sampler, which forms the position in double, is within 1.1
+ *     FLT_EPSILON. In the double build both are within about 1 FLT_EPSILON.
+ *   - The four-weight blend returns a constant texture inexactly (0.7 came
+ *     back changed in 22 % of lookups in the float build, 30 % in double);
+ *     the exact lerps never. More figures: docs/NUMERICS.md, "Sampling the
+ *     texture", and make bench. */
+uvt_color uvt_image_sample_chapter(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv);
+
 /* Texel (x, y) as a colour, channels expanded:
  *   1 channel  g       -> (g, g, g, 1)
  *   2 channels g, a    -> (g, g, g, a)

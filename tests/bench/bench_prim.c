@@ -7,7 +7,9 @@
  *   quad            bilinear patch      vs  two watertight triangles
  *   inverse bilin.  textbook (|k2| < 1e-3 switch, written here) vs library
  *   sphere (u, v)   chapter acos        vs  atan2 (well-conditioned)
- *   sampling        nearest             vs  bilinear
+ *   sampling        nearest             vs  bilinear, each also as the
+ *                   textbook version (uvt_image_sample_chapter), measured
+ *                   against the exact sampler's definition
  *
  * For each variant and input set: median ns per call over bench_reps()
  * timed repetitions after a warm-up (min and max shown), and the error
@@ -949,21 +951,18 @@ static void bench_sphere_uv(size_t n)
 static uvt_image tex;
 static uvt_sampler samp_near, samp_bil;
 
-static void k_samp_near(const void *in_, size_t n)
-{
-    const uvt_vec2 *in = (const uvt_vec2 *)in_;
-    double acc = 0;
-    size_t i;
-    for (i = 0; i < n; i++) acc += (double)uvt_image_sample(&tex, samp_near, in[i]).g;
-    bench_sink += acc;
-}
+/* One kernel for the four samplers: the function and the sampler of the
+ * variant being timed (an indirect call, predicted; the library's calls are
+ * not inlined into this program either way). */
+static uvt_color (*samp_fn)(const uvt_image *, uvt_sampler, uvt_vec2);
+static uvt_sampler samp_cur;
 
-static void k_samp_bil(const void *in_, size_t n)
+static void k_samp(const void *in_, size_t n)
 {
     const uvt_vec2 *in = (const uvt_vec2 *)in_;
     double acc = 0;
     size_t i;
-    for (i = 0; i < n; i++) acc += (double)uvt_image_sample(&tex, samp_bil, in[i]).g;
+    for (i = 0; i < n; i++) acc += (double)samp_fn(&tex, samp_cur, in[i]).g;
     bench_sink += acc;
 }
 
@@ -989,11 +988,12 @@ static void samp_snap(Q *i0, Q *f, int n)
     else if (*f >= 1 - tau) *i0 += 1, *f = 0;
 }
 
-static Q samp_reference(int bil, uvt_vec2 uv, int ch, long *ix)
+static Q samp_reference(int bil, uvt_vec2 uv, Q dx, Q dy, int ch, long *ix)
 {
     /* Without wrapping first: u W and v H are exact in binary128 for
-     * |u|, |v| up to 1e4, and the integer indices are wrapped afterwards. */
-    Q x = (Q)uv.x * tex.width, y = (Q)uv.y * tex.height;
+     * |u|, |v| up to 1e4, and the integer indices are wrapped afterwards.
+     * (dx, dy) moves the point by that many texels, exactly. */
+    Q x = (Q)uv.x * tex.width + dx, y = (Q)uv.y * tex.height + dy;
     if (!bil) {
         long i = (long)floorq(x), r = (long)floorq(y);
         *ix = (tex.height - 1 - ((r % tex.height) + tex.height) % tex.height) * tex.width +
@@ -1062,19 +1062,29 @@ static void bench_sampling(size_t n)
     e.v = malloc(n * sizeof *e.v);
     for (set = 0; set < 2; set++) {
         samp_generate(set, c, n, 0x5a3 + (uint64_t)set);
-        for (var = 0; var < 2; var++) {
+        for (var = 0; var < 5; var++) {
+            /* 0, 1: the exact sampler; 2, 3: the textbook one against the
+             * same definition (what changes for a user who swaps them); 4:
+             * the textbook bilinear against the definition moved by its
+             * half texel (x + 0.5, y - 0.5), which leaves its rounding */
+            static const char *vname[5] = { "nearest", "bilinear", "nearest (textbook)", "bilinear (textbook)",
+                                            "textbook bil. moved" };
+            int bil = var == 1 || var >= 3, chapter = var >= 2;
+            Q dx = var == 4 ? (Q)0.5 : 0, dy = var == 4 ? -(Q)0.5 : 0;
             result r;
             memset(&r, 0, sizeof r);
             r.prim = "sampling";
-            r.variant = var ? "bilinear" : "nearest";
+            r.variant = vname[var];
             r.inputs = set_name[set];
             r.unit = "float eps";
             r.n = n;
             bench_progress("sampling %s, %s inputs", r.variant, r.inputs);
-            r.ns = time_kernel(var ? k_samp_bil : k_samp_near, c, n);
+            samp_fn = chapter ? uvt_image_sample_chapter : uvt_image_sample;
+            samp_cur = bil ? samp_bil : samp_near;
+            r.ns = time_kernel(k_samp, c, n);
             e.n = 0;
             for (i = 0; i < n; i++) {
-                uvt_color col = uvt_image_sample(&tex, var ? samp_bil : samp_near, c[i]);
+                uvt_color col = samp_fn(&tex, samp_cur, c[i]);
                 float got[3];
                 double err = 0;
                 int ch;
@@ -1082,7 +1092,7 @@ static void bench_sampling(size_t n)
                 got[0] = col.r, got[1] = col.g, got[2] = col.b;
                 if (isnan(col.r) || isnan(col.g) || isnan(col.b)) { r.nans++; continue; }
                 for (ch = 0; ch < 3; ch++) {
-                    double d = fabs((double)((Q)got[ch] - samp_reference(var, c[i], ch, &ix)));
+                    double d = fabs((double)((Q)got[ch] - samp_reference(bil, c[i], dx, dy, ch, &ix)));
                     if (d > err) err = d;
                 }
                 if (err > 1.0 / 1024) r.wrong++; /* a visibly different colour */

@@ -146,6 +146,9 @@ OPFUNC = {
     ("sphere uv", "chapter acos"): "uvt_sphere_uv_chapter",
     ("sampling", "nearest"): "uvt_image_sample",
     ("sampling", "bilinear"): "uvt_image_sample",
+    ("sampling", "nearest (textbook)"): "uvt_image_sample_chapter",
+    ("sampling", "bilinear (textbook)"): "uvt_image_sample_chapter",
+    ("sampling", "textbook bil. moved"): "uvt_image_sample_chapter",
 }
 dis = {p: disassemble(os.path.join(out_dir, p, "bench_prim")) for p in ("double", "float")}
 
@@ -465,6 +468,32 @@ for prec in ("double", "float"):
 w("")
 w("(For quads the 'textbook' column is the two-triangle split: its error is the distance between the two "
   "triangles and the true bilinear patch, an approximation error rather than rounding.)")
+w("")
+
+# the textbook sampler (uvt_image_sample_chapter) against the exact one
+w("### Texture sampling: the textbook version against the exact one")
+w("")
+w("| precision | inputs | filter | exact: ns, err max, wrong | textbook: ns, err max, wrong | "
+  "textbook moved by half a texel: err max |")
+w("|---|---|---|---|---|--:|")
+for prec in ("double", "float"):
+    for s_ in ("random", "edges/far"):
+        for flt in ("nearest", "bilinear"):
+            row = lambda v: next((r for r in prim if (r["precision"], r["primitive"], r["variant"], r["inputs"]) ==
+                                  (prec, "sampling", v, s_)), None)
+            ra, rb, rm = row(flt), row(flt + " (textbook)"), row("textbook bil. moved")
+            if not ra or not rb:
+                continue
+            w("| %s | %s | %s | %s, %s, %s | %s, %s, %s | %s |" %
+              (prec, s_, flt, f(ra["ns_median"]), f(ra["err_max"]), ra["wrong"], f(rb["ns_median"]),
+               f(rb["err_max"]), rb["wrong"], f(rm["err_max"]) if rm and flt == "bilinear" else "-"))
+w("")
+w("(Errors in float epsilons against binary128 of the exact sampler's definition, 512 x 512 RGB, repeat; "
+  "wrong = a channel off by more than 1/1024. The textbook bilinear puts texel i at x = i instead of i + 0.5, "
+  "half a texel away, so every lookup differs; moved back by that half texel, what is left is its rounding: "
+  "x = u W and (1 - v) H in uvt_real. The textbook nearest differs at texel boundaries (rows closed at the "
+  "top, floor of a product rounded onto an integer) and, in float, where 1 - v rounds. include/uvtrace/image.h, "
+  "\"THE TEXTBOOK VERSION\".)")
 w("")
 
 # ---- the limit
