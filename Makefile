@@ -131,7 +131,7 @@ EXAMPLE_BIN := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRC))
 HEADERS := include/uvtrace.h $(wildcard include/uvtrace/*.h)
 
 .PHONY: all lib cli examples test test-one test-cli test-preview test-valgrind check-headers check-make check-layout install uninstall \
-        test-install run deps bench fuzz clean help textures tables
+        test-install run deps bench fuzz clean help textures tables test-examples
 .DEFAULT_GOAL := all
 
 all: lib cli examples $(B)/tools/make_textures
@@ -220,6 +220,7 @@ test:
 	@$(MAKE) --no-print-directory test-one REAL=float
 	@$(MAKE) --no-print-directory check-headers
 	@$(MAKE) --no-print-directory test-cli
+	@$(MAKE) --no-print-directory test-examples
 	@$(MAKE) --no-print-directory test-preview
 	@$(MAKE) --no-print-directory test-install
 	@$(MAKE) --no-print-directory check-make
@@ -236,6 +237,11 @@ test-cli: $(CLI)
 	@tests/cli/run.sh $(CLI) | tee -a build/results.txt
 	@tests/cli/tiles.sh $(CLI) | tee -a build/results.txt
 	@tests/cli/explain.sh $(CLI) | tee -a build/results.txt
+
+# Runs every example program; texture_sample's output is checked.
+test-examples: $(EXAMPLE_BIN)
+	@echo "== the example programs"
+	@tests/examples-test.sh $(B)/examples | tee -a build/results.txt
 
 test-preview: $(CLI)
 	@echo "== preview window (GLFW) tests"
@@ -359,6 +365,7 @@ help:
 	@echo "make test-install install both precisions into a temporary DESTDIR, build against them, uninstall"
 	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
 	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
+	@echo "make test-examples  run the programs of examples/, check texture_sample's numbers"
 	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
 	@echo "make tables       rewrite lib/srgb8_table.h and lib/ewa_table.h from binary128"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
