@@ -53,6 +53,14 @@ int main(void)
         { 0.3, 0.1, "near the bottom: bilinear reaches across the wrap to the top row" },
     };
     static const double us[4] = { -0.125, 1.125, 1.625, -1.875 };
+    /* part 3: the textbook sampler at (u, v), the exact one at (u + du, v + dv) */
+    static const struct { uvt_filter f; double u, v, du, dv; const char *why; } cmp[] = {
+        { UVT_FILTER_BILINEAR, 0.5, 0.5, 0, 0, "texel i sits at x = i, not i + 0.5" },
+        { UVT_FILTER_BILINEAR, 0.375, 0.5, 0.5 / W, -0.5 / H, "half a texel over, the same" },
+        { UVT_FILTER_NEAREST, 0.3, 0.5, 0, 0, "(1 - v) H closes rows at the top" },
+        { UVT_FILTER_NEAREST, 0.125, 0, 0, 0, "v = 0: y = H wraps to the top row" },
+        { UVT_FILTER_NEAREST, -1e-30, 0.75, 0, 0, "u - floor(u) rounds to 1" },
+    };
     uvt_image img;
     int i, j, w;
 
@@ -91,21 +99,14 @@ int main(void)
     printf("\n");
 
     printf("3. the textbook sampler against the exact one (repeat)\n");
-    printf("   bilinear (0.5, 0.5):   textbook %g, exact %g (texel i sits at x = i, not i + 0.5)\n",
-           (double)at_textbook(&img, UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, 0.5, 0.5),
-           (double)at(&img, UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, 0.5, 0.5));
-    printf("   bilinear (0.375, 0.5): textbook %g, exact at (0.5, 0.25) %g (half a texel over, the same)\n",
-           (double)at_textbook(&img, UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, 0.375, 0.5),
-           (double)at(&img, UVT_FILTER_BILINEAR, UVT_WRAP_REPEAT, 0.5, 0.25));
-    printf("   nearest (0.3, 0.5):    textbook %g, exact %g ((1 - v) H closes rows at the top)\n",
-           (double)at_textbook(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, 0.3, 0.5),
-           (double)at(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, 0.3, 0.5));
-    printf("   nearest (0.125, 0):    textbook %g, exact %g (v = 0: y = H wraps to the top row)\n",
-           (double)at_textbook(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, 0.125, 0.0),
-           (double)at(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, 0.125, 0.0));
-    printf("   nearest (-1e-30, 0.75): textbook %g, exact %g (u - floor(u) rounds to 1)\n",
-           (double)at_textbook(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, -1e-30, 0.75),
-           (double)at(&img, UVT_FILTER_NEAREST, UVT_WRAP_REPEAT, -1e-30, 0.75));
+    for (i = 0; i < (int)(sizeof cmp / sizeof cmp[0]); i++) {
+        float tb = at_textbook(&img, cmp[i].f, UVT_WRAP_REPEAT, cmp[i].u, cmp[i].v);
+        float ex = at(&img, cmp[i].f, UVT_WRAP_REPEAT, cmp[i].u + cmp[i].du, cmp[i].v + cmp[i].dv);
+        printf("   %-8s (%g, %g): textbook %g, exact", cmp[i].f == UVT_FILTER_NEAREST ? "nearest" : "bilinear",
+               cmp[i].u, cmp[i].v, (double)tb);
+        if (cmp[i].du != 0 || cmp[i].dv != 0) printf(" at (%g, %g)", cmp[i].u + cmp[i].du, cmp[i].v + cmp[i].dv);
+        printf(" %g (%s)\n", (double)ex, cmp[i].why);
+    }
     uvt_image_free(&img);
     return 0;
 }
