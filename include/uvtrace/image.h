@@ -86,10 +86,9 @@
  * above for every finite input. The bilinear coordinates u W - 0.5 and
  * v H - 0.5 are formed in double in both builds (in float they would lose
  * the low bits of a small v or u), so the float build's bilinear error
- * against binary128 is that of its float lerps: 1.1 FLT_EPSILON at most
- * measured (tests/bench/bench_prim.c, 200000 lookups; the float build's
- * old y = (1 - v) H in float: 1660). Every index is wrapped last, as an
- * integer, so no input reads outside the image.
+ * against binary128 is that of its float lerps, about an ulp. Every index
+ * is wrapped last, as an integer, so no input reads outside the image.
+ * Measured: docs/NUMERICS.md, section "Sampling the texture".
  *
  * DEGENERATE INPUT, defined and tested:
  *   - a non-finite u or v (NaN, +inf, -inf) is treated as 0 before wrapping.
@@ -264,15 +263,12 @@ uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec
  *     reads the next texel (the exact sampler corrects it).
  *   - Large textures in float. x = s W and 1 - v are rounded in float: on
  *     an axis of N texels each rounding moves the fraction by up to
- *     N FLT_EPSILON / 4 texels, so on a texture of alternating 0 and 1 the
- *     colour is off by as much: measured 1.9e-3 along a row of 65535
- *     texels, 3.8e-3 up a column of 65535 (two roundings), where the exact
- *     sampler, which forms the position in double, is within 1.1
- *     FLT_EPSILON. In the double build both are within about 1 FLT_EPSILON.
- *   - The four-weight blend returns a constant texture inexactly (0.7 came
- *     back changed in 22 % of lookups in the float build, 30 % in double);
- *     the exact lerps never. More figures: docs/NUMERICS.md, "Sampling the
- *     texture", and make bench. */
+ *     N FLT_EPSILON / 4 texels (2e-3 for N = 65535), and a lookup between
+ *     a 0 and a 1 texel is off by as much; the exact sampler forms the
+ *     position in double.
+ *   - The four-weight blend returns a constant texture inexactly; the
+ *     exact lerps never do.
+ * Measured: docs/NUMERICS.md, section "Sampling the texture"; make bench. */
 uvt_color uvt_image_sample_chapter(const uvt_image *img, uvt_sampler sampler, uvt_vec2 uv);
 
 /* Texel (x, y) as a colour, channels expanded:

@@ -91,8 +91,8 @@ typedef struct uvt_quad {
  * COLLAPSED EDGES. f has a root wherever the ruling E(u) vanishes. With
  * p3 = p0 that root is u = 0 and a = 0 exactly; with p2 = p1 it is u = 1,
  * a + b + c = 0 only up to rounding, and a hit near that edge has two
- * nearly equal roots: it kept only about half its digits (residual up to
- * 195 eps x cond in double, 445 far from the origin). So the shorter end
+ * nearly equal roots: it kept only about half its digits (docs/NUMERICS.md,
+ * "Bilinear patches"). So the shorter end
  * ruling always goes to u = 0: when |p2 - p1| < |p3 - p0| the patch is
  * traced as P(1 - a', b) (corners p1 p0 p3 p2), alpha = 1 - a', the normal
  * negated back. Every collapse position (p0 = p1, p1 = p2, p2 = p3,
@@ -109,18 +109,14 @@ typedef struct uvt_quad {
  *   D, ray (-1, 0.25, 0.3) + t (1, 0, 0): z(a, 0.25) = 0.25 + 0.5 a = 0.3 at
  *      a = 0.1, so t = 1.1, (alpha, beta) = (0.1, 0.25).
  *
- * ACCURACY (tests/test_quad.c, against a binary128 reference, random rays at
- * planar, nearly planar (a corner lifted by 1e-6), saddle, skewed and
- * collapsed-edge patches (each of the four edges, planar and curved, also
- * far from the origin; hits up to the collapsed edge), at scales 1e-2 to 1e2 and far from the origin):
- * t, alpha, beta and the normal within 1.2 eps x cond and the point within
- * 1.8 eps x cond of P(alpha, beta), where eps = UVT_REAL_EPSILON and cond =
- * (distance + size) / (size |cos incidence|), times |J| size / |dP/da x dP/db|
- * for (alpha, beta); no wrong hit/miss decision away from the edges. The
+ * ACCURACY: t, alpha, beta and the normal within about eps x cond of a
+ * binary128 reference (eps = UVT_REAL_EPSILON, cond = (distance + size) /
+ * (size |cos incidence|)), the point within about 2 eps x cond of
+ * P(alpha, beta), and no wrong hit/miss decision away from the edges, on
+ * planar, nearly planar, saddle, skewed and collapsed-edge patches. The
  * textbook roots (-b +- sqrt(b^2 - 4ac)) / 2c miss every hit on
- * parallelograms and trapezoids (c = 0), and on the square with a corner
- * lifted by 1e-6 got 3.6% of the hit/miss decisions wrong in float, alpha off
- * by up to 0.98 (in double: none wrong, but alpha off by 2e-7, 1e9 eps).
+ * parallelograms and trapezoids (c = 0). Measured: docs/NUMERICS.md,
+ * section "Bilinear patches".
  */
 bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit *hit);
 
@@ -190,7 +186,7 @@ uvt_vec3 uvt_quad_point(uvt_quad q, uvt_real alpha, uvt_real beta);
  * sqrt(k1^2 - 4 k0 k2)) / 2, alpha = k0 / q and q / k2), which for k2 = 0
  * reduce to alpha = -k0 / k1, Cramer's rule: there is NO "|k2| small, treat
  * it as linear" switch, whose fixed threshold is not scale-invariant (at a
- * quad size of 0.01 such a switch erred by more than 1e-2 for 72% of the
+ * quad size of 0.01 such a switch erred by more than 1e-2 for most of the
  * points of the test's general convex quads). beta follows by projecting
  * h - alpha e1 on w = e3 + alpha g. Of the (up to two) solutions the one
  * nearest to [0,1]^2 (max-norm distance; 0 inside) is returned; for a convex
@@ -226,11 +222,9 @@ uvt_vec3 uvt_quad_point(uvt_quad q, uvt_real alpha, uvt_real beta);
  * exact preimage of the given (rounded) inputs, cond = |J|_F (|e1| + |e3|) /
  * |det J| (up to ~50 on strongly skewed quads: 1.2e-6 in float). In the
  * float build a final Newton step on P(alpha, beta) = p, with the residual
- * evaluated in double, removes the factor cond. Measured at scales 1e-2 to
- * 1e2, at the origin and offset by 300 sizes or by (1000, 1000), on
- * parallelograms, general convex, nearly parallelogram and strongly skewed
- * quads, the worst |error| is 5.96e-8 in float (0.50 eps: correctly
- * rounded) and 1.9e-15 in double (8.6 eps; 0.87 eps x cond). */
+ * evaluated in double, removes the factor cond: the float result is
+ * correctly rounded. Measured: docs/NUMERICS.md, section "Bilinear
+ * patches". */
 bool uvt_bilinear_inverse(const uvt_vec2 corner[4], uvt_vec2 p, uvt_vec2 *ab);
 
 /* Inverse bilinear of a point on (or near) a 3D quad: drops the coordinate
