@@ -891,6 +891,12 @@ static void test_chapter_worked(void)
     CHECK(same_color(uvt_image_sample_chapter(&img, n, uvt_v2(NAN, NAN)),
                      uvt_image_sample_chapter(&img, n, uvt_v2(0, 0))));
     CHECK(same_color(uvt_image_sample_chapter(NULL, b, uvt_v2(0, 0)), UVT_COLOR_MISSING));
+    CHECK(same_color(uvt_image_sample_chapter(&img, sampler(UVT_FILTER_EWA, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                              uvt_v2(UVT_R(0.3), UVT_R(0.6))),
+                     uvt_image_sample_chapter(&img, b, uvt_v2(UVT_R(0.3), UVT_R(0.6)))));
+    CHECK(same_color(uvt_image_sample_chapter(&img, sampler((uvt_filter)7, UVT_WRAP_REPEAT, UVT_WRAP_REPEAT),
+                                              uvt_v2(UVT_R(0.3), UVT_R(0.6))),
+                     uvt_image_sample_chapter(&img, n, uvt_v2(UVT_R(0.3), UVT_R(0.6)))));
     uvt_image_free(&img);
 }
 

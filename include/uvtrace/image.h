@@ -227,9 +227,10 @@ uvt_color uvt_image_sample(const uvt_image *img, uvt_sampler sampler, uvt_vec2 u
 uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec2 xy);
 
 /* THE TEXTBOOK VERSION, for teaching and comparison (as uvt_sphere_uv_chapter
- * is for the sphere map). The chapter indexes the image with (u, v)
- * directly, In[u][v], for u, v in [0, 1]. Read literally on a W x H image
- * stored top to bottom, with the usual four-weight blend for bilinear:
+ * is for the sphere map). The chapter says only that (u, v) in [0, 1]
+ * index the texture, In[u][v]. This is that sentence taken literally on a
+ * W x H image stored top to bottom, as most texts then write it, and for
+ * bilinear the weights as four products (those of quad.h's P(a, b)):
  *   wrap      s = u - floor(u) (repeat), u clamped to [0, 1] (clamp),
  *             t = u - 2 floor(u / 2) then 2 - t if t > 1 (mirror); the
  *             same for v; in uvt_real;
@@ -240,8 +241,9 @@ uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec
  *             (1-fx)(1-fy) T(i0, j0) + fx (1-fy) T(i0+1, j0)
  *               + (1-fx) fy T(i0, j0+1) + fx fy T(i0+1, j0+1), in float.
  * The integer indices (0 .. N here) are then wrapped by the sampler's mode,
- * so no read leaves the image; non-finite u or v is 0, an invalid image
- * UVT_COLOR_MISSING, as for uvt_image_sample. Where the two differ, with
+ * so no read leaves the image; as for uvt_image_sample, non-finite u or v
+ * is 0, an invalid image gives UVT_COLOR_MISSING, TRILINEAR and EWA sample
+ * as BILINEAR and any other filter as NEAREST. Where the two differ, with
  * worked numbers (2 x 2 gray image stored 1 2 / 3 4, repeat unless said):
  *   - Texel centres. The textbook blend puts texel i at x = i, its corner;
  *     the exact one at i + 0.5, its centre. So bilinear (0.5, 0.5) is 4
@@ -257,9 +259,9 @@ uvt_color uvt_image_sample_px(const uvt_image *img, uvt_sampler sampler, uvt_vec
  *     wraps to the TOP row; the exact one reads the bottom row.
  *   - Wrap, and rounding near 1.0. s = u - floor(u) is 1.0 for a tiny
  *     negative u (u = -1e-30: x = W, column 0 under repeat where the exact
- *     one gives W - 1), and 1 - v is 1.0 for v below half an ulp of 1
- *     (1e-20 in double, 1e-8 in float), so under repeat such a v reads
- *     the top row. floor(x) of a product that rounded up onto an integer
+ *     one gives W - 1), and 1 - v is 1.0 for 0 < v <= 2^-54 = 5.6e-17 in
+ *     double, 2^-25 = 3.0e-8 in float (v = 1e-20; in float v = 1e-8 too),
+ *     so under repeat such a v reads the top row. floor(x) of a product that rounded up onto an integer
  *     reads the next texel (the exact sampler corrects it).
  *   - Large textures in float. x = s W and 1 - v are rounded in float: on
  *     an axis of N texels each rounding moves the fraction by up to
