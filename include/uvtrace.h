@@ -5,14 +5,14 @@
  * (u, v) and from (u, v) to a colour. The headers follow the flow of data:
  *
  *   pixel -> ray -> hit -> (u, v) -> texel -> colour
- *            ray.h  sphere.h        image.h
+ *   camera.h ray.h  sphere.h        image.h
  *                   triangle.h      (sampling)
- *                   quad.h
+ *                   quad.h, mesh.h
  *
  * plus mip.h (MIP pyramids, trilinear and EWA lookups over a footprint),
  * warp.h (the chapter's inverse-mapping image warp), imageio.h (image
  * files), and for whole scenes scene.h (what a scene holds, and its file
- * format), obj.h (OBJ meshes), render.h (camera, BVH, shading, AOVs) and
+ * format), obj.h (OBJ meshes), render.h (BVH, shading, AOVs) and
  * footprint.h (how much texture a pixel covers, for filtered lookups).
  *
  * CONVENTIONS - stated here once, and tested in tests/test_conventions.c.
@@ -66,9 +66,11 @@
 #include "uvtrace/base.h"
 #include "uvtrace/vec.h"
 #include "uvtrace/ray.h"
+#include "uvtrace/camera.h"
 #include "uvtrace/sphere.h"
 #include "uvtrace/triangle.h"
 #include "uvtrace/quad.h"
+#include "uvtrace/mesh.h"
 #include "uvtrace/image.h"
 #include "uvtrace/mip.h"
 #include "uvtrace/warp.h"

@@ -2,12 +2,11 @@
  * the first step of the pipeline (pixel -> ray), and the ray's
  * differentials (how its direction changes from one pixel to the next). The
  * formulas, worked numbers and the fallbacks for degenerate cameras are
- * documented at the top of uvtrace/render.h and above
- * uvt_camera_ray_differential in uvtrace/scene.h. */
-#include "uvtrace/scene.h"
+ * documented in uvtrace/camera.h. */
+#include "uvtrace/camera.h"
 
 /* The camera's orthonormal frame and image-plane half sizes, with the
- * fallbacks of render.h applied. */
+ * fallbacks of camera.h applied. */
 typedef struct camera_frame {
     uvt_vec3 w, right, up;
     uvt_real half_w, half_h;

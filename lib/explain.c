@@ -33,7 +33,7 @@ void uvt_explain_free(uvt_explain *out)
     memset(out, 0, sizeof *out);
 }
 
-/* The camera's terms, as render.h writes the formula (camera.c computes
+/* The camera's terms, as camera.h writes the formula (camera.c computes
  * the same, with the same fallbacks). */
 static void camera_terms(const uvt_camera *cam, uvt_explain *e)
 {

@@ -15,8 +15,6 @@ static uvt_real saturate(uvt_real x, uvt_real m)
 
 static uvt_vec2 saturate2(uvt_vec2 a, uvt_real m) { return uvt_v2(saturate(a.x, m), saturate(a.y, m)); }
 
-static bool finite_real(uvt_real x) { return x - x == 0; }
-
 bool uvt_footprint_dp(const uvt_ray_differential *rd, const uvt_hit *hit, uvt_vec3 *dpdx,
                       uvt_vec3 *dpdy)
 {
@@ -28,7 +26,7 @@ bool uvt_footprint_dp(const uvt_ray_differential *rd, const uvt_hit *hit, uvt_ve
     if (!uvt_v3_is_finite(rd->ray.origin) || !uvt_v3_is_finite(rd->ray.dir) ||
         !uvt_v3_is_finite(rd->dorigin_dx) || !uvt_v3_is_finite(rd->dorigin_dy) ||
         !uvt_v3_is_finite(rd->ddir_dx) || !uvt_v3_is_finite(rd->ddir_dy) ||
-        !finite_real(hit->t) || !uvt_v3_is_finite(hit->normal))
+        !uvt_real_is_finite(hit->t) || !uvt_v3_is_finite(hit->normal))
         return false;
     n = uvt_v3_normalize(hit->normal);
     d = rd->ray.dir;
@@ -118,7 +116,7 @@ bool uvt_quad_uv_differential(uvt_quad q, const uvt_vec2 *uv, uvt_vec2 ab, uvt_v
     *duv = uvt_v2(0, 0);
     for (k = 0; k < 4; k++)
         if (!uvt_v3_is_finite(q.p[k])) return false;
-    if (!uvt_v3_is_finite(dp) || !finite_real(ab.x) || !finite_real(ab.y)) return false;
+    if (!uvt_v3_is_finite(dp) || !uvt_real_is_finite(ab.x) || !uvt_real_is_finite(ab.y)) return false;
     pa = uvt_v3_lerp(uvt_v3_sub(q.p[1], q.p[0]), uvt_v3_sub(q.p[2], q.p[3]), ab.y);
     pb = uvt_v3_lerp(uvt_v3_sub(q.p[3], q.p[0]), uvt_v3_sub(q.p[2], q.p[1]), ab.x);
     if (!solve_tangent(pa, pb, dp, &da, &db)) return false;
@@ -127,7 +125,7 @@ bool uvt_quad_uv_differential(uvt_quad q, const uvt_vec2 *uv, uvt_vec2 ab, uvt_v
         return true;
     }
     for (k = 0; k < 4; k++)
-        if (!finite_real(uv[k].x) || !finite_real(uv[k].y)) return false;
+        if (!uvt_real_is_finite(uv[k].x) || !uvt_real_is_finite(uv[k].y)) return false;
     *duv = uvt_v2_add(uvt_v2_scale(v2_lerp(uvt_v2_sub(uv[1], uv[0]), uvt_v2_sub(uv[2], uv[3]), ab.y), da),
                       uvt_v2_scale(v2_lerp(uvt_v2_sub(uv[3], uv[0]), uvt_v2_sub(uv[2], uv[1]), ab.x), db));
     return true;

@@ -43,7 +43,7 @@ static inline uvt_color uvt__expand(const float *t, int channels)
  */
 
 /* Non-finite -> 0 (the documented rule); inf - inf and NaN - NaN are NaN. */
-static inline uvt_real uvt__finite_or_zero(uvt_real s) { return s - s == 0 ? s : 0; }
+static inline uvt_real uvt__finite_or_zero(uvt_real s) { return uvt_real_is_finite(s) ? s : 0; }
 
 /* s minus a whole number of wrap periods, in pixels (period = N): fmod is
  * exact in IEEE arithmetic, so nothing is lost however far s is from the

@@ -14,101 +14,24 @@
 
 #include "internal.h"
 #include "robust.h"
-#include "text.h"
+#include "reader.h"
 #include "uvtrace/obj.h"
-#include "uvtrace/quad.h"
 
 typedef struct obj_parser {
-    const char *name;
-    uvt_diag *diag;
+    uvt__reader r; /* name, diag, line, and the segments of a joined line */
     uvt_mesh *mesh;
     size_t cap_pos, cap_uv, cap_nrm, cap_face;
     int32_t *corners; /* 3 per corner of the current face: v, vt, vn */
     size_t cap_corners;
-    int line;
-    /* A line continued with '\': its physical lines joined in join[], the
-     * k-th starting at byte seg_off[k] with line number seg_line[k]. */
+    /* A line continued with '\': its physical lines joined in join[] (their
+     * offsets and line numbers in r.seg_off, r.seg_line). */
     char *join;
     size_t join_len, join_cap;
-    size_t *seg_off;
-    int *seg_line;
-    size_t n_segs, cap_segs;
     /* mtllib / usemtl, when asked for (refs not NULL) */
     uvt_obj_refs *refs;
     int32_t cur_mtl;
     size_t cap_libs, cap_names, cap_fmat;
 } obj_parser;
-
-typedef struct obj_token {
-    const char *s;
-    size_t n;
-    int col;
-} obj_token;
-
-static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 4, 5)))
-#endif
-    ;
-
-static uvt_status obj_fail(obj_parser *p, uvt_status st, int col, const char *fmt, ...)
-{
-    va_list ap;
-    int line = p->line;
-    if (p->n_segs && col > 0) { /* a joined line: back to the physical one */
-        size_t off = (size_t)col - 1, k = p->n_segs - 1;
-        while (k > 0 && p->seg_off[k] > off) k--;
-        line = p->seg_line[k];
-        col = (int)(off - p->seg_off[k]) + 1;
-    }
-    va_start(ap, fmt);
-    st = uvt__failv(p->diag, st, p->name, line, col, fmt, ap);
-    va_end(ap);
-    return st;
-}
-
-/* A number token to uvt_real, correctly rounded (strtof in a float build,
- * so there is no double rounding). */
-static uvt_status obj_number(obj_parser *p, const obj_token *t, uvt_real *out)
-{
-    int shown = t->n > 40 ? 40 : (int)t->n;
-    switch (uvt__parse_real(t->s, t->n, out)) {
-    case UVT__NUMBER_OK: return UVT_OK;
-    case UVT__NUMBER_NONFINITE:
-        return obj_fail(p, UVT_ERR_FORMAT, t->col, "'%.*s' is not a finite number", shown, t->s);
-    case UVT__NUMBER_TOO_LONG:
-        return obj_fail(p, UVT_ERR_FORMAT, t->col, "number '%.*s...' is too long", shown, t->s);
-    case UVT__NUMBER_RANGE:
-        return obj_fail(p, UVT_ERR_FORMAT, t->col, "number '%.*s' is out of range", shown, t->s);
-    case UVT__NUMBER_MALFORMED: break;
-    }
-    return obj_fail(p, UVT_ERR_FORMAT, t->col, "malformed number '%.*s'", shown, t->s);
-}
-
-/* Splits [s, e) into tokens at spaces and tabs; a token starting with '#'
- * ends the line. Returns the number of tokens stored (at most max) and
- * sets *more when tokens were left over. */
-static size_t obj_tokens(const char *line, const char *s, const char *e, obj_token *tok, size_t max,
-                         bool *more)
-{
-    size_t n = 0;
-    *more = false;
-    for (;;) {
-        const char *b;
-        while (s < e && (*s == ' ' || *s == '\t')) s++;
-        if (s == e || *s == '#') return n;
-        if (n == max) {
-            *more = true;
-            return n;
-        }
-        b = s;
-        while (s < e && *s != ' ' && *s != '\t') s++;
-        tok[n].s = b;
-        tok[n].n = (size_t)(s - b);
-        tok[n].col = (int)(b - line) + 1;
-        n++;
-    }
-}
 
 /* Grows *arr (element size elem, capacity *cap) to hold one more than
  * count; the capacity doubles from 64. */
@@ -128,17 +51,17 @@ static uvt_status obj_grow(void **arr, size_t *cap, size_t count, size_t elem)
 
 static uvt_status obj_nomem(obj_parser *p)
 {
-    return obj_fail(p, UVT_ERR_NOMEM, 0, "out of memory");
+    return uvt__reader_fail(&p->r, UVT_ERR_NOMEM, 0, "out of memory");
 }
 
 /* v, vt, vn: every argument is a number; bit k of `allowed` says k
  * numbers are accepted (v: 3, 4 or 6; vt: 1 to 3; vn: 3). */
-static uvt_status obj_numbers(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+static uvt_status obj_numbers(obj_parser *p, const uvt__token *kw, const char *line, const char *s,
                               const char *e, unsigned allowed, uvt_real *x, int *count)
 {
-    obj_token tok[8];
+    uvt__token tok[8];
     bool more;
-    size_t n = obj_tokens(line, s, e, tok, 8, &more), i;
+    size_t n = uvt__tokens(line, s, e, tok, 8, &more), i;
     int lo = 0, hi = 0;
     for (i = 0; i < 8; i++)
         if (allowed & (1u << i)) {
@@ -146,18 +69,19 @@ static uvt_status obj_numbers(obj_parser *p, const obj_token *kw, const char *li
             hi = (int)i;
         }
     for (i = 0; i < n; i++) {
-        uvt_status st = obj_number(p, &tok[i], &x[i]);
+        uvt_status st = uvt__reader_number(&p->r, &tok[i], &x[i]);
         if (st) return st;
     }
     if ((int)n < lo)
-        return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected %d number%s after '%.*s', got %d", lo, lo == 1 ? "" : "s",
-                        (int)kw->n, kw->s, (int)n);
+        return uvt__reader_count_fail(&p->r, kw, lo, 0, (int)n);
     if (more || (int)n > hi)
-        return obj_fail(p, UVT_ERR_FORMAT, tok[hi].col, "too many numbers after '%.*s' (at most %d)",
-                        (int)kw->n, kw->s, hi);
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, tok[hi].col,
+                                "too many numbers after '%.*s' (at most %d)", (int)kw->n, kw->s,
+                                hi);
     if (!(allowed & (1u << n)))
-        return obj_fail(p, UVT_ERR_FORMAT, kw->col, "'%.*s' takes 3, 4 or 6 numbers, got %d",
-                        (int)kw->n, kw->s, (int)n);
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, kw->col,
+                                "'%.*s' takes 3, 4 or 6 numbers, got %d", (int)kw->n, kw->s,
+                                (int)n);
     *count = (int)n;
     return UVT_OK;
 }
@@ -186,8 +110,8 @@ static uvt_status obj_resolve(obj_parser *p, long long v, size_t count, const ch
 {
     int shown = n > 24 ? 24 : (int)n;
     if (v == 0)
-        return obj_fail(p, UVT_ERR_FORMAT, col, "%s index 0 is not valid (OBJ indices start at 1)",
-                        what);
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, col,
+                                "%s index 0 is not valid (OBJ indices start at 1)", what);
     if (v > 0 && (unsigned long long)v <= count) {
         *out = (int32_t)(v - 1);
         return UVT_OK;
@@ -196,8 +120,9 @@ static uvt_status obj_resolve(obj_parser *p, long long v, size_t count, const ch
         *out = (int32_t)((long long)count + v);
         return UVT_OK;
     }
-    return obj_fail(p, UVT_ERR_FORMAT, col, "%s index %.*s%s is out of range (%lu defined so far)",
-                    what, shown, text, (size_t)shown < n ? "..." : "", (unsigned long)count);
+    return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, col,
+                            "%s index %.*s%s is out of range (%lu defined so far)", what, shown,
+                            text, (size_t)shown < n ? "..." : "", (unsigned long)count);
 }
 
 static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t *c1,
@@ -208,7 +133,8 @@ static uvt_status obj_push_face(obj_parser *p, const int32_t *c0, const int32_t 
     const int32_t *c[4];
     int k;
     if (m->n_faces >= (size_t)UVT_OBJ_MAX_ELEMENTS)
-        return obj_fail(p, UVT_ERR_LIMIT, 1, "more than %ld faces", (long)UVT_OBJ_MAX_ELEMENTS);
+        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, 1, "more than %ld faces",
+                                (long)UVT_OBJ_MAX_ELEMENTS);
     if (obj_grow((void **)&m->faces, &p->cap_face, m->n_faces, sizeof *m->faces))
         return obj_nomem(p);
     if (p->refs) {
@@ -346,7 +272,7 @@ static uvt_status obj_triangulate(obj_parser *p, size_t nc)
     return st;
 }
 
-static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+static uvt_status obj_face(obj_parser *p, const uvt__token *kw, const char *line, const char *s,
                            const char *e)
 {
     uvt_mesh *m = p->mesh;
@@ -354,14 +280,14 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
     bool has_vt = false, has_vn = false;
     uvt_status st;
     for (;;) {
-        obj_token t;
+        uvt__token t;
         bool more;
         size_t i = 0, a[3] = {0, 0, 0}, b[3] = {0, 0, 0};
         long long iv, it = 0, in = 0;
         int form; /* bit 1: vt present, bit 2: vn present */
         int32_t *c;
         const char *after;
-        if (obj_tokens(line, s, e, &t, 1, &more) == 0) break;
+        if (uvt__tokens(line, s, e, &t, 1, &more) == 0) break;
         after = t.s + t.n;
         if (obj_index(t.s, t.n, &i, &iv) != 0) goto bad_corner;
         b[0] = i;
@@ -390,10 +316,11 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
             has_vt = (form & 1) != 0;
             has_vn = (form & 2) != 0;
         } else if (has_vt != ((form & 1) != 0)) {
-            return obj_fail(p, UVT_ERR_FORMAT, t.col,
-                            "face mixes corners with and without texture coordinates");
+            return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, t.col,
+                                    "face mixes corners with and without texture coordinates");
         } else if (has_vn != ((form & 2) != 0)) {
-            return obj_fail(p, UVT_ERR_FORMAT, t.col, "face mixes corners with and without normals");
+            return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, t.col,
+                                    "face mixes corners with and without normals");
         }
         if (obj_grow((void **)&p->corners, &p->cap_corners, 3 * nc + 2, sizeof *p->corners))
             return obj_nomem(p);
@@ -415,16 +342,16 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
         s = after;
         continue;
     bad_corner:
-        return obj_fail(p, UVT_ERR_FORMAT, t.col,
-                        "malformed face corner '%.*s' (expected v, v/vt, v//vn or v/vt/vn)",
-                        t.n > 40 ? 40 : (int)t.n, t.s);
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, t.col,
+                                "malformed face corner '%.*s' (expected v, v/vt, v//vn or v/vt/vn)",
+                                t.n > 40 ? 40 : (int)t.n, t.s);
     }
     if (nc < 3)
-        return obj_fail(p, UVT_ERR_FORMAT, kw->col, "a face needs at least 3 corners, got %lu",
-                        (unsigned long)nc);
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, kw->col,
+                                "a face needs at least 3 corners, got %lu", (unsigned long)nc);
     if (nc > (size_t)UVT_OBJ_MAX_CORNERS)
-        return obj_fail(p, UVT_ERR_LIMIT, kw->col, "a face has more than %d corners",
-                        UVT_OBJ_MAX_CORNERS);
+        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, kw->col, "a face has more than %d corners",
+                                UVT_OBJ_MAX_CORNERS);
     if (nc <= 4)
         return obj_push_face(p, &p->corners[0], &p->corners[3], &p->corners[6],
                              nc == 4 ? &p->corners[9] : NULL);
@@ -434,44 +361,39 @@ static uvt_status obj_face(obj_parser *p, const obj_token *kw, const char *line,
 /* A name as a uvt_obj_name (copied); the name's bytes must be printable
  * (no control characters: checked for the whole line already). */
 static uvt_status obj_add_name(obj_parser *p, uvt_obj_name **arr, size_t *n, size_t *cap,
-                               const obj_token *t)
+                               const uvt__token *t)
 {
     uvt_obj_name *e;
     if (t->n > (size_t)UVT_OBJ_MAX_NAME)
-        return obj_fail(p, UVT_ERR_LIMIT, t->col, "name is longer than %d bytes", UVT_OBJ_MAX_NAME);
+        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, t->col, "name is longer than %d bytes",
+                                UVT_OBJ_MAX_NAME);
     if (*n >= (size_t)UVT_OBJ_MAX_NAMES)
-        return obj_fail(p, UVT_ERR_LIMIT, t->col, "more than %d material names or libraries",
-                        UVT_OBJ_MAX_NAMES);
+        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, t->col,
+                                "more than %d material names or libraries", UVT_OBJ_MAX_NAMES);
     if (obj_grow((void **)arr, cap, *n, sizeof **arr)) return obj_nomem(p);
     e = &(*arr)[*n];
     e->name = malloc(t->n + 1);
     if (!e->name) return obj_nomem(p);
     memcpy(e->name, t->s, t->n);
     e->name[t->n] = '\0';
-    e->line = p->n_segs ? p->seg_line[0] : p->line;
-    e->column = t->col;
-    if (p->n_segs) { /* report where the token is (see obj_fail) */
-        size_t off = (size_t)t->col - 1, k = p->n_segs - 1;
-        while (k > 0 && p->seg_off[k] > off) k--;
-        e->line = p->seg_line[k];
-        e->column = (int)(off - p->seg_off[k]) + 1;
-    }
+    uvt__reader_where(&p->r, t->col, &e->line, &e->column); /* where the token is */
     (*n)++;
     return UVT_OK;
 }
 
 /* usemtl name: the faces that follow have this material. */
-static uvt_status obj_usemtl(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+static uvt_status obj_usemtl(obj_parser *p, const uvt__token *kw, const char *line, const char *s,
                              const char *e)
 {
-    obj_token t[2];
+    uvt__token t[2];
     bool more;
-    size_t n = obj_tokens(line, s, e, t, 2, &more), i;
+    size_t n = uvt__tokens(line, s, e, t, 2, &more), i;
     uvt_obj_refs *r = p->refs;
-    if (n == 0) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected a material name after 'usemtl'");
+    if (n == 0) return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, kw->col,
+                                        "expected a material name after 'usemtl'");
     if (n > 1)
-        return obj_fail(p, UVT_ERR_FORMAT, t[1].col,
-                        "'usemtl' takes one material name (names with spaces are not supported)");
+        return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, t[1].col,
+                                "'usemtl' takes one material name (names with spaces are not supported)");
     for (i = 0; i < r->n_materials; i++)
         if (strlen(r->materials[i].name) == t[0].n && memcmp(r->materials[i].name, t[0].s, t[0].n) == 0)
             break;
@@ -484,56 +406,43 @@ static uvt_status obj_usemtl(obj_parser *p, const obj_token *kw, const char *lin
 }
 
 /* mtllib file [file ...] */
-static uvt_status obj_mtllib(obj_parser *p, const obj_token *kw, const char *line, const char *s,
+static uvt_status obj_mtllib(obj_parser *p, const uvt__token *kw, const char *line, const char *s,
                              const char *e)
 {
-    obj_token t;
+    uvt__token t;
     bool more;
     size_t got = 0;
     uvt_obj_refs *r = p->refs;
-    while (obj_tokens(line, s, e, &t, 1, &more) == 1) {
+    while (uvt__tokens(line, s, e, &t, 1, &more) == 1) {
         uvt_status st = obj_add_name(p, &r->mtllibs, &r->n_mtllibs, &p->cap_libs, &t);
         if (st) return st;
         s = t.s + t.n;
         got++;
     }
-    if (!got) return obj_fail(p, UVT_ERR_FORMAT, kw->col, "expected an MTL file name after 'mtllib'");
+    if (!got) return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, kw->col,
+                                      "expected an MTL file name after 'mtllib'");
     return UVT_OK;
-}
-
-static bool obj_keyword_char(char c)
-{
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
 }
 
 static uvt_status obj_line(obj_parser *p, const char *line, const char *e)
 {
     uvt_mesh *m = p->mesh;
     const char *s;
-    obj_token kw;
+    uvt__token kw;
     bool more;
     uvt_real x[8];
-    int n, k;
+    int n;
     uvt_status st;
-    for (s = line; s < e; s++) {
-        unsigned char c = (unsigned char)*s;
-        if ((c < 0x20 && c != '\t') || c == 0x7f)
-            return obj_fail(p, UVT_ERR_FORMAT, (int)(s - line) + 1,
-                            "control character 0x%02x (binary data?)", c);
-    }
-    if (obj_tokens(line, line, e, &kw, 1, &more) == 0) return UVT_OK;
+    if ((st = uvt__reader_no_controls(&p->r, line, e)) != UVT_OK) return st;
+    if (uvt__tokens(line, line, e, &kw, 1, &more) == 0) return UVT_OK;
     s = kw.s + kw.n;
-    for (k = 0; k < (int)kw.n; k++)
-        if (!obj_keyword_char(kw.s[k]))
-            return obj_fail(p, UVT_ERR_FORMAT, kw.col + k,
-                            "byte 0x%02x where an OBJ keyword was expected (binary data?)",
-                            (unsigned char)kw.s[k]);
+    if ((st = uvt__reader_keyword(&p->r, &kw, "OBJ")) != UVT_OK) return st;
     if (kw.n == 1 && kw.s[0] == 'v') {
         st = obj_numbers(p, &kw, line, s, e, 0x58u, x, &n);
         if (st) return st;
         if (m->n_positions >= (size_t)UVT_OBJ_MAX_ELEMENTS)
-            return obj_fail(p, UVT_ERR_LIMIT, kw.col, "more than %ld vertices",
-                            (long)UVT_OBJ_MAX_ELEMENTS);
+            return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, kw.col, "more than %ld vertices",
+                                    (long)UVT_OBJ_MAX_ELEMENTS);
         if (obj_grow((void **)&m->positions, &p->cap_pos, m->n_positions, sizeof *m->positions))
             return obj_nomem(p);
         m->positions[m->n_positions++] = uvt_v3(x[0], x[1], x[2]);
@@ -541,16 +450,17 @@ static uvt_status obj_line(obj_parser *p, const char *line, const char *e)
         st = obj_numbers(p, &kw, line, s, e, 0x0Eu, x, &n);
         if (st) return st;
         if (m->n_uvs >= (size_t)UVT_OBJ_MAX_ELEMENTS)
-            return obj_fail(p, UVT_ERR_LIMIT, kw.col, "more than %ld texture coordinates",
-                            (long)UVT_OBJ_MAX_ELEMENTS);
+            return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, kw.col,
+                                    "more than %ld texture coordinates",
+                                    (long)UVT_OBJ_MAX_ELEMENTS);
         if (obj_grow((void **)&m->uvs, &p->cap_uv, m->n_uvs, sizeof *m->uvs)) return obj_nomem(p);
         m->uvs[m->n_uvs++] = uvt_v2(x[0], n >= 2 ? x[1] : 0);
     } else if (kw.n == 2 && kw.s[0] == 'v' && kw.s[1] == 'n') {
         st = obj_numbers(p, &kw, line, s, e, 0x08u, x, &n);
         if (st) return st;
         if (m->n_normals >= (size_t)UVT_OBJ_MAX_ELEMENTS)
-            return obj_fail(p, UVT_ERR_LIMIT, kw.col, "more than %ld normals",
-                            (long)UVT_OBJ_MAX_ELEMENTS);
+            return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, kw.col, "more than %ld normals",
+                                    (long)UVT_OBJ_MAX_ELEMENTS);
         if (obj_grow((void **)&m->normals, &p->cap_nrm, m->n_normals, sizeof *m->normals))
             return obj_nomem(p);
         m->normals[m->n_normals++] = uvt_v3(x[0], x[1], x[2]);
@@ -572,20 +482,20 @@ static uvt_status obj_join(obj_parser *p, const char *b, const char *e, bool con
 {
     size_t n = (size_t)(e - b);
     if (p->join_len + n > (size_t)UVT_OBJ_MAX_LINE) {
-        p->n_segs = 0;
-        return obj_fail(p, UVT_ERR_LIMIT, 0, "continued line is longer than %d bytes in all",
-                        UVT_OBJ_MAX_LINE);
+        p->r.n_segs = 0;
+        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, 0,
+                                "continued line is longer than %d bytes in all", UVT_OBJ_MAX_LINE);
     }
-    if (p->n_segs == p->cap_segs) {
-        size_t ncap = p->cap_segs ? 2 * p->cap_segs : 8;
-        size_t *off = realloc(p->seg_off, ncap * sizeof *off);
+    if (p->r.n_segs == p->r.cap_segs) {
+        size_t ncap = p->r.cap_segs ? 2 * p->r.cap_segs : 8;
+        size_t *off = realloc(p->r.seg_off, ncap * sizeof *off);
         int *ln;
         if (!off) return obj_nomem(p);
-        p->seg_off = off;
-        ln = realloc(p->seg_line, ncap * sizeof *ln);
+        p->r.seg_off = off;
+        ln = realloc(p->r.seg_line, ncap * sizeof *ln);
         if (!ln) return obj_nomem(p);
-        p->seg_line = ln;
-        p->cap_segs = ncap;
+        p->r.seg_line = ln;
+        p->r.cap_segs = ncap;
     }
     if (p->join_len + n + 1 > p->join_cap) {
         size_t ncap = 2 * (p->join_len + n + 1);
@@ -594,9 +504,9 @@ static uvt_status obj_join(obj_parser *p, const char *b, const char *e, bool con
         p->join = q;
         p->join_cap = ncap;
     }
-    p->seg_off[p->n_segs] = p->join_len;
-    p->seg_line[p->n_segs] = p->line;
-    p->n_segs++;
+    p->r.seg_off[p->r.n_segs] = p->join_len;
+    p->r.seg_line[p->r.n_segs] = p->r.line;
+    p->r.n_segs++;
     memcpy(p->join + p->join_len, b, n);
     if (cont) p->join[p->join_len + n - 1] = ' ';
     p->join_len += n;
@@ -614,28 +524,6 @@ static void *obj_shrink(void *arr, size_t count, size_t elem)
     }
     q = realloc(arr, count * elem);
     return q ? q : arr;
-}
-
-static void obj_mesh_zero(uvt_mesh *mesh)
-{
-    memset(mesh, 0, sizeof *mesh);
-    mesh->positions = NULL;
-    mesh->uvs = NULL;
-    mesh->normals = NULL;
-    mesh->faces = NULL;
-    mesh->face_materials = NULL;
-    mesh->material = -1;
-}
-
-void uvt_mesh_free(uvt_mesh *mesh)
-{
-    if (!mesh) return;
-    free(mesh->positions);
-    free(mesh->uvs);
-    free(mesh->normals);
-    free(mesh->faces);
-    free(mesh->face_materials);
-    obj_mesh_zero(mesh);
 }
 
 void uvt_obj_refs_free(uvt_obj_refs *refs)
@@ -664,7 +552,7 @@ uvt_status uvt_mesh_parse_obj_refs(const char *text, size_t len, const char *nam
 {
     uvt_status st;
     if (!refs) {
-        if (mesh) obj_mesh_zero(mesh);
+        if (mesh) uvt_mesh_init(mesh);
         return uvt__fail(diag, UVT_ERR_ARG, name ? name : "<obj>", 0, 0, "no refs to fill");
     }
     memset(refs, 0, sizeof *refs);
@@ -682,7 +570,7 @@ static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_
     uvt_status st = UVT_OK;
     if (!name) name = "<obj>";
     if (!mesh) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no mesh to read into");
-    obj_mesh_zero(mesh);
+    uvt_mesh_init(mesh);
     if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
     if (len > (size_t)UVT_OBJ_MAX_FILE)
         return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes",
@@ -690,12 +578,9 @@ static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_
     memset(&p, 0, sizeof p);
     p.corners = NULL;
     p.join = NULL;
-    p.seg_off = NULL;
-    p.seg_line = NULL;
     p.refs = refs;
     p.cur_mtl = -1;
-    p.name = name;
-    p.diag = diag;
+    uvt__reader_init(&p.r, name, diag);
     p.mesh = mesh;
     s = text;
     end = text + len;
@@ -710,32 +595,31 @@ static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_
         const char *b = s, *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;
         bool cont;
-        p.line++;
+        p.r.line++;
         s = nl ? nl + 1 : end;
         if (e > b && e[-1] == '\r') e--;
         if (e - b > UVT_OBJ_MAX_LINE) {
-            p.n_segs = 0;
-            st = obj_fail(&p, UVT_ERR_LIMIT, UVT_OBJ_MAX_LINE + 1, "line is longer than %d bytes",
-                          UVT_OBJ_MAX_LINE);
+            p.r.n_segs = 0;
+            st = uvt__reader_fail(&p.r, UVT_ERR_LIMIT, UVT_OBJ_MAX_LINE + 1,
+                                  "line is longer than %d bytes", UVT_OBJ_MAX_LINE);
             break;
         }
         /* '\' as the last byte continues the line onto the next one (but
          * not at the end of a comment, where it is the comment's own) */
         cont = e > b && e[-1] == '\\' && !memchr(b, '#', (size_t)(e - b));
-        if (!cont && !p.n_segs) {
+        if (!cont && !p.r.n_segs) {
             st = obj_line(&p, b, e);
             continue;
         }
         st = obj_join(&p, b, e, cont);
         if (!st && (!cont || s == end)) {
             st = obj_line(&p, p.join, p.join + p.join_len);
-            p.n_segs = 0;
+            p.r.n_segs = 0;
             p.join_len = 0;
         }
     }
     free(p.join);
-    free(p.seg_off);
-    free(p.seg_line);
+    uvt__reader_free(&p.r);
     free(p.corners);
     if (st) {
         uvt_mesh_free(mesh);
@@ -765,10 +649,10 @@ uvt_status uvt_mesh_load_obj_refs(const char *path, uvt_mesh *mesh, uvt_obj_refs
     uvt_status st;
     if (refs) memset(refs, 0, sizeof *refs), refs->mtllibs = refs->materials = NULL;
     if (!path || !mesh || !refs) {
-        if (mesh) obj_mesh_zero(mesh);
+        if (mesh) uvt_mesh_init(mesh);
         return uvt__fail(diag, UVT_ERR_ARG, path ? path : "", 0, 0, "no path, mesh or refs given");
     }
-    obj_mesh_zero(mesh);
+    uvt_mesh_init(mesh);
     st = uvt__read_file(path, (size_t)UVT_OBJ_MAX_FILE, &buf, &len, diag);
     if (st) return st;
     st = uvt_mesh_parse_obj_refs(buf, len, path, mesh, refs, diag);
@@ -782,292 +666,13 @@ uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag)
     size_t len;
     uvt_status st;
     if (!path || !mesh) {
-        if (mesh) obj_mesh_zero(mesh);
+        if (mesh) uvt_mesh_init(mesh);
         return uvt__fail(diag, UVT_ERR_ARG, path ? path : "", 0, 0, "no path or no mesh given");
     }
-    obj_mesh_zero(mesh);
+    uvt_mesh_init(mesh);
     st = uvt__read_file(path, (size_t)UVT_OBJ_MAX_FILE, &buf, &len, diag);
     if (st) return st;
     st = uvt_mesh_parse_obj(buf, len, path, mesh, diag);
     free(buf);
     return st;
-}
-
-/* ---- Folded quads (uvt_quad_classify) become two triangles --------------- */
-
-static bool obj_mesh_valid(const uvt_mesh *m)
-{
-    size_t i;
-    int k;
-    if ((m->n_positions && !m->positions) || (m->n_faces && !m->faces) ||
-        (m->n_uvs && !m->uvs) || (m->n_normals && !m->normals))
-        return false;
-    for (i = 0; i < m->n_faces; i++) {
-        const uvt_face *f = &m->faces[i];
-        if (f->n != 3 && f->n != 4) return false;
-        for (k = 0; k < f->n; k++) {
-            if (f->v[k] < 0 || (size_t)f->v[k] >= m->n_positions) return false;
-            if (f->vt[0] >= 0 && (f->vt[k] < 0 || (size_t)f->vt[k] >= m->n_uvs)) return false;
-            if (f->vn[0] >= 0 && (f->vn[k] < 0 || (size_t)f->vn[k] >= m->n_normals)) return false;
-        }
-    }
-    return true;
-}
-
-static uvt_quad obj_face_quad(const uvt_mesh *m, const uvt_face *f)
-{
-    uvt_quad q;
-    int k;
-    for (k = 0; k < 4; k++) q.p[k] = m->positions[f->v[k]];
-    return q;
-}
-
-/* Grows a copy of arr (count elements) by extra; NULL on failure. */
-static void *obj_copy_grow(const void *arr, size_t count, size_t extra, size_t elem)
-{
-    size_t bytes;
-    void *q;
-    if (!uvt__mul_size(count + extra, elem, &bytes) || bytes == 0) return NULL;
-    q = malloc(bytes);
-    if (q && count) memcpy(q, arr, count * elem);
-    return q;
-}
-
-/* Face f's corners a, b, c (0..3 of the quad, or 4 for the crossing X). */
-static uvt_face obj_tri(const uvt_face *f, const int *c, int32_t xv, int32_t xt, int32_t xn)
-{
-    uvt_face t;
-    int k;
-    t.n = 3;
-    for (k = 0; k < 4; k++) {
-        int j = k < 3 ? c[k] : -1;
-        t.v[k] = j < 0 ? -1 : j == 4 ? xv : f->v[j];
-        t.vt[k] = j < 0 || f->vt[0] < 0 ? -1 : j == 4 ? xt : f->vt[j];
-        t.vn[k] = j < 0 || f->vn[0] < 0 ? -1 : j == 4 ? xn : f->vn[j];
-    }
-    return t;
-}
-
-uvt_status uvt_mesh_split_quads(uvt_mesh *mesh)
-{
-    size_t i, nf = 0, nx = 0, nxt = 0, nxn = 0, extra = 0;
-    uvt_face *faces;
-    uvt_vec3 *pos = NULL, *nrm = NULL;
-    uvt_vec2 *uvs = NULL;
-    int32_t *fm = NULL;
-    if (!mesh || !obj_mesh_valid(mesh)) return UVT_ERR_ARG;
-    for (i = 0; i < mesh->n_faces; i++) {
-        const uvt_face *f = &mesh->faces[i];
-        uvt_quad_shape sh;
-        if (f->n != 4) continue;
-        sh = uvt_quad_classify(obj_face_quad(mesh, f), NULL, NULL);
-        if (sh == UVT_QUAD_PATCH) continue;
-        extra++;
-        if (sh == UVT_QUAD_BOWTIE) {
-            nx++;
-            nxt += f->vt[0] >= 0;
-            nxn += f->vn[0] >= 0;
-        }
-    }
-    if (!extra) return UVT_OK;
-    if (mesh->n_faces + extra > (size_t)UVT_OBJ_MAX_ELEMENTS ||
-        mesh->n_positions + nx > (size_t)UVT_OBJ_MAX_ELEMENTS ||
-        mesh->n_uvs + nxt > (size_t)UVT_OBJ_MAX_ELEMENTS ||
-        mesh->n_normals + nxn > (size_t)UVT_OBJ_MAX_ELEMENTS)
-        return UVT_ERR_LIMIT;
-    faces = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *faces);
-    if (nx) pos = obj_copy_grow(mesh->positions, mesh->n_positions, nx, sizeof *pos);
-    if (nxt) uvs = obj_copy_grow(mesh->uvs, mesh->n_uvs, nxt, sizeof *uvs);
-    if (nxn) nrm = obj_copy_grow(mesh->normals, mesh->n_normals, nxn, sizeof *nrm);
-    if (mesh->face_materials) fm = obj_copy_grow(NULL, 0, mesh->n_faces + extra, sizeof *fm);
-    if (!faces || (nx && !pos) || (nxt && !uvs) || (nxn && !nrm) || (mesh->face_materials && !fm)) {
-        free(fm);
-        free(faces);
-        free(pos);
-        free(uvs);
-        free(nrm);
-        return UVT_ERR_NOMEM;
-    }
-    /* Nothing fails from here on: the grown copies replace the arrays. */
-    if (pos) free(mesh->positions), mesh->positions = pos;
-    if (uvs) free(mesh->uvs), mesh->uvs = uvs;
-    if (nrm) free(mesh->normals), mesh->normals = nrm;
-    for (i = 0; i < mesh->n_faces; i++) {
-        const uvt_face *f = &mesh->faces[i];
-        uvt_quad_shape sh = UVT_QUAD_PATCH;
-        int k = 0;
-        uvt_real tau = 0;
-        if (f->n == 4) sh = uvt_quad_classify(obj_face_quad(mesh, f), &k, &tau);
-        if (fm) {
-            fm[nf] = mesh->face_materials[i];
-            if (sh != UVT_QUAD_PATCH) fm[nf + 1] = mesh->face_materials[i];
-        }
-        if (sh == UVT_QUAD_DART) {
-            int c1[3], c2[3];
-            c1[0] = k, c1[1] = (k + 1) & 3, c1[2] = (k + 2) & 3;
-            c2[0] = (k + 2) & 3, c2[1] = (k + 3) & 3, c2[2] = k;
-            faces[nf++] = obj_tri(f, c1, -1, -1, -1);
-            faces[nf++] = obj_tri(f, c2, -1, -1, -1);
-        } else if (sh == UVT_QUAD_BOWTIE) {
-            int a = (k + 1) & 3, b = (k + 2) & 3, c1[3], c2[3];
-            int32_t xv = (int32_t)mesh->n_positions, xt = -1, xn = -1;
-            mesh->positions[mesh->n_positions++] =
-                uvt_v3_lerp(mesh->positions[f->v[a]], mesh->positions[f->v[b]], tau);
-            if (f->vt[0] >= 0) {
-                xt = (int32_t)mesh->n_uvs;
-                mesh->uvs[mesh->n_uvs++] =
-                    uvt_v2_lerp(mesh->uvs[f->vt[a]], mesh->uvs[f->vt[b]], tau);
-            }
-            if (f->vn[0] >= 0) {
-                xn = (int32_t)mesh->n_normals;
-                mesh->normals[mesh->n_normals++] =
-                    uvt_v3_lerp(mesh->normals[f->vn[a]], mesh->normals[f->vn[b]], tau);
-            }
-            c1[0] = k, c1[1] = a, c1[2] = 4;
-            c2[0] = 4, c2[1] = b, c2[2] = (k + 3) & 3;
-            faces[nf++] = obj_tri(f, c1, xv, xt, xn);
-            faces[nf++] = obj_tri(f, c2, xv, xt, xn);
-        } else {
-            faces[nf++] = *f;
-        }
-    }
-    free(mesh->faces);
-    mesh->faces = faces;
-    mesh->n_faces = nf;
-    if (fm) {
-        free(mesh->face_materials);
-        mesh->face_materials = fm;
-    }
-    return UVT_OK;
-}
-
-/* ---- Smooth vertex normals ---------------------------------------------
- *
- * Angle-weighted pseudo-normals (G. Thuermer and C. A. Wuethrich,
- * "Computing vertex normals from polygonal facets", Journal of Graphics
- * Tools 3(1), 1998): every corner of every face adds its unit normal times
- * the angle the face makes there,
- *     N(v) = sum over corners c at v of  theta_c * n_c,   n(v) = N / |N|.
- * Unlike area or plain averaging this depends only on the surface, not on
- * how it was cut into faces: a planar quad split into two triangles, or a
- * face split at any interior line, adds the same angle sum at each vertex.
- */
-
-/* v / |v| by division (not by a reciprocal), so an axis-aligned vector
- * gives exactly +-1: <0 0 -3> -> <0 0 -1>. The zero vector and one whose
- * length is not finite give <0 0 0>. */
-static uvt_vec3 obj_unit(uvt_vec3 v)
-{
-    uvt_real m = uvt_abs(v.x), len;
-    if (uvt_abs(v.y) > m) m = uvt_abs(v.y);
-    if (uvt_abs(v.z) > m) m = uvt_abs(v.z);
-    if (!(m > 0) || m > UVT_REAL_MAX) return uvt_v3(0, 0, 0);
-    v = uvt_v3(v.x / m, v.y / m, v.z / m);
-    len = uvt_sqrt(uvt_v3_dot(v, v));
-    return uvt_v3(v.x / len, v.y / len, v.z / len);
-}
-
-/* The corner normal and angle at corner k of face f: with the unit edges
- * a = (p[k+1] - p[k]) / |.| and b = (p[k-1] - p[k]) / |.| (indices mod n),
- * n_c = (a x b) / |a x b| and theta = atan2(|a x b|, a . b), which keeps
- * its accuracy near 0 and pi where acos(a . b) does not. For a triangle
- * every corner's n_c is the face normal (p1 - p0) x (p2 - p0) / |.|; for a
- * non-planar quad each corner has its own plane. Worked numbers: the unit
- * square's corner 0, a = <1 0 0>, b = <0 1 0>: n_c = <0 0 1>, theta = pi/2.
- * Returns false for a degenerate corner: a zero-length edge, or edges
- * parallel to within rounding (|a x b| = sin theta <= 16 eps), whose plane
- * the rounded positions do not determine. */
-static bool obj_corner(const uvt_mesh *m, const uvt_face *f, int k, uvt_vec3 *n, uvt_real *theta)
-{
-    uvt_vec3 p = m->positions[f->v[k]];
-    uvt_vec3 a = obj_unit(uvt_v3_sub(m->positions[f->v[(k + 1) % f->n]], p));
-    uvt_vec3 b = obj_unit(uvt_v3_sub(m->positions[f->v[(k + f->n - 1) % f->n]], p));
-    uvt_vec3 c;
-    uvt_real s;
-    if (uvt_v3_is_zero(a) || uvt_v3_is_zero(b)) return false;
-    c = uvt_v3_cross(a, b);
-    s = uvt_v3_length(c);
-    if (!(s > 16 * UVT_REAL_EPSILON)) return false;
-    *n = obj_unit(c);
-    *theta = uvt_atan2(s, uvt_v3_dot(a, b));
-    return true;
-}
-
-/* The direction of the face's vector area: (p1 - p0) x (p2 - p0) for a
- * triangle, (p2 - p0) x (p3 - p1) for a quad (exact for a planar quad,
- * the usual definition for a skew one), from unit edges and diagonals so
- * that nothing overflows; <0 0 0> when it vanishes (the same 16 eps test
- * as a corner's: the unit diagonals are parallel to within rounding). */
-static uvt_vec3 obj_face_direction(const uvt_mesh *m, const uvt_face *f)
-{
-    const uvt_vec3 *P = m->positions;
-    uvt_vec3 d1, d2;
-    if (f->n == 3) {
-        d1 = uvt_v3_sub(P[f->v[1]], P[f->v[0]]);
-        d2 = uvt_v3_sub(P[f->v[2]], P[f->v[0]]);
-    } else {
-        d1 = uvt_v3_sub(P[f->v[2]], P[f->v[0]]);
-        d2 = uvt_v3_sub(P[f->v[3]], P[f->v[1]]);
-    }
-    d1 = uvt_v3_cross(obj_unit(d1), obj_unit(d2));
-    if (!(uvt_v3_length(d1) > 16 * UVT_REAL_EPSILON)) return uvt_v3(0, 0, 0);
-    return obj_unit(d1);
-}
-
-uvt_status uvt_mesh_compute_normals(uvt_mesh *mesh)
-{
-    uvt_vec3 *nrm = NULL;
-    size_t bytes, i;
-    int k;
-    if (!mesh || (mesh->n_positions && !mesh->positions) || (mesh->n_faces && !mesh->faces))
-        return UVT_ERR_ARG;
-    for (i = 0; i < mesh->n_faces; i++) {
-        const uvt_face *f = &mesh->faces[i];
-        if (f->n != 3 && f->n != 4) return UVT_ERR_ARG;
-        for (k = 0; k < f->n; k++)
-            if (f->v[k] < 0 || (size_t)f->v[k] >= mesh->n_positions) return UVT_ERR_ARG;
-    }
-    if (mesh->n_positions) {
-        if (!uvt__mul_size(mesh->n_positions, sizeof *nrm, &bytes)) return UVT_ERR_NOMEM;
-        nrm = malloc(bytes);
-        if (!nrm) return UVT_ERR_NOMEM;
-    }
-    for (i = 0; i < mesh->n_positions; i++) nrm[i] = uvt_v3(0, 0, 0);
-    for (i = 0; i < mesh->n_faces; i++) {
-        const uvt_face *f = &mesh->faces[i];
-        for (k = 0; k < f->n; k++) {
-            uvt_vec3 n;
-            uvt_real theta;
-            if (obj_corner(mesh, f, k, &n, &theta))
-                nrm[f->v[k]] = uvt_v3_add(nrm[f->v[k]], uvt_v3_scale(n, theta));
-        }
-    }
-    for (i = 0; i < mesh->n_positions; i++) nrm[i] = obj_unit(nrm[i]);
-    /* A vertex where every corner is degenerate, or whose contributions
-     * cancel exactly (two coincident faces of opposite winding), takes the
-     * direction of the first face, in file order, that uses it and has a
-     * nonzero vector area: the vertex repeated in the collapsed quad
-     * p0 p1 p2 p2 gets the normal of the triangle p0 p1 p2. */
-    for (i = 0; i < mesh->n_faces; i++) {
-        const uvt_face *f = &mesh->faces[i];
-        uvt_vec3 d;
-        bool need = false;
-        for (k = 0; k < f->n; k++) need = need || uvt_v3_is_zero(nrm[f->v[k]]);
-        if (!need) continue;
-        d = obj_face_direction(mesh, f);
-        if (uvt_v3_is_zero(d)) continue;
-        for (k = 0; k < f->n; k++)
-            if (uvt_v3_is_zero(nrm[f->v[k]])) nrm[f->v[k]] = d;
-    }
-    /* Nothing usable at all (only fully degenerate faces, or no face): +y. */
-    for (i = 0; i < mesh->n_positions; i++)
-        if (uvt_v3_is_zero(nrm[i])) nrm[i] = uvt_v3(0, 1, 0);
-    free(mesh->normals);
-    mesh->normals = nrm;
-    mesh->n_normals = mesh->n_positions;
-    for (i = 0; i < mesh->n_faces; i++) {
-        uvt_face *f = &mesh->faces[i];
-        for (k = 0; k < 4; k++) f->vn[k] = k < f->n ? f->v[k] : -1;
-    }
-    return UVT_OK;
 }

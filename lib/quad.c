@@ -11,10 +11,6 @@
 #include "robust.h"
 #include "uvtrace/quad.h"
 
-static bool real_is_finite(uvt_real x) { return x - x == 0; }
-
-static bool v2_is_finite(uvt_vec2 a) { return real_is_finite(a.x) && real_is_finite(a.y); }
-
 /* a b - c d with one rounding error instead of a catastrophic cancellation
  * when a b ~ c d (Kahan; see Jeannerod, Louvet, Muller, "Further analysis of
  * Kahan's algorithm for the accurate computation of 2x2 determinants", Math.
@@ -249,8 +245,8 @@ bool uvt_bilinear_inverse(const uvt_vec2 corner[4], uvt_vec2 p, uvt_vec2 *ab)
 
     if (!corner) return false;
     for (i = 0; i < 4; i++)
-        if (!v2_is_finite(corner[i])) return false;
-    if (!v2_is_finite(p)) return false;
+        if (!uvt_v2_is_finite(corner[i])) return false;
+    if (!uvt_v2_is_finite(p)) return false;
 
     /* Relative to p0 (differences of nearby coordinates are exact, so a quad
      * far from the origin loses nothing here):
@@ -302,7 +298,7 @@ bool uvt_bilinear_inverse(const uvt_vec2 corner[4], uvt_vec2 p, uvt_vec2 *ab)
             b = 0;
         else
             continue;
-        if (!real_is_finite(a) || !real_is_finite(b)) continue;
+        if (!uvt_real_is_finite(a) || !uvt_real_is_finite(b)) continue;
         dist = square_distance(a, b);
         if (!found || dist < best_dist) {
             found = true;

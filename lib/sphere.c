@@ -30,8 +30,6 @@
 #define uvt__hypot hypot
 #endif
 
-static bool real_is_finite(uvt_real x) { return x - x == 0; }
-
 /* ---- error-free transformations (Ogita, Rump, Oishi, "Accurate sum and dot
  * product", SIAM J. Sci. Comput. 26, 2005). With round-to-nearest and no
  * contraction, a * b = *hi + *lo and a + b = *hi + *lo exactly. */
@@ -85,7 +83,7 @@ static uvt_real max3(uvt_vec3 v)
 
 static bool inputs_ok(uvt_sphere s, uvt_ray ray)
 {
-    return uvt_v3_is_finite(s.center) && real_is_finite(s.radius) && s.radius > 0 &&
+    return uvt_v3_is_finite(s.center) && uvt_real_is_finite(s.radius) && s.radius > 0 &&
            uvt_v3_is_finite(ray.origin) && uvt_v3_is_finite(ray.dir) && !uvt_v3_is_zero(ray.dir);
 }
 
@@ -94,7 +92,7 @@ static bool inputs_ok(uvt_sphere s, uvt_ray ray)
 static uvt_vec2 uv_from_dir(uvt_real dx, uvt_real dy, uvt_real dz)
 {
     uvt_real u, v, phi;
-    if (!real_is_finite(dx) || !real_is_finite(dy) || !real_is_finite(dz) ||
+    if (!uvt_real_is_finite(dx) || !uvt_real_is_finite(dy) || !uvt_real_is_finite(dz) ||
         (dx == 0 && dy == 0 && dz == 0))
         return uvt_v2(UVT_R(0.5), UVT_R(0.5));
     if (dx == 0 && dz == 0) {
@@ -129,7 +127,7 @@ uvt_vec2 uvt_sphere_uv(uvt_sphere s, uvt_vec3 p)
 uvt_vec2 uvt_sphere_uv_chapter(uvt_sphere s, uvt_vec3 p)
 {
     uvt_real theta, u, arg, phi, v;
-    if (!uvt_v3_is_finite(s.center) || !uvt_v3_is_finite(p) || !real_is_finite(s.radius) ||
+    if (!uvt_v3_is_finite(s.center) || !uvt_v3_is_finite(p) || !uvt_real_is_finite(s.radius) ||
         !(s.radius > 0))
         return uvt_v2(UVT_R(0.5), UVT_R(0.5));
     /* Chapter 15.1, literally. */

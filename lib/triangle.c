@@ -73,7 +73,7 @@ bool uvt_triangle_hit_mt(uvt_triangle tri, uvt_ray ray, uvt_real tmin, uvt_real 
     e2 = uvt_v3_sub(tri.p[2], tri.p[0]);
     pv = uvt_v3_cross(ray.dir, e2);
     det = uvt_v3_dot(e1, pv);
-    if (det == 0 || !(det - det == 0)) return false; /* parallel, or overflow */
+    if (det == 0 || !uvt_real_is_finite(det)) return false; /* parallel, or overflow */
 
     tv = uvt_v3_sub(ray.origin, tri.p[0]);
     u = uvt_v3_dot(tv, pv) / det; /* weight of p1 */

@@ -9,9 +9,6 @@
 #include "uvtrace/quad.h"
 #include "uvtrace/warp.h"
 
-static bool real_finite(uvt_real s) { return s - s == 0; }
-static bool v2_finite(uvt_vec2 p) { return real_finite(p.x) && real_finite(p.y); }
-
 static bool image_ok(const uvt_image *img)
 {
     return img && img->data && img->width >= 1 && img->height >= 1 &&
@@ -36,8 +33,8 @@ static bool filtered(uvt_filter f) { return f == UVT_FILTER_TRILINEAR || f == UV
 static uvt_vec2 central_difference(uvt_inverse_map map, void *user, uvt_vec2 p, uvt_vec2 at, uvt_vec2 half)
 {
     uvt_vec2 a, b;
-    bool ha = map(user, uvt_v2_add(p, half), &a) && v2_finite(a);
-    bool hb = map(user, uvt_v2_sub(p, half), &b) && v2_finite(b);
+    bool ha = map(user, uvt_v2_add(p, half), &a) && uvt_v2_is_finite(a);
+    bool hb = map(user, uvt_v2_sub(p, half), &b) && uvt_v2_is_finite(b);
     if (ha && hb) return uvt_v2_sub(a, b);
     if (ha) return uvt_v2_scale(uvt_v2_sub(a, at), 2);
     if (hb) return uvt_v2_scale(uvt_v2_sub(at, b), 2);
@@ -66,9 +63,9 @@ static uvt_status warp_core(const uvt_image *in, uvt_image *out, uvt_sampler sam
             bool hit;
             fp.duv_dx = fp.duv_dy = uvt_v2(0, 0);
             if (jacobian) {
-                hit = jacobian(user, centre, &src, &fp) && v2_finite(src);
+                hit = jacobian(user, centre, &src, &fp) && uvt_v2_is_finite(src);
             } else {
-                hit = map(user, centre, &src) && v2_finite(src);
+                hit = map(user, centre, &src) && uvt_v2_is_finite(src);
                 if (hit && filt) {
                     fp.duv_dx = central_difference(map, user, centre, src, uvt_v2(UVT_R(0.5), 0));
                     fp.duv_dy = central_difference(map, user, centre, src, uvt_v2(0, UVT_R(0.5)));
@@ -153,7 +150,7 @@ bool uvt_affine_invert(uvt_affine a, uvt_affine *inv)
     int i, j;
     /* The computed det is within about epsilon (|ad| + |bc|) of the true
      * one; a det no larger than that is indistinguishable from 0. */
-    if (!real_finite(det) || !(uvt_abs(det) > 4 * UVT_REAL_EPSILON * (uvt_abs(ad) + uvt_abs(bc)))) return false;
+    if (!uvt_real_is_finite(det) || !(uvt_abs(det) > 4 * UVT_REAL_EPSILON * (uvt_abs(ad) + uvt_abs(bc)))) return false;
     k = 1 / det;
     r.m[0][0] = D * k;
     r.m[0][1] = -B * k;
@@ -163,7 +160,7 @@ bool uvt_affine_invert(uvt_affine a, uvt_affine *inv)
     r.m[1][2] = -(r.m[1][0] * a.m[0][2] + r.m[1][1] * a.m[1][2]);
     for (i = 0; i < 2; i++)
         for (j = 0; j < 3; j++)
-            if (!real_finite(r.m[i][j])) return false;
+            if (!uvt_real_is_finite(r.m[i][j])) return false;
     if (inv) *inv = r;
     return true;
 }
@@ -173,7 +170,7 @@ bool uvt_affine_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     uvt_vec2 p;
     if (!user) return false;
     p = uvt_affine_apply(*(const uvt_affine *)user, out_xy);
-    if (!v2_finite(p)) return false;
+    if (!uvt_v2_is_finite(p)) return false;
     *in_xy = p;
     return true;
 }
@@ -216,9 +213,9 @@ bool uvt_homography_apply(uvt_homography h, uvt_vec2 p, uvt_vec2 *out)
     uvt_real Y = h.m[1][0] * p.x + h.m[1][1] * p.y + h.m[1][2];
     uvt_real w = h.m[2][0] * p.x + h.m[2][1] * p.y + h.m[2][2];
     uvt_vec2 r;
-    if (!(w > 0) || !real_finite(w)) return false;
+    if (!(w > 0) || !uvt_real_is_finite(w)) return false;
     r = uvt_v2(X / w, Y / w);
-    if (!v2_finite(r)) return false;
+    if (!uvt_v2_is_finite(r)) return false;
     if (out) *out = r;
     return true;
 }
@@ -245,12 +242,12 @@ bool uvt_homography_invert(uvt_homography h, uvt_homography *inv)
     bound = uvt_abs(m[0][0]) * (uvt_abs(m[1][1] * m[2][2]) + uvt_abs(m[1][2] * m[2][1])) +
             uvt_abs(m[0][1]) * (uvt_abs(m[1][2] * m[2][0]) + uvt_abs(m[1][0] * m[2][2])) +
             uvt_abs(m[0][2]) * (uvt_abs(m[1][0] * m[2][1]) + uvt_abs(m[1][1] * m[2][0]));
-    if (!real_finite(det) || !(uvt_abs(det) > 8 * UVT_REAL_EPSILON * bound)) return false;
+    if (!uvt_real_is_finite(det) || !(uvt_abs(det) > 8 * UVT_REAL_EPSILON * bound)) return false;
     k = 1 / det;
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++) {
             r.m[i][j] *= k;
-            if (!real_finite(r.m[i][j])) return false;
+            if (!uvt_real_is_finite(r.m[i][j])) return false;
         }
     if (inv) *inv = r;
     return true;
@@ -270,9 +267,9 @@ static bool normalize4(const uvt_vec2 p[4], uvt_vec2 q[4], uvt_vec2 *c, uvt_real
         d += uvt_sqrt(uvt_v2_dot(e, e));
     }
     d *= UVT_R(0.25);
-    if (!(d > 0) || !real_finite(d)) return false;
+    if (!(d > 0) || !uvt_real_is_finite(d)) return false;
     *s = uvt_sqrt(UVT_R(2)) / d;
-    if (!real_finite(*s)) return false;
+    if (!uvt_real_is_finite(*s)) return false;
     for (k = 0; k < 4; k++) q[k] = uvt_v2_scale(uvt_v2_sub(p[k], *c), *s);
     return true;
 }
@@ -287,7 +284,7 @@ static bool solve8(uvt_real a[8][9])
     for (r = 0; r < 8; r++)
         for (c = 0; c < 8; c++)
             if (uvt_abs(a[r][c]) > big) big = uvt_abs(a[r][c]);
-    if (!(big > 0) || !real_finite(big)) return false;
+    if (!(big > 0) || !uvt_real_is_finite(big)) return false;
     for (c = 0; c < 8; c++) {
         p = c;
         for (r = c + 1; r < 8; r++)
@@ -309,7 +306,7 @@ static bool solve8(uvt_real a[8][9])
         uvt_real s = a[r][8];
         for (k = r + 1; k < 8; k++) s -= a[r][k] * x[k];
         x[r] = s / a[r][r];
-        if (!real_finite(x[r])) return false;
+        if (!uvt_real_is_finite(x[r])) return false;
     }
     for (r = 0; r < 8; r++) a[r][8] = x[r];
     return true;
@@ -323,7 +320,7 @@ bool uvt_homography_from_points(const uvt_vec2 src[4], const uvt_vec2 dst[4], uv
     int k, i, j;
     if (!src || !dst) return false;
     for (k = 0; k < 4; k++)
-        if (!v2_finite(src[k]) || !v2_finite(dst[k])) return false;
+        if (!uvt_v2_is_finite(src[k]) || !uvt_v2_is_finite(dst[k])) return false;
     if (!normalize4(src, ps, &cs, &ss) || !normalize4(dst, pd, &cd, &sd)) return false;
     for (k = 0; k < 4; k++) {
         uvt_real x = ps[k].x, y = ps[k].y, X = pd[k].x, Y = pd[k].y;
@@ -368,7 +365,7 @@ bool uvt_homography_from_points(const uvt_vec2 src[4], const uvt_vec2 dst[4], uv
     }
     for (i = 0; i < 3; i++)
         for (j = 0; j < 3; j++)
-            if (!real_finite(r.m[i][j])) return false;
+            if (!uvt_real_is_finite(r.m[i][j])) return false;
     /* A singular result (e.g. three collinear src points and a general dst)
      * or a fold through the horizon is not a usable correspondence. */
     if (!uvt_homography_invert(r, NULL)) return false;
@@ -419,7 +416,7 @@ bool uvt_quad_to_rect_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     bot = uvt_v2_add(q->corner[3], uvt_v2((q->corner[2].x - q->corner[3].x) * out_xy.x / q->width,
                                           (q->corner[2].y - q->corner[3].y) * out_xy.x / q->width));
     p = uvt_v2_add(top, uvt_v2((bot.x - top.x) * out_xy.y / q->height, (bot.y - top.y) * out_xy.y / q->height));
-    if (!v2_finite(p)) return false;
+    if (!uvt_v2_is_finite(p)) return false;
     *in_xy = p;
     return true;
 }
@@ -437,7 +434,7 @@ bool uvt_rect_to_quad_map(void *user, uvt_vec2 out_xy, uvt_vec2 *in_xy)
     if (ab.y < 0) ab.y = 0;
     if (ab.y > 1) ab.y = 1;
     p = uvt_v2(ab.x * q->width, ab.y * q->height);
-    if (!v2_finite(p)) return false;
+    if (!uvt_v2_is_finite(p)) return false;
     *in_xy = p;
     return true;
 }

@@ -131,7 +131,7 @@ static inline bool uvt__wt_test(const uvt__wt_ray *pre, const uvt_real p0[3], co
 
     /* Step 6: edge-on (parallel ray) or degenerate; also overflow. */
     det = u + v + w;
-    if (det == 0 || !(det - det == 0)) return false;
+    if (det == 0 || !uvt_real_is_finite(det)) return false;
 
     /* Step 7: T = U Az + V Bz + W Cz, compared with det's sign folded in. */
     tt = u * (pre->sz * az) + v * (pre->sz * bz) + w * (pre->sz * cz);

@@ -1,6 +1,9 @@
 /* test_conventions.c - every item of the CONVENTIONS block at the top of
  * include/uvtrace.h, checked once, in the order it is stated there. If one of
- * these fails, either the code or the documentation is wrong. */
+ * these fails, either the code or the documentation is wrong. (Last, the
+ * finiteness test every "never NaN" rule rests on.) */
+#include <float.h>
+
 #include <uvtrace.h>
 
 #include "check.h"
@@ -234,6 +237,35 @@ static void colour_and_status(void)
     CHECK_STR(uvt_version(), UVT_VERSION_STRING);
 }
 
+/* 10. uvt_real_is_finite, the library's one finiteness test (vec.h): NaN
+ * and both infinities are not finite; the largest finite value, the
+ * smallest normal, the smallest subnormal and zero are, in the precision
+ * of the build (float or double). */
+static void finiteness(void)
+{
+    volatile uvt_real zero = 0, big = UVT_REAL_MAX;
+    uvt_real inf = big * 2, nan_ = zero / zero;
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    uvt_real tiny_normal = FLT_MIN, tiny_sub = FLT_MIN * FLT_EPSILON; /* 2^-149 */
+#else
+    uvt_real tiny_normal = DBL_MIN, tiny_sub = DBL_MIN * DBL_EPSILON; /* 2^-1074 */
+#endif
+    CHECK(inf > UVT_REAL_MAX && nan_ != nan_); /* the inputs are what they say */
+    CHECK(tiny_sub > 0 && tiny_sub < tiny_normal && tiny_sub / 2 == 0);
+    CHECK(!uvt_real_is_finite(nan_));
+    CHECK(!uvt_real_is_finite(inf));
+    CHECK(!uvt_real_is_finite(-inf));
+    CHECK(uvt_real_is_finite(UVT_REAL_MAX));
+    CHECK(uvt_real_is_finite(-UVT_REAL_MAX));
+    CHECK(uvt_real_is_finite(tiny_normal));
+    CHECK(uvt_real_is_finite(tiny_sub));
+    CHECK(uvt_real_is_finite(-tiny_sub));
+    CHECK(uvt_real_is_finite(0) && uvt_real_is_finite(-zero));
+    CHECK(uvt_v2_is_finite(uvt_v2(1, UVT_REAL_MAX)) && !uvt_v2_is_finite(uvt_v2(nan_, 0)));
+    CHECK(uvt_v3_is_finite(uvt_v3(tiny_sub, -UVT_REAL_MAX, 0)));
+    CHECK(!uvt_v3_is_finite(uvt_v3(0, 0, -inf)) && !uvt_v3_is_finite(uvt_v3(nan_, 0, 0)));
+}
+
 int main(void)
 {
     vector_conventions();
@@ -243,5 +275,6 @@ int main(void)
     quad_order();
     texture_space();
     colour_and_status();
+    finiteness();
     return check_done();
 }

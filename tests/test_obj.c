@@ -1406,6 +1406,10 @@ static const mtl_bad mtl_bad_cases[] = {
      "'Kd spectral' colours are not supported"},
     {"newmtl a\nKd 1 1\n", UVT_ERR_FORMAT, 2, "Kd", "expected 1 or 3 numbers after 'Kd', got 2"},
     {"newmtl a\nNs\n", UVT_ERR_FORMAT, 2, "Ns", "expected 1 number after 'Ns', got 0"},
+    /* The same words as the OBJ and scene readers (reader.c): a 130-digit
+     * number is too long, not malformed. */
+    {"newmtl a\nNs 1111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111111\n", UVT_ERR_FORMAT, 2, "1111",
+     "number '1111111111111111111111111111111111111111...' is too long"},
     {"newmtl a\nKd 1 1 1\nnewmtl a\n", UVT_ERR_FORMAT, 3, "a", "material 'a' is already defined (line 1)"},
     {"newmtl\n", UVT_ERR_FORMAT, 1, "newmtl", "expected a material name after 'newmtl'"},
     {"newmtl a b\n", UVT_ERR_FORMAT, 1, "b", "'newmtl' takes one name"},

@@ -175,7 +175,7 @@ static void test_names_options(void)
     CHECK_INT(a, UVT_AOV_DEPTH);
 }
 
-/* The worked numbers of render.h, and the degenerate cameras. */
+/* The worked numbers of camera.h, and the degenerate cameras. */
 static void test_camera(void)
 {
     uvt_camera c = make_camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 90, 200, 100);
@@ -197,6 +197,10 @@ static void test_camera(void)
     CHECK_NEAR(r.dir.x, (double)(2 * s6), 8 * EPS);
     CHECK_NEAR(r.dir.y, (double)-s6, 8 * EPS);
     CHECK_NEAR(r.dir.z, (double)-s6, 8 * EPS);
+    r = uvt_camera_ray(&c, 150, 50); /* halfway to the right: 45 degrees */
+    CHECK_NEAR(r.dir.x, (double)(1 / sqrtl(2)), 8 * EPS);
+    CHECK_NEAR(r.dir.y, 0, 8 * EPS);
+    CHECK_NEAR(r.dir.z, (double)(-1 / sqrtl(2)), 8 * EPS);
 
     /* A general camera against the long double reference. */
     c = make_camera(uvt_v3(1, 2, 3), uvt_v3(-2, (uvt_real)0.5, -1), 37, 64, 48);

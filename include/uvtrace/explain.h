@@ -18,7 +18,7 @@
  * colour (tests/test_explain.c checks this for every pixel of every example
  * scene at a reduced size). Some terms are derived here from those records,
  * by the formulas of the modules' headers, for display only, and say so:
- *   - the camera terms (w, r, s, h, the image-plane offsets): render.h;
+ *   - the camera terms (w, r, s, h, the image-plane offsets): camera.h;
  *   - theta and phi of a sphere hit from the hit point: sphere.h;
  *   - the texel coordinates and indices of the lookup: image.h. For the
  *     nearest and bilinear filters the texels found are blended again here
@@ -71,7 +71,7 @@ typedef struct uvt_explain {
     uvt_real px, py;       /* its continuous image position; (x + 0.5, y + 0.5) for spp 1 */
     int width, height;     /* the camera's image size */
 
-    /* The camera (render.h): dir = normalize(w + sx r + sy s) with
+    /* The camera (camera.h): dir = normalize(w + sx r + sy s) with
      * sx = (2 px / width - 1) half_w, sy = (1 - 2 py / height) half_h,
      * half_h = tan(vfov / 2), half_w = half_h width / height. Derived. */
     uvt_vec3 cam_w, cam_r, cam_s;

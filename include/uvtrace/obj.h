@@ -14,7 +14,7 @@
  * may be referenced. All corners of a face carry a vt, or none does; the
  * same for vn. Triangles are kept as they are; quads too (uvt_face.n = 4,
  * traced as the bilinear patch p0 p1 p2 p3 in file order), except planar
- * quads that are not convex, which are split (uvt_mesh_split_quads below).
+ * quads that are not convex, which are split (uvt_mesh_split_quads, mesh.h).
  *
  * POLYGONS. A face of k >= 5 corners (at most UVT_OBJ_MAX_CORNERS) becomes
  * k - 2 triangles by ear clipping, each made of three of its corners with
@@ -73,7 +73,7 @@
 #ifndef UVTRACE_OBJ_H
 #define UVTRACE_OBJ_H
 
-#include "scene.h"
+#include "mesh.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -81,7 +81,7 @@ extern "C" {
 UVT_API_BEGIN
 
 /* Limits, checked before memory is allocated. */
-#define UVT_OBJ_MAX_ELEMENTS (1L << 26) /* of each of v, vt, vn, and faces */
+#define UVT_OBJ_MAX_ELEMENTS UVT_MESH_MAX_ELEMENTS /* of each of v, vt, vn, and faces: 2^26 */
 #define UVT_OBJ_MAX_LINE 65536          /* bytes per line, without the EOL */
 #define UVT_OBJ_MAX_CORNERS 4096        /* corners per face */
 #define UVT_OBJ_MAX_FILE 2147483647L    /* bytes per file */
@@ -98,32 +98,6 @@ uvt_status uvt_mesh_load_obj(const char *path, uvt_mesh *mesh, uvt_diag *diag);
  * used in diagnostics only (NULL reads as "<obj>"). */
 uvt_status uvt_mesh_parse_obj(const char *text, size_t len, const char *name, uvt_mesh *mesh,
                               uvt_diag *diag);
-
-/* Splits every quad face that would fold as a bilinear patch into two
- * triangles, by the rule of uvt_quad_classify (uvtrace/quad.h): a planar
- * quad with one reflex corner k (a dart) becomes (k, k+1, k+2) and
- * (k+2, k+3, k), cut along the diagonal that lies inside; a planar quad
- * whose edges p_k+1 p_k+2 and p_k+3 p_k cross (a bow-tie) becomes
- * (k, k+1, X) and (X, k+2, k+3), where X is a new position at the crossing,
- * lerp(p_k+1, p_k+2, tau), with a new vt (and vn) interpolated along the
- * same edge when the face has them. Convex and curved quads, triangles and
- * the order of the faces are kept; the two halves of a split quad replace
- * it in place (so face numbers after it shift by one per split).
- *
- *   v 0 0 0 / v 2 1 0 / v 0.5 0.5 0 / v 1 2 0 / f 1 2 3 4  (a dart)
- *     -> 2 faces: v = {2, 3, 0}, {0, 1, 2}
- *   v 0 0 0 / v 1 0 0 / v 0 1 0 / v 1 1 0 / f 1 2 3 4      (a bow-tie)
- *     -> position 4 = (0.5 0.5 0); faces {0, 1, 4}, {4, 2, 3}
- *
- * The OBJ reader applies it to every mesh it returns, and uvt_scene_add_mesh
- * to every mesh added to a scene (after the scene reader's transform, which
- * keeps planarity and convexity), so quads from files and from the C API
- * are treated alike. Idempotent: a second call changes nothing.
- * Returns UVT_OK; UVT_ERR_ARG for a NULL mesh or an invalid one (a face
- * with n other than 3 or 4, an index out of range, a NULL array with a
- * nonzero count); UVT_ERR_LIMIT when a count would pass
- * UVT_OBJ_MAX_ELEMENTS; UVT_ERR_NOMEM. On failure the mesh is unchanged. */
-uvt_status uvt_mesh_split_quads(uvt_mesh *mesh);
 
 /* ---- Materials: mtllib, usemtl and the MTL files they name ------------- */
 
@@ -205,52 +179,6 @@ uvt_status uvt_mtl_parse(const char *text, size_t len, const char *name, const c
 /* The same from a file; paths resolve against the file's folder. */
 uvt_status uvt_mtl_load(const char *path, uvt_mtl *mtl, uvt_diag *diag);
 void uvt_mtl_free(uvt_mtl *mtl); /* NULL is a no-op */
-
-/* Smooth shading for a mesh without (or with unwanted) normals: replaces
- * mesh->normals by one unit normal per position (n_normals = n_positions,
- * normal i belongs to position i) and points every face corner's vn[k] at
- * it (vn[k] = v[k]; -1 past the face's n corners). Faces that share a
- * position index share its normal; faces that merely touch at a copy of
- * the position (a UV seam written as two vertices) do not, and may show a
- * crease there. Texture coordinates and positions are not touched.
- *
- * The normals are angle-weighted (Thuermer and Wuethrich 1998): each
- * corner of each face adds its own unit normal times the face's angle
- * there, and the sum is normalized. A corner's normal is the cross product
- * of its two edges, next x previous, so counter-clockwise faces give
- * normals on the side the geometric normal (p1 - p0) x (p2 - p0) points to;
- * a non-planar quad gives each of its corners its own plane. Because only
- * angles count, splitting a planar face into triangles changes nothing:
- *
- *   a unit cube of 6 counter-clockwise quads (or of 12 triangles, with any
- *   choice of diagonals): at corner (1 1 1) three faces of angle pi/2 with
- *   normals <1 0 0>, <0 1 0>, <0 0 1>  ->  <1 1 1> / sqrt 3 = <0.577 0.577 0.577>
- *   the quad (0 0 0) (1 0 0) (1 1 1) (0 1 0), alone: its corner (1 1 1) has
- *   edges <-1 0 -1> and <0 -1 -1>  ->  <-1 -1 1> / sqrt 3
- *
- * Degenerate faces: a corner with a zero-length edge, or with its two edges
- * parallel to within rounding (sin of its angle <= 16 epsilon), adds
- * nothing, so a zero-area face adds nothing anywhere. A position left with
- * no contribution (all its corners degenerate, or contributions that cancel
- * exactly, as on two coincident faces of opposite winding) takes the unit
- * vector area of the first face in file order that uses it and has one
- * ((p1 - p0) x (p2 - p0), or (p2 - p0) x (p3 - p1) for a quad: the
- * repeated corner of the collapsed quad p0 p1 p2 p2 gets the triangle's
- * normal); failing that, and for positions no face uses, <0 1 0>.
- *
- * The positions are used as they are: call this after any transform
- * (normals computed before a non-uniform scale would have to be
- * transformed by the inverse transpose; computed after, they need not be).
- *
- * Returns UVT_OK; UVT_ERR_ARG for a NULL mesh, a NULL array with a nonzero
- * count, a face with n other than 3 or 4 or a position index out of range;
- * UVT_ERR_NOMEM when the n_positions normals cannot be allocated (or their
- * size overflows). On any failure the mesh is unchanged. The old normals
- * array is freed; the new one is the mesh's, freed by uvt_mesh_free. */
-uvt_status uvt_mesh_compute_normals(uvt_mesh *mesh);
-
-/* Frees the mesh's arrays and zeroes it (material -1); NULL is a no-op. */
-void uvt_mesh_free(uvt_mesh *mesh);
 
 UVT_API_END
 #ifdef __cplusplus

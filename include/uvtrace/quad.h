@@ -129,7 +129,7 @@ bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit
  * crossing) the normal dP/da x dP/db changes sign inside [0,1]^2, and the
  * patch folds over itself and out of its outline (a dart of 0.3 size
  * spilled 302 pixels in a small render). Meshes therefore trace such quads
- * as two triangles (uvt_mesh_split_quads in obj.h, applied by the OBJ reader
+ * as two triangles (uvt_mesh_split_quads in mesh.h, applied by the OBJ reader
  * and by uvt_scene_add_mesh, so files and the C API alike); this function is
  * the rule:
  *

@@ -1,6 +1,6 @@
 /* uvtrace/ray.h - rays and the hit record every intersection test fills.
  *
- * Pipeline step 1 -> 2: a pixel gives a ray (the camera, in render.h), and a
+ * Pipeline step 1 -> 2: a pixel gives a ray (the camera, camera.h), and a
  * ray gives a hit (sphere.h, triangle.h, quad.h).
  */
 #ifndef UVTRACE_RAY_H

@@ -14,28 +14,9 @@
  * filter, or to the wrap modes of one, needs uvt_renderer_update_textures
  * before the next render: see FILTERED TEXTURES).
  *
- * THE CAMERA (uvt_camera_ray, declared in scene.h). A pinhole at `eye`
- * looking at `look_at`; w = normalize(look_at - eye) is the view direction,
- * r = normalize(w x up) points to the right of the image and
- * s = r x w to its top. The image plane is at distance 1 with half-height
- * h = tan(vfov_deg / 2) and half-width h * width / height, so continuous pixel
- * (px, py), with (0, 0) the top-left corner and y down, gives
- *     dir = normalize(w + (2 px / width - 1) h (width / height) r
- *                       + (1 - 2 py / height) h s).
- * Worked numbers: eye <0 0 0>, look_at <0 0 -1>, up <0 1 0>, vfov 90 degrees
- * (h = 1), 200 x 100 pixels:
- *     (100, 50), the image centre      -> dir <0 0 -1>
- *     (0, 0), the top-left corner      -> <-2 1 -1> / sqrt 6
- *                                       = <-0.8165 0.4082 -0.4082>
- *     (200, 100), bottom-right corner  -> <2 -1 -1> / sqrt 6.
- * The origin of every ray is the eye. Degenerate cameras never give NaN:
- *     eye == look_at (or a non-finite difference)  -> w = <0 0 -1>;
- *     up parallel to w, zero or non-finite          -> up = <0 1 0>, or
- *                                                     <0 0 -1> when |w.y| > 0.9;
- *     vfov_deg not in (0, 180) or NaN               -> 45 degrees;
- *     width or height < 1                           -> 1;
- *     non-finite px, py                             -> dir = w.
- * The scene loader rejects such cameras; the fallbacks exist for the C API.
+ * THE CAMERA, the first step (pixel -> ray), has its own header, camera.h:
+ * uvt_camera_ray and uvt_camera_ray_differential, the formula, worked
+ * numbers and the fallbacks for degenerate cameras.
  *
  * ORDER OF HITS. uvt_renderer_intersect returns the hit with the smallest t
  * in the open interval (tmin, tmax). Primitives are numbered globally:
@@ -50,7 +31,7 @@
  * FILTERED TEXTURES. A material whose sampler's filter is
  * UVT_FILTER_TRILINEAR or UVT_FILTER_EWA is sampled through a MIP pyramid
  * (mip.h) over the footprint of the sample (footprint.h): each camera ray
- * carries its differentials (uvt_camera_ray_differential, scene.h), scaled
+ * carries its differentials (uvt_camera_ray_differential, camera.h), scaled
  * by the size of the sample's stratum, 1 / gx across and 1 / gy down (see
  * uvt_render_options: 1 at 1 spp, 1/2 at 4 spp, 1/8 at 64 spp), so the
  * filter shrinks as the sample count grows and a filtered render converges
@@ -67,6 +48,7 @@
 #ifndef UVTRACE_RENDER_H
 #define UVTRACE_RENDER_H
 
+#include "camera.h"
 #include "scene.h"
 
 #ifdef __cplusplus
@@ -334,7 +316,7 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
  * +-FLT_MAX, so no pixel is ever inf or NaN. */
 uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
-/* The same for a ray with differentials (scene.h): trilinear and EWA
+/* The same for a ray with differentials (camera.h): trilinear and EWA
  * materials filter over its footprint (footprint.h). uvt_render_ray(r, ray,
  * aov) is this with zero differentials, i.e. a footprint of zero, which
  * every filter reads as the base level. NULL rd gives 0. */

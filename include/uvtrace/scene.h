@@ -1,4 +1,4 @@
-/* uvtrace/scene.h - what a scene holds, and loading it: a camera, lights,
+/* uvtrace/scene.h - what a scene holds, and loading it: a camera (camera.h), lights,
  * materials (a colour or a texture), spheres, and meshes of triangles and
  * quads with per-vertex (u, v). Nothing else: a scene holds exactly what it
  * declares. The file format is documented in examples/scenes/README.md.
@@ -8,59 +8,15 @@
 
 #include <stdint.h>
 
+#include "camera.h"
 #include "image.h"
+#include "mesh.h"
 #include "sphere.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 UVT_API_BEGIN
-
-/* A pinhole camera. Pixel (px, py) with (0, 0) the top-left corner of the
- * image and (width, height) the bottom-right, continuous coordinates:
- * the centre of pixel (i, j) is (i + 0.5, j + 0.5). */
-typedef struct uvt_camera {
-    uvt_vec3 eye, look_at, up;
-    uvt_real vfov_deg; /* vertical field of view, degrees, in (0, 180) */
-    int width, height; /* pixels */
-} uvt_camera;
-
-/* The primary ray through continuous pixel position (px, py): origin = eye,
- * unit dir, never NaN. The formula, worked numbers and the fallbacks for
- * degenerate cameras (eye == look_at, up parallel to the view, a bad vfov or
- * size) are in render.h. */
-uvt_ray uvt_camera_ray(const uvt_camera *cam, uvt_real px, uvt_real py);
-
-/* A ray with its differentials (Igehy, "Tracing Ray Differentials",
- * SIGGRAPH 1999): how its origin and direction change when the pixel
- * position moves, per pixel in x (right) and in y (down). A texture filter
- * needs them to know how much of the texture one pixel covers
- * (uvtrace/footprint.h). For several samples per pixel the renderer scales
- * them by the size of a sample's stratum (1 / gx, 1 / gy; render.h), so the
- * filter shrinks as the sample count grows. */
-typedef struct uvt_ray_differential {
-    uvt_ray ray;                     /* the ray itself */
-    uvt_vec3 dorigin_dx, dorigin_dy; /* d origin / d px, d py (scene units per pixel) */
-    uvt_vec3 ddir_dx, ddir_dy;       /* d dir / d px, d py (per pixel) */
-} uvt_ray_differential;
-
-/* The primary ray through (px, py), exactly uvt_camera_ray(cam, px, py),
- * and its derivatives. The pinhole's origin does not move (dorigin = 0).
- * With d = w + sx r + sy s the unnormalized direction of render.h (sx, sy
- * linear in px, py), dir = d / |d| and
- *     dd/dpx = (2 half_w / width) r,     dd/dpy = -(2 half_h / height) s,
- *     ddir/dpx = (dd/dpx - dir (dir . dd/dpx)) / |d|     (the same for py),
- * the part of dd perpendicular to dir, shrunk by |d|: a pixel subtends
- * less angle towards the corners of a wide image.
- * Worked numbers, the camera of render.h (eye <0 0 0>, look_at <0 0 -1>,
- * up <0 1 0>, 90 degrees, 200 x 100, so half_w = 2, half_h = 1):
- *     (100, 50), the centre: dir <0 0 -1>, ddir_dx = <0.02 0 0>,
- *                            ddir_dy = <0 -0.02 0>;
- *     (0, 0), the corner:    d = <-2 1 -1>, |d| = sqrt 6,
- *         ddir_dx = (<0.02 0 0> - dir (-0.04 / sqrt 6)) / sqrt 6
- *                 = <1 1 -1> / (150 sqrt 6) = <0.002722 0.002722 -0.002722>.
- * A non-finite px or py gives the ray <eye, w> and zero differentials. */
-uvt_ray_differential uvt_camera_ray_differential(const uvt_camera *cam, uvt_real px, uvt_real py);
 
 typedef enum uvt_light_kind { UVT_LIGHT_POINT, UVT_LIGHT_DIRECTIONAL } uvt_light_kind;
 
@@ -88,31 +44,6 @@ typedef struct uvt_sphere_object {
     uvt_sphere sphere;
     int material;
 } uvt_sphere_object;
-
-/* One face: n = 3 (a triangle) or 4 (a quad, traced as a bilinear patch).
- * v[], vt[], vn[] index the mesh's arrays from 0; vt[0] (vn[0]) is -1 when
- * the face has no texture coordinates (normals). */
-typedef struct uvt_face {
-    int32_t v[4], vt[4], vn[4];
-    int n;
-} uvt_face;
-
-typedef struct uvt_mesh {
-    uvt_vec3 *positions;
-    size_t n_positions;
-    uvt_vec2 *uvs;
-    size_t n_uvs;
-    uvt_vec3 *normals;
-    size_t n_normals;
-    uvt_face *faces;
-    size_t n_faces;
-    int material;
-    /* NULL (every face has `material`), or n_faces entries, one per face: in
-     * a scene, an index into scene->materials, or -1 for `material`. From
-     * uvt_mesh_load_obj_refs (obj.h), an index into the OBJ's usemtl names.
-     * Owned by the mesh (uvt_mesh_free). */
-    int32_t *face_materials;
-} uvt_mesh;
 
 /* The object arrays: each x has a count n_x and a capacity cap_x, the
  * number of elements allocated (cap_x >= n_x; the builders set it). All
@@ -241,9 +172,9 @@ uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
  * normal finite; a non-zero count needs a non-NULL array; face_materials
  * NULL or each entry -1 or an existing material index; every face has
  * n = 3 or 4, indices in range, vt[] all -1 or all valid (the same for
- * vn[]); counts at most 2^26 (UVT_OBJ_MAX_ELEMENTS, uvtrace/obj.h). Planar
+ * vn[]); counts at most 2^26 (UVT_MESH_MAX_ELEMENTS, uvtrace/mesh.h). Planar
  * quads that are not convex (darts, bow-ties) are then split into two
- * triangles each (uvt_mesh_split_quads, uvtrace/obj.h).
+ * triangles each (uvt_mesh_split_quads, uvtrace/mesh.h).
  * On failure diag (if not NULL) names the function as its file and the
  * first fault, indices counted from 0 as in the arrays, e.g.
  *   "uvt_scene_add_mesh: face 1: position (v) index of corner 2 is 7, not in 0 .. 3"

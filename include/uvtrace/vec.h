@@ -113,9 +113,24 @@ static inline uvt_vec3 uvt_v3_normalize(uvt_vec3 a)
 
 static inline bool uvt_v3_is_zero(uvt_vec3 a) { return a.x == 0 && a.y == 0 && a.z == 0; }
 
+/* Is x a finite number, neither NaN nor +-inf? x - x is exactly 0 for
+ * every finite x (the largest, 1.797e308 in double and 3.403e38 in float,
+ * and the subnormals alike) and NaN for inf and NaN, which compare unequal
+ * to everything: 1e308 -> true, 5e-324 -> true, inf -> false, NaN -> false.
+ * No <math.h>, so it is the same function in C and C++. It relies on IEEE
+ * arithmetic, which -ffast-math gives up (base.h refuses that flag). The
+ * library's one finiteness test: every "finite" check uses it. */
+static inline bool uvt_real_is_finite(uvt_real x) { return x - x == 0; }
+
+/* Every component finite: <1 2 3> -> true, <1 NaN 3> -> false. */
+static inline bool uvt_v2_is_finite(uvt_vec2 a)
+{
+    return uvt_real_is_finite(a.x) && uvt_real_is_finite(a.y);
+}
+
 static inline bool uvt_v3_is_finite(uvt_vec3 a)
 {
-    return a.x - a.x == 0 && a.y - a.y == 0 && a.z - a.z == 0;
+    return uvt_real_is_finite(a.x) && uvt_real_is_finite(a.y) && uvt_real_is_finite(a.z);
 }
 
 /* a + t (b - a), exact at the ends and for a == b. */
