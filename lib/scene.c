@@ -125,27 +125,74 @@ uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image *image, int *index)
     return uvt__scene_push_texture(scene, img, NULL, index);
 }
 
-uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
+/* sc_reserve for a builder: the fault named in diag as fn's ("more than
+ * 1048576 spheres", "out of memory"). */
+static uvt_status sc_reserve_diag(void **arr, size_t n, size_t *cap, size_t elem, const char *fn,
+                                  const char *what, uvt_diag *diag)
 {
+    uvt_status st = sc_reserve(arr, n, cap, elem);
+    if (st == UVT_ERR_LIMIT)
+        return uvt__fail(diag, st, fn, 0, 0, "more than %ld %s", (long)UVT_SCENE_MAX_ITEMS, what);
+    if (st) return uvt__fail(diag, st, fn, 0, 0, "out of memory");
+    return UVT_OK;
+}
+
+/* "color (0.5 -1 0) must be finite and >= 0 in each component" */
+static uvt_status sc_color_fail(uvt_diag *diag, const char *fn, const char *field, uvt_vec3 c)
+{
+    return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                     "%s (%g %g %g) must be finite and >= 0 in each component", field,
+                     (double)c.x, (double)c.y, (double)c.z);
+}
+
+static uvt_status sc_material_fail(uvt_diag *diag, const char *fn, const uvt_scene *scene, int m)
+{
+    return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                     "material %d does not exist (the scene has %lu; -1 is the default)", m,
+                     (unsigned long)scene->n_materials);
+}
+
+static bool sc_wrap_ok(uvt_wrap w)
+{
+    return w == UVT_WRAP_REPEAT || w == UVT_WRAP_CLAMP || w == UVT_WRAP_MIRROR;
+}
+
+#define SC_API_MATERIAL "uvt_scene_add_material"
+
+uvt_status uvt_scene_add_material_diag(uvt_scene *scene, uvt_material m, int *index,
+                                       uvt_diag *diag)
+{
+    const char *fn = SC_API_MATERIAL;
     uvt_status st;
-    if (!scene || !sc_color_ok(m.color)) return UVT_ERR_ARG;
+    if (!scene) return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "no scene given");
+    if (!sc_color_ok(m.color)) return sc_color_fail(diag, fn, "color", m.color);
     if (m.texture != -1 && (m.texture < 0 || (size_t)m.texture >= scene->n_textures))
-        return UVT_ERR_ARG;
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                         "texture %d does not exist (the scene has %lu; -1 is none)", m.texture,
+                         (unsigned long)scene->n_textures);
     if (m.sampler.filter != UVT_FILTER_NEAREST && m.sampler.filter != UVT_FILTER_BILINEAR &&
         m.sampler.filter != UVT_FILTER_TRILINEAR && m.sampler.filter != UVT_FILTER_EWA)
-        return UVT_ERR_ARG;
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                         "sampler.filter %d is not nearest, bilinear, trilinear or ewa",
+                         (int)m.sampler.filter);
     if (!(m.sampler.max_anisotropy == 0 ||
           (m.sampler.max_anisotropy >= 1 && m.sampler.max_anisotropy <= UVT_MAX_ANISOTROPY)))
-        return UVT_ERR_ARG;
-    if ((m.sampler.wrap_u != UVT_WRAP_REPEAT && m.sampler.wrap_u != UVT_WRAP_CLAMP &&
-         m.sampler.wrap_u != UVT_WRAP_MIRROR) ||
-        (m.sampler.wrap_v != UVT_WRAP_REPEAT && m.sampler.wrap_v != UVT_WRAP_CLAMP &&
-         m.sampler.wrap_v != UVT_WRAP_MIRROR))
-        return UVT_ERR_ARG;
-    if (!uvt_real_is_finite(m.specular) || m.specular < 0) return UVT_ERR_ARG;
-    if (!uvt_real_is_finite(m.shininess) || !(m.shininess > 0)) return UVT_ERR_ARG;
-    st = sc_reserve((void **)&scene->materials, scene->n_materials, &scene->cap_materials,
-                    sizeof *scene->materials);
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                         "sampler.max_anisotropy %d is not 0 (the default) or in 1 .. %d",
+                         (int)m.sampler.max_anisotropy, (int)UVT_MAX_ANISOTROPY);
+    if (!sc_wrap_ok(m.sampler.wrap_u) || !sc_wrap_ok(m.sampler.wrap_v))
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                         "sampler.wrap_%c %d is not repeat, clamp or mirror",
+                         sc_wrap_ok(m.sampler.wrap_u) ? 'v' : 'u',
+                         (int)(sc_wrap_ok(m.sampler.wrap_u) ? m.sampler.wrap_v : m.sampler.wrap_u));
+    if (!uvt_real_is_finite(m.specular) || m.specular < 0)
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "specular %g must be finite and >= 0",
+                         (double)m.specular);
+    if (!uvt_real_is_finite(m.shininess) || !(m.shininess > 0))
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "shininess %g must be finite and > 0",
+                         (double)m.shininess);
+    st = sc_reserve_diag((void **)&scene->materials, scene->n_materials, &scene->cap_materials,
+                         sizeof *scene->materials, fn, "materials", diag);
     if (st) return st;
     scene->materials[scene->n_materials] = m;
     if (index) *index = (int)scene->n_materials;
@@ -153,39 +200,70 @@ uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
     return UVT_OK;
 }
 
-uvt_status uvt_scene_add_light(uvt_scene *scene, uvt_light light)
+uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material m, int *index)
 {
+    return uvt_scene_add_material_diag(scene, m, index, NULL);
+}
+
+#define SC_API_LIGHT "uvt_scene_add_light"
+
+uvt_status uvt_scene_add_light_diag(uvt_scene *scene, uvt_light light, uvt_diag *diag)
+{
+    const char *fn = SC_API_LIGHT;
     uvt_status st;
-    if (!scene || !sc_color_ok(light.color)) return UVT_ERR_ARG;
+    if (!scene) return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "no scene given");
+    if (light.kind != UVT_LIGHT_POINT && light.kind != UVT_LIGHT_DIRECTIONAL)
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                         "kind %d is not UVT_LIGHT_POINT or UVT_LIGHT_DIRECTIONAL",
+                         (int)light.kind);
+    if (!sc_color_ok(light.color)) return sc_color_fail(diag, fn, "color", light.color);
     if (light.kind == UVT_LIGHT_POINT) {
-        if (!uvt_v3_is_finite(light.position)) return UVT_ERR_ARG;
-    } else if (light.kind == UVT_LIGHT_DIRECTIONAL) {
-        if (!uvt_v3_is_finite(light.direction)) return UVT_ERR_ARG;
-        light.direction = uvt_v3_normalize(light.direction);
-        if (light.direction.x == 0 && light.direction.y == 0 && light.direction.z == 0)
-            return UVT_ERR_ARG;
+        if (!uvt_v3_is_finite(light.position))
+            return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "a point light's position is not finite");
     } else {
-        return UVT_ERR_ARG;
+        if (!uvt_v3_is_finite(light.direction))
+            return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                             "a directional light's direction is not finite");
+        light.direction = uvt_v3_normalize(light.direction);
+        if (uvt_v3_is_zero(light.direction))
+            return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0,
+                             "a directional light's direction is zero (it has no direction)");
     }
-    st = sc_reserve((void **)&scene->lights, scene->n_lights, &scene->cap_lights,
-                    sizeof *scene->lights);
+    st = sc_reserve_diag((void **)&scene->lights, scene->n_lights, &scene->cap_lights,
+                         sizeof *scene->lights, fn, "lights", diag);
     if (st) return st;
     scene->lights[scene->n_lights++] = light;
     return UVT_OK;
 }
 
-uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object s)
+uvt_status uvt_scene_add_light(uvt_scene *scene, uvt_light light)
 {
+    return uvt_scene_add_light_diag(scene, light, NULL);
+}
+
+#define SC_API_SPHERE "uvt_scene_add_sphere"
+
+uvt_status uvt_scene_add_sphere_diag(uvt_scene *scene, uvt_sphere_object s, uvt_diag *diag)
+{
+    const char *fn = SC_API_SPHERE;
     uvt_status st;
-    if (!scene || !uvt_v3_is_finite(s.sphere.center) || !uvt_real_is_finite(s.sphere.radius) ||
-        !(s.sphere.radius > 0))
-        return UVT_ERR_ARG;
-    if (!sc_material_ok(scene, s.material)) return UVT_ERR_ARG;
-    st = sc_reserve((void **)&scene->spheres, scene->n_spheres, &scene->cap_spheres,
-                    sizeof *scene->spheres);
+    if (!scene) return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "no scene given");
+    if (!uvt_v3_is_finite(s.sphere.center))
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "sphere.center is not finite");
+    if (!uvt_real_is_finite(s.sphere.radius) || !(s.sphere.radius > 0))
+        return uvt__fail(diag, UVT_ERR_ARG, fn, 0, 0, "sphere.radius %g must be finite and > 0",
+                         (double)s.sphere.radius);
+    if (!sc_material_ok(scene, s.material)) return sc_material_fail(diag, fn, scene, s.material);
+    st = sc_reserve_diag((void **)&scene->spheres, scene->n_spheres, &scene->cap_spheres,
+                         sizeof *scene->spheres, fn, "spheres", diag);
     if (st) return st;
     scene->spheres[scene->n_spheres++] = s;
     return UVT_OK;
+}
+
+uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object s)
+{
+    return uvt_scene_add_sphere_diag(scene, s, NULL);
 }
 
 /* One index array of a face: all -1 (allowed only when may_be_absent), or
@@ -219,9 +297,7 @@ static uvt_status sc_check_mesh(const uvt_scene *scene, const uvt_mesh *m, uvt_d
     static const char *const what[3] = {"position (v)", "uv (vt)", "normal (vn)"};
     size_t i;
     if (!sc_material_ok(scene, m->material))
-        return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
-                         "material %d does not exist (the scene has %lu; -1 is the default)",
-                         m->material, (unsigned long)scene->n_materials);
+        return sc_material_fail(diag, SC_API_MESH, scene, m->material);
     if ((m->n_positions && !m->positions) || (m->n_uvs && !m->uvs) ||
         (m->n_normals && !m->normals) || (m->n_faces && !m->faces))
         return uvt__fail(diag, UVT_ERR_ARG, SC_API_MESH, 0, 0,
@@ -290,13 +366,8 @@ uvt_status uvt_scene_add_mesh(uvt_scene *scene, uvt_mesh *moved, uvt_diag *diag)
         uvt__fail(diag, st, SC_API_MESH, 0, 0, "cannot split the mesh's non-convex quads: %s",
                   uvt_strerror(st));
     if (!st) {
-        st = sc_reserve((void **)&scene->meshes, scene->n_meshes, &scene->cap_meshes,
-                        sizeof *scene->meshes);
-        if (st == UVT_ERR_LIMIT)
-            uvt__fail(diag, st, SC_API_MESH, 0, 0, "more than %ld meshes",
-                      (long)UVT_SCENE_MAX_ITEMS);
-        else if (st)
-            uvt__fail(diag, st, SC_API_MESH, 0, 0, "out of memory");
+        st = sc_reserve_diag((void **)&scene->meshes, scene->n_meshes, &scene->cap_meshes,
+                             sizeof *scene->meshes, SC_API_MESH, "meshes", diag);
     }
     if (st) {
         uvt_mesh_free(&mesh);

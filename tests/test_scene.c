@@ -807,6 +807,116 @@ static void test_build_messages(void)
     uvt_scene_free(&s);
 }
 
+/* uvt_scene_add_material_diag, _light_diag and _sphere_diag name the field
+ * at fault (the examples of scene.h), leave the scene unchanged, and give
+ * the same status as the functions without a diag. */
+static void test_builder_diags(void)
+{
+    uvt_scene s;
+    uvt_diag d;
+    uvt_material m;
+    uvt_light l;
+    uvt_sphere_object so;
+    uvt_real z = 0;
+    int idx = -5;
+    uvt_scene_init(&s);
+    memset(&d, 0, sizeof d);
+
+    m = uvt_material_default();
+    m.color = uvt_v3(UVT_R(0.5), -1, 0);
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_material(&s, m, &idx), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_material");
+    CHECK_STR(d.message, "color (0.5 -1 0) must be finite and >= 0 in each component");
+    m = uvt_material_default();
+    m.texture = 3;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "texture 3 does not exist (the scene has 0; -1 is none)");
+    m = uvt_material_default();
+    m.sampler.filter = (uvt_filter)9;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "sampler.filter 9 is not nearest, bilinear, trilinear or ewa");
+    m = uvt_material_default();
+    m.sampler.max_anisotropy = UVT_MAX_ANISOTROPY + 1;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK(strstr(d.message, "sampler.max_anisotropy ") == d.message &&
+          strstr(d.message, " is not 0 (the default) or in 1 .. ") != NULL);
+    m = uvt_material_default();
+    m.sampler.wrap_v = (uvt_wrap)7;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "sampler.wrap_v 7 is not repeat, clamp or mirror");
+    m.sampler.wrap_v = UVT_WRAP_CLAMP;
+    m.sampler.wrap_u = (uvt_wrap)-2;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "sampler.wrap_u -2 is not repeat, clamp or mirror");
+    m = uvt_material_default();
+    m.specular = -UVT_R(0.5);
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "specular -0.5 must be finite and >= 0");
+    m = uvt_material_default();
+    m.shininess = 0;
+    CHECK_INT(uvt_scene_add_material_diag(&s, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "shininess 0 must be finite and > 0");
+    CHECK_INT(uvt_scene_add_material_diag(NULL, m, &idx, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "no scene given");
+    CHECK_INT(s.n_materials, 0);
+    CHECK_INT(idx, -5);
+    CHECK_INT(uvt_scene_add_material_diag(&s, uvt_material_default(), &idx, &d), UVT_OK);
+    CHECK_INT(uvt_scene_add_material_diag(&s, uvt_material_default(), NULL, NULL), UVT_OK);
+    CHECK_INT(idx, 0);
+    CHECK_INT(s.n_materials, 2);
+
+    memset(&l, 0, sizeof l);
+    l.kind = UVT_LIGHT_DIRECTIONAL;
+    l.color = uvt_v3(1, 1, 1);
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_light(&s, l), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_light");
+    CHECK_STR(d.message, "a directional light's direction is zero (it has no direction)");
+    l.direction = uvt_v3(0, 1 / z, 0);
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "a directional light's direction is not finite");
+    l.kind = UVT_LIGHT_POINT;
+    l.position = uvt_v3(z / z, 0, 0);
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "a point light's position is not finite");
+    l.position = uvt_v3(0, 2, 0);
+    l.color = uvt_v3(1, 1, -3);
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "color (1 1 -3) must be finite and >= 0 in each component");
+    l.color = uvt_v3(1, 1, 1);
+    l.kind = (uvt_light_kind)5;
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "kind 5 is not UVT_LIGHT_POINT or UVT_LIGHT_DIRECTIONAL");
+    CHECK_INT(s.n_lights, 0);
+    l.kind = UVT_LIGHT_POINT;
+    CHECK_INT(uvt_scene_add_light_diag(&s, l, &d), UVT_OK);
+    CHECK_INT(s.n_lights, 1);
+
+    memset(&so, 0, sizeof so);
+    so.sphere.center = uvt_v3(0, 0, -3);
+    so.sphere.radius = -1;
+    CHECK_INT(uvt_scene_add_sphere_diag(&s, so, &d), UVT_ERR_ARG);
+    CHECK_INT(uvt_scene_add_sphere(&s, so), UVT_ERR_ARG);
+    CHECK_STR(d.file, "uvt_scene_add_sphere");
+    CHECK_STR(d.message, "sphere.radius -1 must be finite and > 0");
+    so.sphere.radius = 1;
+    so.sphere.center.z = -1 / z;
+    CHECK_INT(uvt_scene_add_sphere_diag(&s, so, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "sphere.center is not finite");
+    so.sphere.center.z = -3;
+    so.material = 4;
+    CHECK_INT(uvt_scene_add_sphere_diag(&s, so, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "material 4 does not exist (the scene has 2; -1 is the default)");
+    CHECK_INT(uvt_scene_add_sphere_diag(NULL, so, &d), UVT_ERR_ARG);
+    CHECK_STR(d.message, "no scene given");
+    CHECK_INT(s.n_spheres, 0);
+    so.material = 1;
+    CHECK_INT(uvt_scene_add_sphere_diag(&s, so, &d), UVT_OK);
+    CHECK_INT(s.n_spheres, 1);
+    uvt_scene_free(&s);
+}
+
 /* Arguments documented as allowed that once reached undefined behaviour
  * (the SAN=1 build's UBSan stops at it): a NULL base_dir with a relative
  * path (memcpy from NULL), and no text at all (NULL + 0). */
@@ -1124,6 +1234,7 @@ int main(void)
     test_hand_built();
     test_null_arguments();
     test_build_messages();
+    test_builder_diags();
     test_files();
     test_examples();
     test_mutations();

@@ -149,8 +149,7 @@ uvt_status uvt_scene_add_texture(uvt_scene *scene, uvt_image *image, int *index)
  * -1 or an existing texture index, valid filter and wrap enums, the
  * sampler's max_anisotropy 0 (the default, UVT_DEFAULT_ANISOTROPY) or from
  * 1 to UVT_MAX_ANISOTROPY (image.h), specular finite >= 0, shininess
- * finite > 0. Writes its index to *index (may be
- * NULL). */
+ * finite > 0. Writes its index to *index (may be NULL). */
 uvt_status uvt_scene_add_material(uvt_scene *scene, uvt_material material, int *index);
 
 /* Appends a light: colour finite and >= 0; a point light's position finite;
@@ -162,6 +161,22 @@ uvt_status uvt_scene_add_light(uvt_scene *scene, uvt_light light);
  * (the default material, uvt_material_default(), as the renderer draws it)
  * or an existing material index. */
 uvt_status uvt_scene_add_sphere(uvt_scene *scene, uvt_sphere_object sphere);
+
+/* The same three, and on failure diag (if not NULL) names the function as
+ * its file and the first field at fault, as uvt_scene_add_mesh does:
+ *   "uvt_scene_add_material: color (0.5 -1 0) must be finite and >= 0 in each component"
+ *   "uvt_scene_add_material: texture 3 does not exist (the scene has 1; -1 is none)"
+ *   "uvt_scene_add_material: sampler.wrap_v 7 is not repeat, clamp or mirror"
+ *   "uvt_scene_add_material: shininess 0 must be finite and > 0"
+ *   "uvt_scene_add_light: a directional light's direction is zero (it has no direction)"
+ *   "uvt_scene_add_sphere: sphere.radius -1 must be finite and > 0"
+ *   "uvt_scene_add_sphere: material 4 does not exist (the scene has 2; -1 is the default)".
+ * Separate names (as uvt_renderer_new_diag), so that calls without a diag
+ * stay as they are; the statuses are the same. */
+uvt_status uvt_scene_add_material_diag(uvt_scene *scene, uvt_material material, int *index,
+                                       uvt_diag *diag);
+uvt_status uvt_scene_add_light_diag(uvt_scene *scene, uvt_light light, uvt_diag *diag);
+uvt_status uvt_scene_add_sphere_diag(uvt_scene *scene, uvt_sphere_object sphere, uvt_diag *diag);
 
 /* Appends the mesh *mesh, MOVING its arrays in: on return *mesh is empty
  * (all zero) on success and on failure alike (on failure the arrays have
