@@ -45,9 +45,10 @@ static uvt_status mtl_color(mtl_parser *p, const uvt__token *tok, size_t n, uvt_
 
 static uvt_status mtl_map(mtl_parser *p, const uvt__token *tok, size_t n, uvt_mtl_material *m)
 {
-    size_t i = 1, nb = 0, total;
+    size_t i = 1;
     const uvt__token *f;
     bool clamp = false;
+    uvt_status st;
     while (i < n && tok[i].n > 1 && tok[i].s[0] == '-') {
         if (!uvt__token_is(&tok[i], "-clamp"))
             return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, tok[i].col,
@@ -66,17 +67,11 @@ static uvt_status mtl_map(mtl_parser *p, const uvt__token *tok, size_t n, uvt_mt
                                 "unexpected '%.*s' after the file name (names with spaces are not supported)",
                                 UVT__SHOW(&tok[i + 1]));
     f = &tok[i];
-    if (!(f->n >= 1 && (f->s[0] == '/' || f->s[0] == '\\')) && p->base_dir) nb = strlen(p->base_dir);
-    total = nb + 1 + f->n;
-    if (total > 4095) return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, f->col,
-                                              "path is longer than 4095 bytes");
     free(m->map_kd);
-    m->map_kd = malloc(total + 1);
-    if (!m->map_kd) return uvt__reader_fail(&p->r, UVT_ERR_NOMEM, f->col, "out of memory");
-    memcpy(m->map_kd, p->base_dir, nb);
-    if (nb && p->base_dir[nb - 1] != '/' && p->base_dir[nb - 1] != '\\') m->map_kd[nb++] = '/';
-    memcpy(m->map_kd + nb, f->s, f->n);
-    m->map_kd[nb + f->n] = '\0';
+    st = uvt__join_path(p->base_dir, f->s, f->n, 4095, &m->map_kd);
+    if (st == UVT_ERR_LIMIT)
+        return uvt__reader_fail(&p->r, st, f->col, "path is longer than 4095 bytes");
+    if (st) return uvt__reader_fail(&p->r, st, f->col, "out of memory");
     m->clamp = clamp;
     m->map_line = p->r.line;
     m->map_column = f->col;
@@ -166,27 +161,18 @@ uvt_status uvt_mtl_parse(const char *text, size_t len, const char *name, const c
                          uvt_mtl *mtl, uvt_diag *diag)
 {
     mtl_parser p;
-    const char *s, *end, *kind;
+    const char *s, *end;
     uvt_status st = UVT_OK;
     if (!name) name = "<mtl>";
     if (!mtl) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no MTL to read into");
     mtl->items = NULL;
     mtl->n = 0;
-    if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
-    if (len > (size_t)UVT_OBJ_MAX_FILE)
-        return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes",
-                         (long)UVT_OBJ_MAX_FILE);
+    st = uvt__reader_text(text, len, UVT_OBJ_MAX_FILE, "UTF-8 (or ASCII)", name, diag, &s, &end);
+    if (st) return st;
     memset(&p, 0, sizeof p);
     uvt__reader_init(&p.r, name, diag);
     p.base_dir = base_dir && base_dir[0] ? base_dir : NULL;
     p.mtl = mtl;
-    s = text;
-    end = text + len;
-    if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3;
-    kind = uvt__utf16_kind(s, (size_t)(end - s));
-    if (kind)
-        return uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1,
-                         "the file is %s text; save it as UTF-8 (or ASCII)", kind);
     while (s < end && !st) {
         const char *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;

@@ -571,10 +571,8 @@ static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_
     if (!name) name = "<obj>";
     if (!mesh) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no mesh to read into");
     uvt_mesh_init(mesh);
-    if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
-    if (len > (size_t)UVT_OBJ_MAX_FILE)
-        return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes",
-                         (long)UVT_OBJ_MAX_FILE);
+    st = uvt__reader_text(text, len, UVT_OBJ_MAX_FILE, "UTF-8 (or ASCII)", name, diag, &s, &end);
+    if (st) return st;
     memset(&p, 0, sizeof p);
     p.corners = NULL;
     p.join = NULL;
@@ -582,15 +580,6 @@ static uvt_status obj_parse(const char *text, size_t len, const char *name, uvt_
     p.cur_mtl = -1;
     uvt__reader_init(&p.r, name, diag);
     p.mesh = mesh;
-    s = text;
-    end = text + len;
-    if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3; /* UTF-8 byte-order mark */
-    {
-        const char *kind = uvt__utf16_kind(s, (size_t)(end - s));
-        if (kind)
-            return uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1,
-                             "the file is %s text; save it as UTF-8 (or ASCII)", kind);
-    }
     while (s < end && !st) {
         const char *b = s, *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;

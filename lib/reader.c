@@ -7,6 +7,24 @@
 #include "internal.h"
 #include "reader.h"
 
+uvt_status uvt__reader_text(const char *text, size_t len, long max, const char *save_as,
+                            const char *name, uvt_diag *diag, const char **s, const char **end)
+{
+    const char *kind;
+    if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
+    if (len > (size_t)max)
+        return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes", max);
+    if (!text) text = "";
+    *s = text;
+    *end = text + len;
+    if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) *s += 3; /* UTF-8 byte-order mark */
+    kind = uvt__utf16_kind(*s, (size_t)(*end - *s));
+    if (kind)
+        return uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1, "the file is %s text; save it as %s",
+                         kind, save_as);
+    return UVT_OK;
+}
+
 void uvt__reader_init(uvt__reader *r, const char *name, uvt_diag *diag)
 {
     memset(r, 0, sizeof *r);
@@ -129,6 +147,29 @@ uvt_status uvt__reader_keyword(const uvt__reader *r, const uvt__token *kw, const
                                     "byte 0x%02x where an %s keyword was expected (binary data?)",
                                     (unsigned char)c, format);
     }
+    return UVT_OK;
+}
+
+bool uvt__path_is_absolute(const char *s, size_t n)
+{
+    if (n >= 1 && (s[0] == '/' || s[0] == '\\')) return true;
+    return n >= 2 && s[1] == ':' && ((s[0] >= 'a' && s[0] <= 'z') || (s[0] >= 'A' && s[0] <= 'Z'));
+}
+
+uvt_status uvt__join_path(const char *base_dir, const char *s, size_t n, size_t max, char **out)
+{
+    size_t nb = 0;
+    char *r;
+    *out = NULL;
+    if (!uvt__path_is_absolute(s, n) && base_dir && base_dir[0]) nb = strlen(base_dir);
+    if (nb + 1 + n > max) return UVT_ERR_LIMIT;
+    r = malloc(nb + 1 + n + 1);
+    if (!r) return UVT_ERR_NOMEM;
+    if (nb) memcpy(r, base_dir, nb); /* never from a NULL base_dir, not even 0 bytes */
+    if (nb && r[nb - 1] != '/' && r[nb - 1] != '\\') r[nb++] = '/';
+    memcpy(r + nb, s, n);
+    r[nb + n] = '\0';
+    *out = r;
     return UVT_OK;
 }
 

@@ -30,6 +30,15 @@ typedef struct uvt__reader {
     size_t n_segs, cap_segs;
 } uvt__reader;
 
+/* The span [*s, *end) a reader reads from len bytes at text: text NULL
+ * with len 0 is an empty file (never NULL + 0, which C leaves undefined),
+ * with len > 0 UVT_ERR_ARG ("no text to parse"); more than max bytes is
+ * UVT_ERR_LIMIT ("file is larger than 256 bytes"); a UTF-8 byte-order mark
+ * is skipped; UTF-16 text is UVT_ERR_FORMAT at 1:1, "the file is UTF-16LE
+ * text; save it as " save_as. diag is filled with name on failure. */
+uvt_status uvt__reader_text(const char *text, size_t len, long max, const char *save_as,
+                            const char *name, uvt_diag *diag, const char **s, const char **end);
+
 /* A reader of name filling diag, at line 0, no segments. */
 void uvt__reader_init(uvt__reader *r, const char *name, uvt_diag *diag);
 void uvt__reader_free(uvt__reader *r);
@@ -93,6 +102,16 @@ uvt_status uvt__reader_no_controls(const uvt__reader *r, const char *line, const
  * an OBJ keyword was expected (binary data?)", format being "OBJ" or
  * "MTL". */
 uvt_status uvt__reader_keyword(const uvt__reader *r, const uvt__token *kw, const char *format);
+
+/* Is the path s[0, n) absolute: "/x", "\\x", or a drive "C:..."? */
+bool uvt__path_is_absolute(const char *s, size_t n);
+
+/* s[0, n) resolved against base_dir (NULL or "" = as written; an absolute
+ * s is kept as it is), with a '/' between them unless base_dir ends in one:
+ * ("scenes", "tex/a.png") -> "scenes/tex/a.png". *out is malloc'ed.
+ * UVT_ERR_LIMIT when strlen(base_dir) + 1 + n > max (the readers' 4095
+ * bytes; nothing is allocated), UVT_ERR_NOMEM. */
+uvt_status uvt__join_path(const char *base_dir, const char *s, size_t n, size_t max, char **out);
 
 /* The folder of path, everything up to and including its last '/' (and
  * '\' on Windows), as a malloc'ed string ("" for a bare file name); NULL

@@ -425,17 +425,11 @@ static uvt_status sc_lookup(sc_parser *p, const sc_names *names, const uvt__toke
                             "undefined %s '%.*s' (define it on a line above)", what, UVT__SHOW(t));
 }
 
-static bool sc_is_absolute(const char *s, size_t n)
-{
-    if (n >= 1 && (s[0] == '/' || s[0] == '\\')) return true;
-    return n >= 2 && s[1] == ':' && ((s[0] >= 'a' && s[0] <= 'z') || (s[0] >= 'A' && s[0] <= 'Z'));
-}
-
 /* The path token after kw, resolved against base_dir; *out is malloc'd. */
 static uvt_status sc_path(sc_parser *p, const uvt__token *kw, const uvt__token **tok_out, char **out)
 {
     const uvt__token *t = sc_next(p);
-    size_t nb = 0, total;
+    uvt_status st;
     char *r;
     if (!t || !t->string)
         return uvt__reader_fail(&p->r, UVT_ERR_FORMAT, t ? t->col : sc_end_col(p),
@@ -445,17 +439,11 @@ static uvt_status sc_path(sc_parser *p, const uvt__token *kw, const uvt__token *
     if (t->n > UVT_SCENE_MAX_PATH)
         return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, t->col, "path is longer than %d bytes",
                                 UVT_SCENE_MAX_PATH);
-    if (!sc_is_absolute(t->s, t->n) && p->base_dir && p->base_dir[0]) nb = strlen(p->base_dir);
-    total = nb + 1 + t->n;
-    if (total > UVT_SCENE_MAX_PATH)
-        return uvt__reader_fail(&p->r, UVT_ERR_LIMIT, t->col,
-                                "resolved path is longer than %d bytes", UVT_SCENE_MAX_PATH);
-    r = malloc(total + 1);
-    if (!r) return uvt__reader_fail(&p->r, UVT_ERR_NOMEM, t->col, "out of memory");
-    if (nb) memcpy(r, p->base_dir, nb); /* base_dir may be NULL: no memcpy from NULL */
-    if (nb && r[nb - 1] != '/' && r[nb - 1] != '\\') r[nb++] = '/';
-    memcpy(r + nb, t->s, t->n);
-    r[nb + t->n] = '\0';
+    st = uvt__join_path(p->base_dir, t->s, t->n, UVT_SCENE_MAX_PATH, &r);
+    if (st == UVT_ERR_LIMIT)
+        return uvt__reader_fail(&p->r, st, t->col, "resolved path is longer than %d bytes",
+                                UVT_SCENE_MAX_PATH);
+    if (st) return uvt__reader_fail(&p->r, st, t->col, "out of memory");
     *tok_out = t;
     *out = r;
     return UVT_OK;
@@ -1147,11 +1135,8 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
     if (!name) name = "<scene>";
     if (!scene) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no scene to read into");
     uvt_scene_init(scene);
-    if (!text && len > 0) return uvt__fail(diag, UVT_ERR_ARG, name, 0, 0, "no text to parse");
-    if (!text) text = ""; /* NULL, 0 reads as an empty file (NULL + 0 is undefined in C) */
-    if (len > (size_t)UVT_SCENE_MAX_FILE)
-        return uvt__fail(diag, UVT_ERR_LIMIT, name, 0, 0, "file is larger than %ld bytes",
-                         (long)UVT_SCENE_MAX_FILE);
+    st = uvt__reader_text(text, len, UVT_SCENE_MAX_FILE, "UTF-8", name, diag, &s, &end);
+    if (st) return st;
     memset(&p, 0, sizeof p);
     uvt__reader_init(&p.r, name, diag);
     p.base_dir = base_dir;
@@ -1160,14 +1145,6 @@ uvt_status uvt_scene_parse(const char *text, size_t len, const char *name, const
     p.tok = NULL;
     p.textures.items = p.materials.items = NULL;
     p.textures.slots = p.materials.slots = NULL;
-    s = text;
-    end = text + len;
-    if (len >= 3 && memcmp(s, "\xEF\xBB\xBF", 3) == 0) s += 3; /* UTF-8 byte-order mark */
-    if (uvt__utf16_kind(s, (size_t)(end - s))) {
-        st = uvt__fail(diag, UVT_ERR_FORMAT, name, 1, 1, "the file is %s text; save it as UTF-8",
-                       uvt__utf16_kind(s, (size_t)(end - s)));
-        s = end;
-    }
     while (s < end) {
         const char *nl = memchr(s, '\n', (size_t)(end - s));
         const char *e = nl ? nl : end;

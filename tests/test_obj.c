@@ -1453,6 +1453,23 @@ static void test_mtl(void)
     }
     uvt_mtl_free(&mt);
     uvt_mtl_free(NULL);
+    /* map_Kd paths resolve as the scene's do (reader.c): a drive letter is
+     * absolute, and no folder (NULL) means as written. */
+    {
+        static const char *const text = "newmtl a\nmap_Kd C:/t/a.png\nnewmtl b\nmap_Kd t\\b.png\n";
+        const char *const dirs[2] = {"dir/", NULL};
+        const char *const want_b[2] = {"dir/t\\b.png", "t\\b.png"};
+        int k;
+        for (k = 0; k < 2; k++) {
+            CHECK_INT(uvt_mtl_parse(text, strlen(text), "t.mtl", dirs[k], &mt, &d), UVT_OK);
+            CHECK_INT(mt.n, 2);
+            if (mt.n == 2) {
+                CHECK_STR(mt.items[0].map_kd, "C:/t/a.png");
+                CHECK_STR(mt.items[1].map_kd, want_b[k]);
+            }
+            uvt_mtl_free(&mt);
+        }
+    }
     for (i = 0; i < sizeof mtl_bad_cases / sizeof mtl_bad_cases[0]; i++) {
         const mtl_bad *c = &mtl_bad_cases[i];
         int col = test_column_of(c->text, c->line, c->needle);
@@ -1688,6 +1705,80 @@ static void test_face_materials_render(void)
     uvt_scene_free(&sc);
 }
 
+/* mesh.h: uvt_mesh_init, and its worked example, the unit square as one
+ * quad or as two triangles: the point <0.25 0.5 0> reads (u, v) =
+ * (0.25, 0.5) either way. */
+static void test_mesh_header(void)
+{
+    static const uvt_vec3 pos[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    static const uvt_vec2 uvs[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    int split;
+    uvt_mesh m;
+    memset(&m, 0x5a, sizeof m);
+    uvt_mesh_init(&m);
+    CHECK(m.positions == NULL && m.uvs == NULL && m.normals == NULL && m.faces == NULL &&
+          m.face_materials == NULL);
+    CHECK(m.n_positions == 0 && m.n_uvs == 0 && m.n_normals == 0 && m.n_faces == 0);
+    CHECK_INT(m.material, -1);
+    uvt_mesh_init(NULL);
+    uvt_mesh_free(&m); /* an initialized mesh frees as a no-op */
+    {
+        /* No text at all reads as an empty file in all three readers
+         * (reader.c; NULL + 0 is undefined in C, UBSan reports it). */
+        uvt_diag d;
+        uvt_mtl mt;
+        memset(&d, 0, sizeof d);
+        CHECK_INT(uvt_mesh_parse_obj(NULL, 0, "t.obj", &m, &d), UVT_OK);
+        CHECK(m.n_faces == 0 && m.faces == NULL);
+        CHECK_INT(uvt_mtl_parse(NULL, 0, "t.mtl", NULL, &mt, &d), UVT_OK);
+        CHECK(mt.n == 0);
+        uvt_mtl_free(&mt);
+        CHECK_INT(uvt_mesh_parse_obj(NULL, 5, "t.obj", &m, &d), UVT_ERR_ARG);
+        CHECK_STR(d.message, "no text to parse");
+    }
+    CHECK(m.positions == NULL && m.material == -1);
+    for (split = 0; split < 2; split++) {
+        uvt_scene s;
+        uvt_renderer *r = NULL;
+        uvt_scene_hit sh;
+        int k, f;
+        uvt_mesh_init(&m);
+        m.positions = malloc(sizeof pos);
+        m.uvs = malloc(sizeof uvs);
+        m.faces = calloc(2, sizeof *m.faces);
+        if (!m.positions || !m.uvs || !m.faces) {
+            CHECK(!"out of memory");
+            uvt_mesh_free(&m);
+            return;
+        }
+        memcpy(m.positions, pos, sizeof pos);
+        memcpy(m.uvs, uvs, sizeof uvs);
+        m.n_positions = m.n_uvs = 4;
+        m.n_faces = split ? 2 : 1;
+        for (f = 0; f < (int)m.n_faces; f++) {
+            /* one quad {0 1 2 3}, or the triangles {0 1 2} and {0 2 3} */
+            static const int32_t corners[3][4] = {{0, 1, 2, 3}, {0, 1, 2, -1}, {0, 2, 3, -1}};
+            const int32_t *c = corners[split ? 1 + f : 0];
+            m.faces[f].n = split ? 3 : 4;
+            for (k = 0; k < 4; k++) {
+                m.faces[f].v[k] = m.faces[f].vt[k] = c[k];
+                m.faces[f].vn[k] = -1;
+            }
+        }
+        uvt_scene_init(&s);
+        CHECK_INT(uvt_scene_add_mesh(&s, &m, NULL), UVT_OK);
+        CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+        CHECK(uvt_renderer_intersect(r, uvt_ray_make(uvt_v3(UVT_R(0.25), UVT_R(0.5), 1), uvt_v3(0, 0, -1)),
+                                     0, UVT_REAL_MAX, &sh));
+        CHECK_NEAR(sh.uv.x, 0.25, 4 * UVT_REAL_EPSILON);
+        CHECK_NEAR(sh.uv.y, 0.5, 4 * UVT_REAL_EPSILON);
+        CHECK_INT(sh.kind, split ? UVT_KIND_TRIANGLE : UVT_KIND_QUAD);
+        CHECK_INT((int)sh.face, split ? 1 : 0); /* y > x: the second triangle */
+        uvt_renderer_free(r);
+        uvt_scene_free(&s);
+    }
+}
+
 int main(void)
 {
     printf("test_obj (uvt_real = %s)\n", UVT_REAL_NAME);
@@ -1696,6 +1787,7 @@ int main(void)
     test_polygons();
     test_polygons_degenerate();
     test_split_quads();
+    test_mesh_header();
     test_continuation();
     test_mtl();
     test_mtl_scene();
