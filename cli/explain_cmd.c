@@ -58,7 +58,7 @@ static void text_camera(const uvt_explain *e, const uvt_camera *cam)
 
 static void text_hit(const uvt_explain *e)
 {
-    const uvt_scene_hit *sh = &e->sh;
+    const uvt_intersection *sh = &e->sh;
     int k;
     printf("2. the hit (the closest of all primitives, render.h ORDER OF HITS)\n");
     if (sh->kind == UVT_KIND_SPHERE) {
@@ -83,7 +83,7 @@ static void text_hit(const uvt_explain *e)
 
 static void text_uv(const uvt_explain *e)
 {
-    const uvt_scene_hit *sh = &e->sh;
+    const uvt_intersection *sh = &e->sh;
     const uvt_vec3 c = sh->hit.coords;
     int k;
     printf("3. the texture coordinates\n");
@@ -194,7 +194,7 @@ static void text_shading(const uvt_explain *e, const uvt_scene *scene)
 {
     size_t i;
     uvt_vec3 sum;
-    printf("5. the shading (render.h, uvt_render_ray: ambient + Lambert + Blinn-Phong)\n");
+    printf("5. the shading (render.h, uvt_renderer_shade_ray: ambient + Lambert + Blinn-Phong)\n");
     v3("   albedo = material colour x texture colour = ", e->albedo, "\n");
     v3("   ambient term = ambient ", scene->ambient, "");
     v3(" x albedo = ", e->ambient, "\n");
@@ -346,7 +346,7 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
     if (!e->hit) {
         printf(" \"hit\": null, \"uv\": null, \"texel\": null, \"shading\": null,\n");
     } else {
-        const uvt_scene_hit *sh = &e->sh;
+        const uvt_intersection *sh = &e->sh;
         printf(" \"hit\": {\"kind\": \"%s\", \"object\": %zu, \"face\": %zu, \"primitive\": %zu, ",
                kind_names[sh->kind], sh->object, sh->face, sh->primitive);
         jkey("t", (double)sh->hit.t, true);

@@ -43,7 +43,7 @@ int main(void)
     /* (u, v) = lerp(lerp(uv0, uv1, alpha), lerp(uv3, uv2, alpha), beta). With
      * these corner values (u, v) equals (alpha, beta); any other per-vertex
      * values (an atlas tile, a rotated texture) go through the same call. */
-    tex = uvt_quad_interp2(ab, uv);
+    tex = uvt_quad_interpolate_v2(ab, uv);
     printf("  interpolated texture coordinates (u, v) = (%.6f, %.6f)\n", (double)tex.x, (double)tex.y);
 
     /* The inverse: the hit point back to (alpha, beta). A warp would call

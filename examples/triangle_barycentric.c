@@ -44,7 +44,7 @@ int main(void)
 
     /* u = 0.25 * 0.1 + 0.25 * 0.9 + 0.5 * 0.4 = 0.45,
      * v = 0.25 * 0.2 + 0.25 * 0.3 + 0.5 * 0.8 = 0.525. */
-    uv = uvt_bary_interp2(hit.coords, uv0, uv1, uv2);
+    uv = uvt_triangle_interpolate_v2(hit.coords, uv0, uv1, uv2);
     printf("(u, v) = (%g, %g)\n", (double)uv.x, (double)uv.y);
 
     /* Moeller-Trumbore gives the same weights here (it differs only by

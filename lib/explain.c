@@ -1,7 +1,7 @@
 /* explain.c - one sample of one pixel through the inverse map, with the
  * renderer's own numbers (uvtrace/explain.h). The hit comes from
  * uvt_renderer_intersect, the shading terms from the renderer's shading
- * function (render_internal.h), every AOV from uvt_render_ray and the pixel
+ * function (render_internal.h), every AOV from uvt_renderer_shade_ray and the pixel
  * from uvt_render_pixel. What is derived here for display (camera terms,
  * sphere angles, texel indices) follows the formulas of render.h, sphere.h
  * and image.h, and the texture lookup is checked against the renderer's. */
@@ -189,7 +189,7 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
     e->texture = -1;
 
     for (a = 0; a < UVT_EXPLAIN_N_AOVS; a++)
-        e->aov[a] = uvt_render_ray_differential(r, &e->rd, (uvt_aov)a);
+        e->aov[a] = uvt_renderer_shade_ray_differential(r, &e->rd, (uvt_aov)a);
     e->color = e->aov[UVT_AOV_COLOR];
     {
         uvt_render_options po = *opt;

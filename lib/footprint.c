@@ -142,7 +142,7 @@ static bool vt_ok(const uvt_mesh *mesh, const uvt_face *face, uvt_vec2 *uv)
     return true;
 }
 
-bool uvt_scene_hit_footprint(const uvt_scene *scene, const uvt_scene_hit *sh,
+bool uvt_intersection_footprint(const uvt_scene *scene, const uvt_intersection *sh,
                              const uvt_ray_differential *rd, uvt_footprint *fp)
 {
     uvt_vec3 dx, dy;

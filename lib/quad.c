@@ -349,12 +349,12 @@ bool uvt_quad_inverse(uvt_quad q, uvt_vec3 p, uvt_vec2 *ab)
     return uvt_bilinear_inverse(flat, pp, ab);
 }
 
-uvt_vec2 uvt_quad_interp2(uvt_vec2 ab, const uvt_vec2 v[4])
+uvt_vec2 uvt_quad_interpolate_v2(uvt_vec2 ab, const uvt_vec2 v[4])
 {
     return uvt_v2_lerp(uvt_v2_lerp(v[0], v[1], ab.x), uvt_v2_lerp(v[3], v[2], ab.x), ab.y);
 }
 
-uvt_vec3 uvt_quad_interp3(uvt_vec2 ab, const uvt_vec3 v[4])
+uvt_vec3 uvt_quad_interpolate_v3(uvt_vec2 ab, const uvt_vec3 v[4])
 {
     return uvt_v3_lerp(uvt_v3_lerp(v[0], v[1], ab.x), uvt_v3_lerp(v[3], v[2], ab.x), ab.y);
 }

@@ -277,19 +277,19 @@ void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats)
 
 /* ---- queries ------------------------------------------------------------ */
 
-/* Fills uv, shading normal and material of a face hit (see uvt_scene_hit). */
-static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scene_hit *sh)
+/* Fills uv, shading normal and material of a face hit (see uvt_intersection). */
+static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_intersection *sh)
 {
     uvt_vec3 c = sh->hit.coords, n;
     n = sh->hit.normal;
     if (face->n == 3) {
         if (face->vt[0] >= 0)
-            sh->uv = uvt_bary_interp2(c, mesh->uvs[face->vt[0]], mesh->uvs[face->vt[1]],
+            sh->uv = uvt_triangle_interpolate_v2(c, mesh->uvs[face->vt[0]], mesh->uvs[face->vt[1]],
                                       mesh->uvs[face->vt[2]]);
         else
             sh->uv = uvt_v2(c.y, c.z);
         if (face->vn[0] >= 0)
-            n = uvt_v3_normalize(uvt_bary_interp3(c, mesh->normals[face->vn[0]],
+            n = uvt_v3_normalize(uvt_triangle_interpolate_v3(c, mesh->normals[face->vn[0]],
                                                   mesh->normals[face->vn[1]],
                                                   mesh->normals[face->vn[2]]));
     } else {
@@ -298,7 +298,7 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scen
             uvt_vec2 t[4];
             int k;
             for (k = 0; k < 4; k++) t[k] = mesh->uvs[face->vt[k]];
-            sh->uv = uvt_quad_interp2(ab, t);
+            sh->uv = uvt_quad_interpolate_v2(ab, t);
         } else {
             sh->uv = ab;
         }
@@ -306,7 +306,7 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scen
             uvt_vec3 v[4];
             int k;
             for (k = 0; k < 4; k++) v[k] = mesh->normals[face->vn[k]];
-            n = uvt_v3_normalize(uvt_quad_interp3(ab, v));
+            n = uvt_v3_normalize(uvt_quad_interpolate_v3(ab, v));
         }
     }
     sh->shading_normal = uvt_v3_is_zero(n) ? sh->hit.normal : n;
@@ -316,7 +316,7 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_scen
 }
 
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                            uvt_scene_hit *out)
+                            uvt_intersection *out)
 {
     const uvt_scene *scene;
     uvt_hit best, h;
@@ -392,7 +392,7 @@ static uvt_real wrap01(uvt_real x)
 #define uvt_pow pow
 #endif
 
-static const uvt_material *material_of(const uvt_renderer *r, const uvt_scene_hit *sh)
+static const uvt_material *material_of(const uvt_renderer *r, const uvt_intersection *sh)
 {
     return sh->material >= 0 ? &r->scene->materials[sh->material] : &r->default_material;
 }
@@ -400,7 +400,7 @@ static const uvt_material *material_of(const uvt_renderer *r, const uvt_scene_hi
 /* Lambert + Blinn-Phong + ambient at a hit (formula in render.h). tr is
  * NULL while rendering; `uvtrace explain` passes a record that the lines
  * marked "trace" fill (render_internal.h), and nothing else changes. */
-static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_scene_hit *sh,
+static uvt_vec3 shade(const uvt_renderer *r, const uvt_ray_differential *rd, const uvt_intersection *sh,
                       uvt_explain *tr)
 {
     const uvt_scene *scene = r->scene;
@@ -534,7 +534,7 @@ const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material)
 }
 
 uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *rd,
-                            const uvt_scene_hit *sh, uvt_explain *tr)
+                            const uvt_intersection *sh, uvt_explain *tr)
 {
     return finite_or_zero(shade(r, rd, sh, tr));
 }
@@ -542,7 +542,7 @@ uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *r
 /* The value of one sample, and whether its ray hit (*hit, for coverage). */
 static uvt_vec3 sample_value(const uvt_renderer *r, const uvt_ray_differential *rd, uvt_aov aov, bool *hit)
 {
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     uvt_vec3 c = uvt_v3(0, 0, 0);
     uvt_ray ray;
     *hit = false;
@@ -579,19 +579,19 @@ static uvt_vec3 sample_value(const uvt_renderer *r, const uvt_ray_differential *
     return finite_or_zero(c);
 }
 
-uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+uvt_vec3 uvt_renderer_shade_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
                                      uvt_aov aov)
 {
     bool hit;
     return sample_value(r, rd, aov, &hit);
 }
 
-uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
+uvt_vec3 uvt_renderer_shade_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov)
 {
     uvt_ray_differential rd;
     memset(&rd, 0, sizeof rd);
     rd.ray = ray;
-    return uvt_render_ray_differential(r, &rd, aov);
+    return uvt_renderer_shade_ray_differential(r, &rd, aov);
 }
 
 /* ---- sampling ----------------------------------------------------------- */

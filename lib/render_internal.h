@@ -11,13 +11,13 @@
 const uvt_scene *uvt__renderer_scene(const uvt_renderer *r);
 const uvt_material *uvt__renderer_material(const uvt_renderer *r, int material);
 
-/* uvt_render_ray_differential(r, rd, UVT_AOV_COLOR) for a ray known to
+/* uvt_renderer_shade_ray_differential(r, rd, UVT_AOV_COLOR) for a ray known to
  * hit, with its hit record sh (from uvt_renderer_intersect), recording the
  * shading terms into tr: tex_color and lod (textured materials), albedo,
  * ambient, flipped, ng, n, view, shadow_eps and, when tr->lights is not
  * NULL, lights[0 .. scene->n_lights - 1]. Returns the same value. */
 uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *rd,
-                            const uvt_scene_hit *sh, uvt_explain *tr);
+                            const uvt_intersection *sh, uvt_explain *tr);
 
 /* Where sample k of pixel (x, y) lies for spp samples (render.h), and the
  * ray differential uvt_render traces for it. */

@@ -69,7 +69,7 @@ void uvt__texfilter_free(uvt__texfilter *tf)
 }
 
 uvt_color uvt__texfilter_sample(const uvt__texfilter *tf, const uvt_scene *scene,
-                                const uvt_material *mat, const uvt_scene_hit *sh,
+                                const uvt_material *mat, const uvt_intersection *sh,
                                 const uvt_ray_differential *rd, float *lod)
 {
     const uvt_mipmap *m = slot(tf, mat);
@@ -77,7 +77,7 @@ uvt_color uvt__texfilter_sample(const uvt__texfilter *tf, const uvt_scene *scene
     if (m && m->n_levels > 0) {
         uvt_footprint fp;
         /* On failure fp is zero: the base level (footprint.h). */
-        (void)uvt_scene_hit_footprint(scene, sh, rd, &fp);
+        (void)uvt_intersection_footprint(scene, sh, rd, &fp);
         return uvt_mipmap_sample(m, mat->sampler, sh->uv, fp, lod);
     }
     return uvt_image_sample(&scene->textures[mat->texture].image, mat->sampler, sh->uv);

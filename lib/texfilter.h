@@ -35,7 +35,7 @@ void uvt__texfilter_free(uvt__texfilter *tf);
  * hit's footprint, else uvt_image_sample. *lod (not NULL) receives the MIP
  * level used (0 without a pyramid). Thread-safe (reads only). */
 uvt_color uvt__texfilter_sample(const uvt__texfilter *tf, const uvt_scene *scene,
-                                const uvt_material *mat, const uvt_scene_hit *sh,
+                                const uvt_material *mat, const uvt_intersection *sh,
                                 const uvt_ray_differential *rd, float *lod);
 
 #endif

@@ -117,12 +117,12 @@ bool uvt_triangle_barycentric(uvt_triangle tri, uvt_vec3 p, uvt_vec3 *stw)
     return true;
 }
 
-uvt_vec2 uvt_bary_interp2(uvt_vec3 stw, uvt_vec2 u0, uvt_vec2 u1, uvt_vec2 u2)
+uvt_vec2 uvt_triangle_interpolate_v2(uvt_vec3 stw, uvt_vec2 u0, uvt_vec2 u1, uvt_vec2 u2)
 {
     return uvt_v2(stw.x * u0.x + stw.y * u1.x + stw.z * u2.x, stw.x * u0.y + stw.y * u1.y + stw.z * u2.y);
 }
 
-uvt_vec3 uvt_bary_interp3(uvt_vec3 stw, uvt_vec3 n0, uvt_vec3 n1, uvt_vec3 n2)
+uvt_vec3 uvt_triangle_interpolate_v3(uvt_vec3 stw, uvt_vec3 n0, uvt_vec3 n1, uvt_vec3 n2)
 {
     return uvt_v3(stw.x * n0.x + stw.y * n1.x + stw.z * n2.x, stw.x * n0.y + stw.y * n1.y + stw.z * n2.y,
                   stw.x * n0.z + stw.y * n1.z + stw.z * n2.z);

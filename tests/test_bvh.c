@@ -112,7 +112,7 @@ static void check_ray(const uvt_renderer *r, const uvt_scene *s, uvt_ray ray, uv
                       uvt_real tmax, tally *ta)
 {
     ref_hit ref;
-    uvt_scene_hit got;
+    uvt_intersection got;
     bool hb, hr, occ;
     double t0 = now();
     hr = uvt_renderer_intersect(r, ray, tmin, tmax, &got);
@@ -566,7 +566,7 @@ static void test_ties(void)
         uvt_vec3 target, o;
         uvt_ray ray;
         ref_hit ref;
-        uvt_scene_hit got;
+        uvt_intersection got;
         if (kind == 0) target = uvt_v3((uvt_real)k / 8, a, 0);
         else if (kind == 1) target = uvt_v3(a, (uvt_real)k / 8, 0);
         else target = uvt_v3((uvt_real)k / 8, (uvt_real)(rng_next() % (uint64_t)(n + 1)) / 8, 0);
@@ -610,7 +610,7 @@ static void test_degenerate(void)
     mesh_buf b;
     uvt_renderer *r = NULL;
     uvt_bvh_stats st;
-    uvt_scene_hit h;
+    uvt_intersection h;
     int i;
     tally ta;
 

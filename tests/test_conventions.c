@@ -133,7 +133,7 @@ static void barycentrics(void)
     CHECK_NEAR(h.coords.x, 0.25, 4 * eps);
     CHECK_NEAR(h.coords.y, 0.25, 4 * eps);
     CHECK_NEAR(h.coords.z, 0.5, 4 * eps);
-    uv = uvt_bary_interp2(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), uvt_v2(0, 0), uvt_v2(1, 0), uvt_v2(0, 1));
+    uv = uvt_triangle_interpolate_v2(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), uvt_v2(0, 0), uvt_v2(1, 0), uvt_v2(0, 1));
     CHECK_NEAR(uv.x, 0.3, 2 * eps);
     CHECK_NEAR(uv.y, 0.5, 2 * eps);
 }
@@ -157,7 +157,7 @@ static void quad_order(void)
     uvs[1] = uvt_v2(1, 0);
     uvs[2] = uvt_v2(1, 1);
     uvs[3] = uvt_v2(0, 1);
-    uv = uvt_quad_interp2(uvt_v2(UVT_R(0.75), UVT_R(0.25)), uvs);
+    uv = uvt_quad_interpolate_v2(uvt_v2(UVT_R(0.75), UVT_R(0.25)), uvs);
     CHECK_NEAR(uv.x, 0.75, 2 * eps);
     CHECK_NEAR(uv.y, 0.25, 2 * eps);
 }

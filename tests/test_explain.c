@@ -106,14 +106,14 @@ static void check_scene(const char *path, counts *c)
                 c->triangles++;
                 bad_bary += !same_px(uvt_image_texel(&img[1], x, y), e.sh.hit.coords);
                 if (e.has_corner_uv) {
-                    uvt_vec2 uv = uvt_bary_interp2(e.sh.hit.coords, e.corner_uv[0], e.corner_uv[1],
+                    uvt_vec2 uv = uvt_triangle_interpolate_v2(e.sh.hit.coords, e.corner_uv[0], e.corner_uv[1],
                                                    e.corner_uv[2]);
                     bad_corner += uv.x != e.sh.uv.x || uv.y != e.sh.uv.y;
                 }
             } else if (e.sh.kind == UVT_KIND_QUAD) {
                 c->quads++;
                 if (e.has_corner_uv) {
-                    uvt_vec2 uv = uvt_quad_interp2(uvt_v2(e.sh.hit.coords.x, e.sh.hit.coords.y),
+                    uvt_vec2 uv = uvt_quad_interpolate_v2(uvt_v2(e.sh.hit.coords.x, e.sh.hit.coords.y),
                                                    e.corner_uv);
                     bad_corner += uv.x != e.sh.uv.x || uv.y != e.sh.uv.y;
                 }

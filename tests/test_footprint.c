@@ -160,7 +160,7 @@ typedef struct fd_stats {
 /* Whether the hits of two rays are on the same primitive. */
 static bool hit_uv(const uvt_renderer *r, uvt_ray ray, size_t prim, uvt_vec2 *uv)
 {
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     if (!uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh) || sh.primitive != prim) return false;
     *uv = sh.uv;
     return true;
@@ -181,7 +181,7 @@ static bool fd_one(const uvt_renderer *r, const uvt_scene *scene, const uvt_came
                    double py, double h, fd_stats *st, int want_kind)
 {
     uvt_ray_differential rd = uvt_camera_ray_differential(cam, (uvt_real)px, (uvt_real)py);
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     uvt_footprint fp;
     uvt_vec2 a, b, c, d;
     double fx[2], fy[2], scale, err;
@@ -198,7 +198,7 @@ static bool fd_one(const uvt_renderer *r, const uvt_scene *scene, const uvt_came
         st->missed++;
         return false;
     }
-    if (!uvt_scene_hit_footprint(scene, &sh, &rd, &fp)) {
+    if (!uvt_intersection_footprint(scene, &sh, &rd, &fp)) {
         st->missed++;
         return false;
     }
@@ -249,7 +249,7 @@ static fd_stats fd_run(const uvt_scene *scene, const uvt_camera *cam, int n, int
 
 static double u_at(const uvt_renderer *r, const uvt_camera *cam, double px, double py)
 {
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     if (!uvt_renderer_intersect(r, uvt_camera_ray(cam, (uvt_real)px, (uvt_real)py), 0, UVT_REAL_MAX, &sh))
         return -1;
     return (double)sh.uv.x;
@@ -491,14 +491,14 @@ static void test_worked(void)
         uvt_scene s;
         uvt_renderer *r = NULL;
         uvt_camera cam = camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), uvt_v3(0, 1, 0), 90, 200, 100);
-        uvt_scene_hit sh;
+        uvt_intersection sh;
         uvt_footprint fp;
         uvt_scene_init(&s);
         add_sphere(&s, 0, 0, -3, 1);
         CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
         rd = uvt_camera_ray_differential(&cam, 100, 50);
         CHECK(uvt_renderer_intersect(r, rd.ray, 0, UVT_REAL_MAX, &sh));
-        CHECK(uvt_scene_hit_footprint(&s, &sh, &rd, &fp));
+        CHECK(uvt_intersection_footprint(&s, &sh, &rd, &fp));
         CHECK_NEAR(fp.duv_dx.x, 0.04 / (2 * PI_L), 16 * EPS * 0.0064);
         CHECK_NEAR(fp.duv_dx.y, 0, 16 * EPS * 0.0064);
         CHECK_NEAR(fp.duv_dy.x, 0, 16 * EPS * 0.0064);
@@ -545,13 +545,13 @@ static void test_poles(void)
         uvt_renderer *r = NULL;
         uvt_camera cam = camera(uvt_v3(0, 5, 0), uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 40, 33, 33);
         uvt_ray_differential rd = uvt_camera_ray_differential(&cam, 16.5, 16.5);
-        uvt_scene_hit sh;
+        uvt_intersection sh;
         uvt_footprint fp;
         uvt_scene_init(&sc);
         add_sphere(&sc, 0, 0, 0, 1);
         CHECK_INT(uvt_renderer_new(&sc, &r), UVT_OK);
         CHECK(uvt_renderer_intersect(r, rd.ray, 0, UVT_REAL_MAX, &sh));
-        CHECK(uvt_scene_hit_footprint(&sc, &sh, &rd, &fp));
+        CHECK(uvt_intersection_footprint(&sc, &sh, &rd, &fp));
         CHECK(fp_finite(fp));
         CHECK(fabs((double)fp.duv_dx.x) <= 1 && fabs((double)fp.duv_dy.x) <= 1);
         uvt_renderer_free(r);
@@ -609,7 +609,7 @@ static void test_grazing_and_bad_input(void)
     uvt_vec3 dx, dy;
     uvt_scene s;
     uvt_renderer *r = NULL;
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     uvt_footprint fp;
     uvt_camera cam;
     int k, bad = 0;
@@ -643,7 +643,7 @@ static void test_grazing_and_bad_input(void)
         double px = rnd() * 64, py = 24 + pow(10.0, -7.0 * rnd()) * 24;
         uvt_ray_differential d2 = uvt_camera_ray_differential(&cam, (uvt_real)px, (uvt_real)py);
         if (!uvt_renderer_intersect(r, d2.ray, 0, UVT_REAL_MAX, &sh)) continue;
-        if (!uvt_scene_hit_footprint(&s, &sh, &d2, &fp) || !fp_finite(fp) ||
+        if (!uvt_intersection_footprint(&s, &sh, &d2, &fp) || !fp_finite(fp) ||
             fabs((double)fp.duv_dx.x) > UVT_FOOTPRINT_MAX || fabs((double)fp.duv_dy.y) > UVT_FOOTPRINT_MAX)
             bad++;
     }
@@ -652,14 +652,14 @@ static void test_grazing_and_bad_input(void)
         uvt_ray_differential d2 = uvt_camera_ray_differential(&cam, 32, 40);
         CHECK(uvt_renderer_intersect(r, d2.ray, 0, UVT_REAL_MAX, &sh));
         d2.ddir_dy.z = (uvt_real)-INFINITY;
-        CHECK(!uvt_scene_hit_footprint(&s, &sh, &d2, &fp));
+        CHECK(!uvt_intersection_footprint(&s, &sh, &d2, &fp));
         CHECK(fp_zero(fp));
         d2.ddir_dy.z = 0;
         sh.object = 7; /* out of range */
-        CHECK(!uvt_scene_hit_footprint(&s, &sh, &d2, &fp));
+        CHECK(!uvt_intersection_footprint(&s, &sh, &d2, &fp));
         CHECK(fp_zero(fp));
-        CHECK(!uvt_scene_hit_footprint(NULL, &sh, &d2, &fp));
-        CHECK(!uvt_scene_hit_footprint(&s, &sh, &d2, NULL));
+        CHECK(!uvt_intersection_footprint(NULL, &sh, &d2, &fp));
+        CHECK(!uvt_intersection_footprint(&s, &sh, &d2, NULL));
     }
     uvt_renderer_free(r);
     uvt_scene_free(&s);

@@ -1669,7 +1669,7 @@ static void test_face_materials_render(void)
     CHECK_INT(uvt_scene_add_mesh(&sc, &m, NULL), UVT_OK);
     CHECK_INT(uvt_renderer_new(&sc, &r), UVT_OK);
     if (r) {
-        uvt_scene_hit h;
+        uvt_intersection h;
         uvt_ray ray;
         ray.dir = uvt_v3(0, 0, -1);
         ray.origin = uvt_v3(UVT_R(0.75), UVT_R(0.25), 1);
@@ -1740,7 +1740,7 @@ static void test_mesh_header(void)
     for (split = 0; split < 2; split++) {
         uvt_scene s;
         uvt_renderer *r = NULL;
-        uvt_scene_hit sh;
+        uvt_intersection sh;
         int k, f;
         uvt_mesh_init(&m);
         m.positions = malloc(sizeof pos);

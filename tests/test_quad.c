@@ -330,16 +330,16 @@ static void worked_numbers(void)
         uv[1] = uvt_v2(1, 0);
         uv[2] = uvt_v2(1, 1);
         uv[3] = uvt_v2(0, 1);
-        got = uvt_quad_interp2(uvt_v2(UVT_R(0.75), UVT_R(0.25)), uv);
+        got = uvt_quad_interpolate_v2(uvt_v2(UVT_R(0.75), UVT_R(0.25)), uv);
         CHECK(got.x == UVT_R(0.75) && got.y == UVT_R(0.25));
         val[0] = uvt_v3(1, 0, 0);
         val[1] = uvt_v3(2, 0, 1);
         val[2] = uvt_v3(4, 0, 1);
         val[3] = uvt_v3(8, 0, 0);
-        r = uvt_quad_interp3(uvt_v2(UVT_R(0.5), UVT_R(0.5)), val);
+        r = uvt_quad_interpolate_v3(uvt_v2(UVT_R(0.5), UVT_R(0.5)), val);
         CHECK(r.x == UVT_R(3.75) && r.y == 0 && r.z == UVT_R(0.5));
         /* (a, b) = (0.25, 0.75): weights 0.1875, 0.0625, 0.1875, 0.5625 */
-        r = uvt_quad_interp3(uvt_v2(UVT_R(0.25), UVT_R(0.75)), val);
+        r = uvt_quad_interpolate_v3(uvt_v2(UVT_R(0.25), UVT_R(0.75)), val);
         CHECK(r.x == UVT_R(5.5625)); /* 1.25 + 0.75 (7 - 1.25), all exact */
         CHECK_NEAR(r.z, 0.25, 2 * eps);
     }
@@ -1005,8 +1005,8 @@ static void interpolation(void)
             v2[k] = uvt_v2(cst, UVT_R(0.1));
             v3[k] = uvt_v3(rndr(-1, 1), cst, UVT_R(0.1));
         }
-        r2 = uvt_quad_interp2(ab, v2);
-        r3 = uvt_quad_interp3(ab, v3);
+        r2 = uvt_quad_interpolate_v2(ab, v2);
+        r3 = uvt_quad_interpolate_v3(ab, v3);
         if (r2.x != cst || r2.y != UVT_R(0.1) || r3.y != cst || r3.z != UVT_R(0.1)) inexact++;
         want = (1 - a) * (1 - b) * v3[0].x + a * (1 - b) * v3[1].x + a * b * v3[2].x + (1 - a) * b * v3[3].x;
         if ((double)qabs(r3.x - want) > worst) worst = (double)qabs(r3.x - want);

@@ -474,7 +474,7 @@ static void test_face_uv(void)
     f[0].vt[0] = f[1].vt[0] = -1;
     CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
     {
-        uvt_scene_hit h;
+        uvt_intersection h;
         /* Quad at alpha = 0.75, beta = 0.25: x = 0.5, y = -0.5. */
         CHECK(uvt_renderer_intersect(r, uvt_ray_make(uvt_v3((uvt_real)0.5, (uvt_real)-0.5, 0), uvt_v3(0, 0, -1)),
                                      0, UVT_REAL_MAX, &h));
@@ -615,10 +615,10 @@ static void test_lambert(void)
      * radiance 4, cos 1. */
     s.n_lights = 1;
     {
-        uvt_vec3 c = uvt_render_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_COLOR);
-        uvt_vec3 n = uvt_render_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_NORMAL);
+        uvt_vec3 c = uvt_renderer_shade_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_COLOR);
+        uvt_vec3 n = uvt_renderer_shade_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_NORMAL);
         lights[0].position = uvt_v3(0, 0, -3);
-        c = uvt_render_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_COLOR);
+        c = uvt_renderer_shade_ray(r, uvt_ray_make(uvt_v3(0, 0, -3), uvt_v3(0, 0, -1)), UVT_AOV_COLOR);
         CHECK_NEAR(c.x, 0.5 * 0.1 + 0.5 * 4 + 0.25 * 4, 32 * EPS);
         CHECK_NEAR(n.z, 0, 8 * EPS); /* AOV normal not flipped: outward <0 0 -1> -> 0 */
     }
@@ -694,7 +694,7 @@ static void test_shadow(void)
         if (vd < 0.52L) continue;
         if (fabsl(dist - 0.5L) < 0.02L) continue; /* the shadow's edge */
         want = dist < 0.5L ? 0.6L * 0.2L : 0.6L * (0.2L + c45);
-        got = uvt_render_ray(r, uvt_ray_make(eye, uvt_v3_sub(uvt_v3((uvt_real)fx, -1, (uvt_real)fz), eye)),
+        got = uvt_renderer_shade_ray(r, uvt_ray_make(eye, uvt_v3_sub(uvt_v3((uvt_real)fx, -1, (uvt_real)fz), eye)),
                              UVT_AOV_COLOR);
         if (dist < 0.5L) in_shadow++;
         else lit++;
@@ -720,7 +720,7 @@ static void test_shadow(void)
         uvt_vec3 got;
         if (ndl < 0.05L || ndv < 0.2L) continue;
         want = 0.2L + ndl;
-        got = uvt_render_ray(r, uvt_ray_make(eye, uvt_v3_sub(uvt_v3((uvt_real)pt.x, (uvt_real)pt.y, (uvt_real)pt.z), eye)),
+        got = uvt_renderer_shade_ray(r, uvt_ray_make(eye, uvt_v3_sub(uvt_v3((uvt_real)pt.x, (uvt_real)pt.y, (uvt_real)pt.z), eye)),
                              UVT_AOV_COLOR);
         if (fabsl(got.x - want) > 256 * EPS) bad++;
     }
@@ -735,14 +735,14 @@ static void test_shadow(void)
     light.color = uvt_v3(4, 4, 4);
     CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
     {
-        uvt_vec3 got = uvt_render_ray(r, uvt_ray_make(eye, uvt_v3(0, -3, -4)), UVT_AOV_COLOR);
+        uvt_vec3 got = uvt_renderer_shade_ray(r, uvt_ray_make(eye, uvt_v3(0, -3, -4)), UVT_AOV_COLOR);
         CHECK_NEAR(got.x, 0.6 * 0.2, 4 * EPS);
         light.position = uvt_v3(0, 1, -4); /* 2 above the floor point (0, -1, -4) */
-        got = uvt_render_ray(r, uvt_ray_make(eye, uvt_v3(0, -3, -4)), UVT_AOV_COLOR);
+        got = uvt_renderer_shade_ray(r, uvt_ray_make(eye, uvt_v3(0, -3, -4)), UVT_AOV_COLOR);
         CHECK_NEAR(got.x, 0.6 * (0.2 + 1), 16 * EPS);
         /* Seen from below, the floor is two-sided: flipped normal, the light
          * above is on the far side -> ambient only. */
-        got = uvt_render_ray(r, uvt_ray_make(uvt_v3(0, -2, -4), uvt_v3(0, 1, 0)), UVT_AOV_COLOR);
+        got = uvt_renderer_shade_ray(r, uvt_ray_make(uvt_v3(0, -2, -4), uvt_v3(0, 1, 0)), UVT_AOV_COLOR);
         CHECK_NEAR(got.x, 0.6 * 0.2, 4 * EPS);
     }
     uvt_renderer_free(r);
@@ -1093,7 +1093,7 @@ static void test_ties(void)
     uvt_face f;
     uvt_mesh m;
     uvt_renderer *r = NULL;
-    uvt_scene_hit sh;
+    uvt_intersection sh;
     uvt_ray axis = uvt_ray_make(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1));
     uvt_camera cam = make_camera(uvt_v3(0, 0, 0), uvt_v3(0, 0, -1), 60, 1, 1);
     uvt_render_options opt;
@@ -1357,7 +1357,7 @@ static void test_uv_aov_ends(void)
         s.n_meshes = 1;
         CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
         if (!r) continue;
-        c = uvt_render_ray(r, axis, UVT_AOV_UV);
+        c = uvt_renderer_shade_ray(r, axis, UVT_AOV_UV);
         if (!(c.x == (uvt_real)cases[n][2] && c.y == (uvt_real)cases[n][3] && c.z == 0)) {
             fprintf(stderr, "    uv AOV of vt (%g, %g): got (%g, %g, %g), expected (%g, %g, 0)\n", cases[n][0],
                     cases[n][1], (double)c.x, (double)c.y, (double)c.z, cases[n][2], cases[n][3]);
@@ -1491,7 +1491,7 @@ static void test_light_side(void)
         s.ambient = uvt_v3(UVT_R(0.25), UVT_R(0.25), UVT_R(0.25));
         CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
         if (!r) continue;
-        c = uvt_render_ray(r, axis, UVT_AOV_COLOR);
+        c = uvt_renderer_shade_ray(r, axis, UVT_AOV_COLOR);
         if (pass == 0) {
             CHECK_NEAR(c.x, 0.25, 0);
             CHECK_NEAR(c.y, 0.25, 0);

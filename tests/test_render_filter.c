@@ -114,7 +114,7 @@ static bool same_image(const uvt_image *a, const uvt_image *b)
 static bool naive_footprint(const uvt_renderer *r, const uvt_camera *cam, double px, double py,
                             uvt_vec2 uv, uvt_footprint *fp)
 {
-    uvt_scene_hit a, b;
+    uvt_intersection a, b;
     if (!uvt_renderer_intersect(r, uvt_camera_ray(cam, (uvt_real)(px + 1), (uvt_real)py), 0, UVT_REAL_MAX, &a) ||
         !uvt_renderer_intersect(r, uvt_camera_ray(cam, (uvt_real)px, (uvt_real)(py + 1)), 0, UVT_REAL_MAX, &b))
         return false;
@@ -150,7 +150,7 @@ static void test_seam(uvt_filter filter)
     for (y = 20; y < 44; y++) {
         bool crossed = false;
         for (x = 20; x < 44; x++) {
-            uvt_scene_hit a, b;
+            uvt_intersection a, b;
             double step;
             if (!uvt_renderer_intersect(r, uvt_camera_ray(&cam, (uvt_real)(x + 0.5), (uvt_real)(y + 0.5)), 0,
                                         UVT_REAL_MAX, &a) ||
@@ -321,8 +321,8 @@ static void test_update_and_threads(void)
     uvt_scene_free(&s);
 }
 
-/* Bilinear and nearest ignore the differentials: uvt_render_ray (no
- * differentials) and uvt_render_ray_differential agree bit for bit. */
+/* Bilinear and nearest ignore the differentials: uvt_renderer_shade_ray (no
+ * differentials) and uvt_renderer_shade_ray_differential agree bit for bit. */
 static void test_unfiltered_unchanged(void)
 {
     uvt_scene s;
@@ -338,13 +338,13 @@ static void test_unfiltered_unchanged(void)
         uvt_ray_differential rd = uvt_camera_ray_differential(&cam, px, py);
         uvt_vec3 a, b;
         s.materials[mi].sampler.filter = k < 64 * 48 ? UVT_FILTER_BILINEAR : UVT_FILTER_NEAREST;
-        a = uvt_render_ray(r, uvt_camera_ray(&cam, px, py), UVT_AOV_COLOR);
-        b = uvt_render_ray_differential(r, &rd, UVT_AOV_COLOR);
+        a = uvt_renderer_shade_ray(r, uvt_camera_ray(&cam, px, py), UVT_AOV_COLOR);
+        b = uvt_renderer_shade_ray_differential(r, &rd, UVT_AOV_COLOR);
         if (memcmp(&a, &b, sizeof a) != 0) bad++;
     }
     CHECK_INT(bad, 0);
     {
-        uvt_vec3 z = uvt_render_ray_differential(r, NULL, UVT_AOV_COLOR);
+        uvt_vec3 z = uvt_renderer_shade_ray_differential(r, NULL, UVT_AOV_COLOR);
         CHECK(z.x == 0 && z.y == 0 && z.z == 0);
     }
     uvt_renderer_free(r);

@@ -691,21 +691,21 @@ static void interpolation(void)
     uvt_hit h;
     uvt_ray r;
 
-    uv = uvt_bary_interp2(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), u0, u1, u2);
+    uv = uvt_triangle_interpolate_v2(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), u0, u1, u2);
     CHECK_NEAR(uv.x, 0.3, eps);
     CHECK_NEAR(uv.y, 0.5, eps);
     /* the vertices reproduce their own attribute exactly */
-    uv = uvt_bary_interp2(uvt_v3(1, 0, 0), uvt_v2(UVT_R(0.1), UVT_R(0.7)), u1, u2);
+    uv = uvt_triangle_interpolate_v2(uvt_v3(1, 0, 0), uvt_v2(UVT_R(0.1), UVT_R(0.7)), u1, u2);
     CHECK(uv.x == UVT_R(0.1) && uv.y == UVT_R(0.7));
-    uv = uvt_bary_interp2(uvt_v3(0, 0, 1), u0, u1, uvt_v2(UVT_R(0.3), UVT_R(0.9)));
+    uv = uvt_triangle_interpolate_v2(uvt_v3(0, 0, 1), u0, u1, uvt_v2(UVT_R(0.3), UVT_R(0.9)));
     CHECK(uv.x == UVT_R(0.3) && uv.y == UVT_R(0.9));
     /* asymmetric uv (0.1, 0.2), (0.9, 0.3), (0.4, 0.8) at stw = (0.5, 0.25, 0.25):
      * u = 0.05 + 0.225 + 0.1 = 0.375, v = 0.1 + 0.075 + 0.2 = 0.375 */
-    uv = uvt_bary_interp2(uvt_v3(UVT_R(0.5), UVT_R(0.25), UVT_R(0.25)), uvt_v2(UVT_R(0.1), UVT_R(0.2)),
+    uv = uvt_triangle_interpolate_v2(uvt_v3(UVT_R(0.5), UVT_R(0.25), UVT_R(0.25)), uvt_v2(UVT_R(0.1), UVT_R(0.2)),
                           uvt_v2(UVT_R(0.9), UVT_R(0.3)), uvt_v2(UVT_R(0.4), UVT_R(0.8)));
     CHECK_NEAR(uv.x, 0.375, 2 * eps);
     CHECK_NEAR(uv.y, 0.375, 2 * eps);
-    n = uvt_bary_interp3(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), uvt_v3(1, 0, 0), uvt_v3(0, 1, 0),
+    n = uvt_triangle_interpolate_v3(uvt_v3(UVT_R(0.2), UVT_R(0.3), UVT_R(0.5)), uvt_v3(1, 0, 0), uvt_v3(0, 1, 0),
                          uvt_v3(0, 0, 2));
     CHECK_NEAR(n.x, 0.2, eps);
     CHECK_NEAR(n.y, 0.3, eps);
@@ -714,7 +714,7 @@ static void interpolation(void)
      * uv = vertex positions gives back (0.25, 0.5) */
     r = uvt_ray_make(uvt_v3(UVT_R(0.25), UVT_R(0.5), 3), uvt_v3(0, 0, -1));
     CHECK(uvt_triangle_hit(tri, r, 0, 10, &h));
-    uv = uvt_bary_interp2(h.coords, u0, u1, u2);
+    uv = uvt_triangle_interpolate_v2(h.coords, u0, u1, u2);
     CHECK_NEAR(uv.x, 0.25, 2 * eps);
     CHECK_NEAR(uv.y, 0.5, 2 * eps);
 }
@@ -891,7 +891,7 @@ static void fallback_case(uvt_real ax, uvt_real ay, uvt_real bx, uvt_real by, in
         uvt_mesh m;
         uvt_scene s;
         uvt_renderer *r = NULL;
-        uvt_scene_hit sh;
+        uvt_intersection sh;
         int k;
         pos[0] = t1.p[0];
         pos[1] = t1.p[1];

@@ -11,7 +11,7 @@
  * uvt_renderer_intersect's record, the shading terms (albedo, the ambient
  * term, each light's l, 1/d^2, n.l, shadow test, diffuse and specular
  * terms, the final colour) are recorded by the renderer's own shading
- * function while it runs, and aov[] holds uvt_render_ray's value of this
+ * function while it runs, and aov[] holds uvt_renderer_shade_ray's value of this
  * sample for every AOV. So for spp = 1, aov[UVT_AOV_UV] and
  * aov[UVT_AOV_BARYCENTRIC] are exactly the floats uvt_render (and so
  * `uvtrace render --aov uv`) writes for the pixel, and pixel is exactly its
@@ -38,7 +38,7 @@ extern "C" {
 #endif
 UVT_API_BEGIN
 
-/* What happened to one light (render.h, uvt_render_ray, has the rules). */
+/* What happened to one light (render.h, uvt_renderer_shade_ray, has the rules). */
 typedef enum uvt_explain_light_outcome {
     UVT_EXPLAIN_LIT,       /* it adds diffuse (and specular) light */
     UVT_EXPLAIN_AT_POINT,  /* a point light exactly at the hit point (d = 0): skipped */
@@ -82,7 +82,7 @@ typedef struct uvt_explain {
     /* The hit. When hit is false, nothing below is set except background,
      * color, aov[], pixel and rgb8. */
     bool hit;
-    uvt_scene_hit sh;      /* the renderer's record: t, point, normals, coords, uv */
+    uvt_intersection sh;      /* the renderer's record: t, point, normals, coords, uv */
     int n_corners;         /* 3 (triangle), 4 (quad), 0 (sphere) */
     int vertex[4];         /* position indices of the face's corners (OBJ v - 1) */
     uvt_vec3 corner[4];    /* their positions */
@@ -111,7 +111,7 @@ typedef struct uvt_explain {
     float lod;             /* the MIP level it used (0 without a pyramid; recorded) */
     bool lookup_matches;   /* the texels above blend to exactly tex_color */
 
-    /* The shading (render.h, uvt_render_ray), recorded by the renderer. */
+    /* The shading (render.h, uvt_renderer_shade_ray), recorded by the renderer. */
     uvt_vec3 albedo;       /* material colour x texture colour */
     uvt_vec3 ambient;      /* scene ambient x albedo */
     bool flipped;          /* seen from behind: both normals flipped */
@@ -122,7 +122,7 @@ typedef struct uvt_explain {
     uvt_explain_light *lights; /* n_lights of them (owned: uvt_explain_free) */
 
     uvt_vec3 background;   /* scene->background */
-    uvt_vec3 color;        /* the sample's colour (uvt_render_ray, UVT_AOV_COLOR) */
+    uvt_vec3 color;        /* the sample's colour (uvt_renderer_shade_ray, UVT_AOV_COLOR) */
     uvt_vec3 aov[UVT_EXPLAIN_N_AOVS]; /* the sample's value of every AOV */
     uvt_vec3 pixel;        /* the pixel's colour as uvt_render writes it (mean of spp) */
     unsigned char rgb8[3]; /* pixel as an 8-bit sRGB file stores it (uvt_quantize8) */

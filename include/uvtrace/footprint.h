@@ -51,7 +51,7 @@
  *   Quad (quad.h): at (alpha, beta) the tangents are
  *   Pa = lerp(p1 - p0, p2 - p3, beta), Pb = lerp(p3 - p0, p2 - p1, alpha);
  *   dp = da Pa + db Pb is solved as for the triangle, and the corner (u, v)
- *   blend uvt_quad_interp2 has the derivatives
+ *   blend uvt_quad_interpolate_v2 has the derivatives
  *   Ua = lerp(uv1 - uv0, uv2 - uv3, beta), Ub = lerp(uv3 - uv0, uv2 - uv1, alpha),
  *   so (du, dv) = da Ua + db Ub. Degenerate corner (u, v): finite, as for
  *   the triangle. Faces without texture coordinates use their own
@@ -131,7 +131,7 @@ bool uvt_quad_uv_differential(uvt_quad q, const uvt_vec2 *uv, uvt_vec2 ab, uvt_v
  * so duv_dx = (0.04 / 2 pi, 0) = (0.0063662, 0) and
  * duv_dy = (0, -0.04 / pi) = (0, -0.0127324): on a 256 x 128 map one pixel
  * spans 1.63 texels across and 1.63 texels up. */
-bool uvt_scene_hit_footprint(const uvt_scene *scene, const uvt_scene_hit *sh,
+bool uvt_intersection_footprint(const uvt_scene *scene, const uvt_intersection *sh,
                              const uvt_ray_differential *rd, uvt_footprint *fp);
 
 UVT_API_END

@@ -252,8 +252,8 @@ bool uvt_quad_inverse(uvt_quad q, uvt_vec3 p, uvt_vec2 *ab);
  *   values 1, 2, 4, 8 at (0.5, 0.5) -> 3.75, the mean;
  *   values 1, 2, 4, 8 at (0.25, 0.75): weights 0.1875, 0.0625, 0.1875,
  *   0.5625 -> 0.1875 + 0.125 + 0.75 + 4.5 = 5.5625. */
-uvt_vec2 uvt_quad_interp2(uvt_vec2 ab, const uvt_vec2 v[4]);
-uvt_vec3 uvt_quad_interp3(uvt_vec2 ab, const uvt_vec3 v[4]);
+uvt_vec2 uvt_quad_interpolate_v2(uvt_vec2 ab, const uvt_vec2 v[4]);
+uvt_vec3 uvt_quad_interpolate_v3(uvt_vec2 ab, const uvt_vec3 v[4]);
 
 UVT_API_END
 #ifdef __cplusplus

@@ -1,7 +1,7 @@
 /* uvtrace/render.h - the whole pipeline for a scene:
  *
  *   pixel -> ray -> hit -> (u, v) -> texel -> colour
- *   camera   BVH    uvt_scene_hit   uvt_image_sample, Lambert + Blinn-Phong
+ *   camera   BVH    uvt_intersection   uvt_image_sample, Lambert + Blinn-Phong
  *
  * A uvt_renderer is built once from a uvt_scene (it checks the scene's
  * indices and builds a bounding volume hierarchy over every triangle and quad)
@@ -40,7 +40,7 @@
  * filtered material uses, and by uvt_renderer_update_textures for materials
  * changed later; never during a render, so renders stay read-only and
  * bit-identical for any thread count. A filtered material whose pyramid is
- * missing samples bilinearly in uvt_render_ray and uvt_render_pixel, and
+ * missing samples bilinearly in uvt_renderer_shade_ray and uvt_render_pixel, and
  * makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
  * per pyramid. Nearest and bilinear materials ignore the differentials and
  * render exactly as before.
@@ -268,7 +268,7 @@ enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };
  *                   normal is flipped toward the ray.
  *   material        the material index (-1 = default): a mesh face's entry
  *                   in face_materials when it has one, else the object's. */
-typedef struct uvt_scene_hit {
+typedef struct uvt_intersection {
     uvt_hit hit;
     int kind;
     size_t object;
@@ -277,13 +277,13 @@ typedef struct uvt_scene_hit {
     uvt_vec2 uv;
     uvt_vec3 shading_normal;
     int material;
-} uvt_scene_hit;
+} uvt_intersection;
 
 /* The closest hit with tmin < t < tmax (see ORDER OF HITS). Writes *out
  * (which may be NULL) only when it returns true. A ray whose direction is
  * zero or not finite, or a NaN interval, hits nothing. */
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                            uvt_scene_hit *out);
+                            uvt_intersection *out);
 
 /* Whether anything is hit with tmin < t < tmax; stops at the first hit found.
  * Always equals uvt_renderer_intersect(r, ray, tmin, tmax, NULL). */
@@ -314,13 +314,13 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
  * to +-UVT_REAL_MAX, a NaN one is written as 0, in every AOV; in the image
  * that uvt_render writes, a value beyond the float range is stored as
  * +-FLT_MAX, so no pixel is ever inf or NaN. */
-uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
+uvt_vec3 uvt_renderer_shade_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
 /* The same for a ray with differentials (camera.h): trilinear and EWA
- * materials filter over its footprint (footprint.h). uvt_render_ray(r, ray,
+ * materials filter over its footprint (footprint.h). uvt_renderer_shade_ray(r, ray,
  * aov) is this with zero differentials, i.e. a footprint of zero, which
  * every filter reads as the base level. NULL rd gives 0. */
-uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
+uvt_vec3 uvt_renderer_shade_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
                                      uvt_aov aov);
 
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same

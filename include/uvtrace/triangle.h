@@ -185,8 +185,8 @@ bool uvt_triangle_barycentric(uvt_triangle tri, uvt_vec3 p, uvt_vec3 *stw);
  * a constant attribute c comes back as c (s + t + w), which is c to within
  * the few ulps by which a hit's s + t + w misses 1. An interpolated normal is
  * not unit length; normalize it (uvt_v3_normalize). */
-uvt_vec2 uvt_bary_interp2(uvt_vec3 stw, uvt_vec2 u0, uvt_vec2 u1, uvt_vec2 u2);
-uvt_vec3 uvt_bary_interp3(uvt_vec3 stw, uvt_vec3 n0, uvt_vec3 n1, uvt_vec3 n2);
+uvt_vec2 uvt_triangle_interpolate_v2(uvt_vec3 stw, uvt_vec2 u0, uvt_vec2 u1, uvt_vec2 u2);
+uvt_vec3 uvt_triangle_interpolate_v3(uvt_vec3 stw, uvt_vec3 n0, uvt_vec3 n1, uvt_vec3 n2);
 
 UVT_API_END
 #ifdef __cplusplus

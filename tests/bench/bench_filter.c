@@ -102,7 +102,7 @@ static double rmse(const uvt_image *a, const uvt_image *b, const unsigned char *
 /* The object a ray hits: 1 + sphere index, or -1 - mesh index; 0 nothing. */
 static long object_at(const uvt_renderer *r, const uvt_camera *cam, double px, double py)
 {
-    uvt_scene_hit h;
+    uvt_intersection h;
     if (!uvt_renderer_intersect(r, uvt_camera_ray(cam, (uvt_real)px, (uvt_real)py), 0, UVT_REAL_MAX, &h)) return 0;
     return h.kind == UVT_KIND_SPHERE ? 1 + (long)h.object : -1 - (long)h.object;
 }

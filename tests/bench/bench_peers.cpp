@@ -190,7 +190,7 @@ static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const
     uvt_vec3 light = uvt_v3_add(c, uvt_v3(-2 * rad, 3 * rad, 2 * rad));
     std::vector<uvt_ray> shadow(n), inco(n);
     for (size_t i = 0; i < n; i++) {
-        uvt_scene_hit h;
+        uvt_intersection h;
         uvt_vec3 o = primary[i].origin;
         if (uvt_renderer_intersect(r, primary[i], 0, UVT_REAL_MAX, &h)) {
             uvt_vec3 nn = h.hit.normal;
@@ -224,7 +224,7 @@ static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const
                 [&] {
                     parallel(n, threads, [&](size_t b, size_t e) {
                         double acc = 0;
-                        uvt_scene_hit h;
+                        uvt_intersection h;
                         for (size_t i = b; i < e; i++) {
                             if (occl) acc += uvt_renderer_occluded(r, rays[i], t0, t1);
                             else if (uvt_renderer_intersect(r, rays[i], t0, t1, &h)) acc += (double)h.hit.t;
@@ -294,7 +294,7 @@ static void embree_mesh(RTCDevice dev, const char *name, uvt_mesh mesh, bool qua
             [&] {
                 parallel(n, threads, [&](size_t b, size_t e) {
                     double acc = 0;
-                    uvt_scene_hit h;
+                    uvt_intersection h;
                     for (size_t i = b; i < e; i++)
                         if (uvt_renderer_intersect(r, rays[i], 0, UVT_REAL_MAX, &h)) acc += (double)h.hit.t;
                     bench_sink += acc;

@@ -41,7 +41,7 @@ static void run_job(job *j)
         if (j->shadow) {
             hits += uvt_renderer_occluded(j->r, j->shadow[i], 0, 1);
         } else {
-            uvt_scene_hit h;
+            uvt_intersection h;
             if (uvt_renderer_intersect(j->r, j->rays[i], 0, UVT_REAL_MAX, &h)) {
                 hits++;
                 bench_sink += (double)h.hit.t;
@@ -122,7 +122,7 @@ static void bench_mesh(const char *name, uvt_mesh mesh, int res)
      * normal (toward the light's side), to the light; a primary miss gives a
      * shadow ray from the eye's side of the scene. */
     for (i = 0; i < n; i++) {
-        uvt_scene_hit h;
+        uvt_intersection h;
         uvt_vec3 o = rays[i].origin;
         if (uvt_renderer_intersect(r, rays[i], 0, UVT_REAL_MAX, &h)) {
             uvt_vec3 nn = h.hit.normal;

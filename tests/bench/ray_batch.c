@@ -70,7 +70,7 @@ int main(int argc, char **argv)
                (double)st.bytes / (double)st.primitives, 1e3 * st.build_seconds);
     }
     for (i = 0; i < n; i++) {
-        uvt_scene_hit h;
+        uvt_intersection h;
         uvt_vec3 o = rays[i].origin;
         if (uvt_renderer_intersect(r, rays[i], 0, UVT_REAL_MAX, &h)) {
             uvt_vec3 nn = h.hit.normal;
