@@ -1,7 +1,7 @@
 /* uvtrace/render.h - the whole pipeline for a scene:
  *
  *   pixel -> ray -> hit -> (u, v) -> texel -> colour
- *   camera   BVH    uvt_intersection   uvt_image_sample, Lambert + Blinn-Phong
+ *   camera   BVH    uvt_intersection    uvt_image_sample, Lambert + Blinn-Phong
  *
  * A uvt_renderer is built once from a uvt_scene (it checks the scene's
  * indices and builds a bounding volume hierarchy over every triangle and quad)
@@ -40,8 +40,8 @@
  * filtered material uses, and by uvt_renderer_update_textures for materials
  * changed later; never during a render, so renders stay read-only and
  * bit-identical for any thread count. A filtered material whose pyramid is
- * missing samples bilinearly in uvt_renderer_shade_ray and uvt_render_pixel, and
- * makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
+ * missing samples bilinearly in uvt_renderer_shade_ray and
+ * uvt_render_pixel, and makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
  * per pyramid. Nearest and bilinear materials ignore the differentials and
  * render exactly as before.
  */
@@ -267,7 +267,9 @@ enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };
  *                   interpolation is zero) the geometric normal. Neither
  *                   normal is flipped toward the ray.
  *   material        the material index (-1 = default): a mesh face's entry
- *                   in face_materials when it has one, else the object's. */
+ *                   in face_materials when it has one, else the object's.
+ * Named for the function that fills it, uvt_renderer_intersect (the names
+ * ending in _hit are the hit tests: uvt_sphere_hit, uvt_triangle_hit, ...). */
 typedef struct uvt_intersection {
     uvt_hit hit;
     int kind;
@@ -317,17 +319,20 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
 uvt_vec3 uvt_renderer_shade_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
 /* The same for a ray with differentials (camera.h): trilinear and EWA
- * materials filter over its footprint (footprint.h). uvt_renderer_shade_ray(r, ray,
- * aov) is this with zero differentials, i.e. a footprint of zero, which
- * every filter reads as the base level. NULL rd gives 0. */
-uvt_vec3 uvt_renderer_shade_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
-                                     uvt_aov aov);
+ * materials filter over its footprint (footprint.h).
+ * uvt_renderer_shade_ray(r, ray, aov) is this with zero differentials, i.e.
+ * a footprint of zero, which every filter reads as the base level. NULL rd
+ * gives 0. */
+uvt_vec3 uvt_renderer_shade_ray_differential(const uvt_renderer *r,
+                                             const uvt_ray_differential *rd, uvt_aov aov);
 
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same
  * float values): the mean of opt->spp samples placed as described in
  * uvt_render_options. opt NULL means the defaults; spp is clamped to
  * 1 .. UVT_RENDER_MAX_SPP; threads, progress, cancelled and region are
- * ignored ((x, y) is a pixel of the full image). */
+ * ignored ((x, y) is a pixel of the full image). Named after uvt_render,
+ * whose one pixel it is (the functions named uvt_renderer_* query the
+ * renderer one ray at a time). */
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
 

@@ -173,8 +173,8 @@ bool uvt_triangle_hit_mt(uvt_triangle tri, uvt_ray ray, uvt_real tmin, uvt_real 
 bool uvt_triangle_barycentric(uvt_triangle tri, uvt_vec3 p, uvt_vec3 *stw);
 
 /* u_x = s u_0 + t u_1 + w u_2 with stw = (s, t, w) (section 15.2): blends a
- * per-vertex attribute - texture coordinates (interp2), or normals or colours
- * (interp3) - at a point with barycentric weights stw.
+ * per-vertex attribute - texture coordinates (_v2), or normals or colours
+ * (_v3) - at a point with barycentric weights stw.
  *
  *   stw = (0.2, 0.3, 0.5), u0 = (0, 0), u1 = (1, 0), u2 = (0, 1)
  *     -> 0.2 (0, 0) + 0.3 (1, 0) + 0.5 (0, 1) = (0.3, 0.5);
