@@ -125,7 +125,7 @@ bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit
  * crossing) the normal dP/da x dP/db changes sign inside [0,1]^2, and the
  * patch folds over itself and out of its outline (a dart of 0.3 size
  * spilled 302 pixels in a small render). Meshes therefore trace such quads
- * as two triangles (uvt_mesh_split_quads in obj.h, applied by the OBJ reader
+ * as two triangles (uvt_mesh_split_quads in mesh.h, applied by the OBJ reader
  * and by uvt_scene_add_mesh, so files and the C API alike); this function is
  * the rule:
  *
@@ -246,8 +246,8 @@ bool uvt_quad_inverse(uvt_quad q, uvt_vec3 p, uvt_vec2 *ab);
  *   values 1, 2, 4, 8 at (0.5, 0.5) -> 3.75, the mean;
  *   values 1, 2, 4, 8 at (0.25, 0.75): weights 0.1875, 0.0625, 0.1875,
  *   0.5625 -> 0.1875 + 0.125 + 0.75 + 4.5 = 5.5625. */
-uvt_vec2 uvt_quad_interp2(uvt_vec2 ab, const uvt_vec2 v[4]);
-uvt_vec3 uvt_quad_interp3(uvt_vec2 ab, const uvt_vec3 v[4]);
+uvt_vec2 uvt_quad_interpolate_v2(uvt_vec2 ab, const uvt_vec2 v[4]);
+uvt_vec3 uvt_quad_interpolate_v3(uvt_vec2 ab, const uvt_vec3 v[4]);
 
 UVT_API_END
 #ifdef __cplusplus

@@ -1,7 +1,7 @@
 /* uvtrace/render.h - the whole pipeline for a scene:
  *
  *   pixel -> ray -> hit -> (u, v) -> texel -> colour
- *   camera   BVH    uvt_scene_hit   uvt_image_sample, Lambert + Blinn-Phong
+ *   camera   BVH    uvt_intersection    uvt_image_sample, Lambert + Blinn-Phong
  *
  * A uvt_renderer is built once from a uvt_scene (it checks the scene's
  * indices and builds a bounding volume hierarchy over every triangle and quad)
@@ -14,28 +14,9 @@
  * filter, or to the wrap modes of one, needs uvt_renderer_update_textures
  * before the next render: see FILTERED TEXTURES).
  *
- * THE CAMERA (uvt_camera_ray, declared in scene.h). A pinhole at `eye`
- * looking at `look_at`; w = normalize(look_at - eye) is the view direction,
- * r = normalize(w x up) points to the right of the image and
- * s = r x w to its top. The image plane is at distance 1 with half-height
- * h = tan(vfov_deg / 2) and half-width h * width / height, so continuous pixel
- * (px, py), with (0, 0) the top-left corner and y down, gives
- *     dir = normalize(w + (2 px / width - 1) h (width / height) r
- *                       + (1 - 2 py / height) h s).
- * Worked numbers: eye <0 0 0>, look_at <0 0 -1>, up <0 1 0>, vfov 90 degrees
- * (h = 1), 200 x 100 pixels:
- *     (100, 50), the image centre      -> dir <0 0 -1>
- *     (0, 0), the top-left corner      -> <-2 1 -1> / sqrt 6
- *                                       = <-0.8165 0.4082 -0.4082>
- *     (200, 100), bottom-right corner  -> <2 -1 -1> / sqrt 6.
- * The origin of every ray is the eye. Degenerate cameras never give NaN:
- *     eye == look_at (or a non-finite difference)  -> w = <0 0 -1>;
- *     up parallel to w, zero or non-finite          -> up = <0 1 0>, or
- *                                                     <0 0 -1> when |w.y| > 0.9;
- *     vfov_deg not in (0, 180) or NaN               -> 45 degrees;
- *     width or height < 1                           -> 1;
- *     non-finite px, py                             -> dir = w.
- * The scene loader rejects such cameras; the fallbacks exist for the C API.
+ * THE CAMERA, the first step (pixel -> ray), has its own header, camera.h:
+ * uvt_camera_ray and uvt_camera_ray_differential, the formula, worked
+ * numbers and the fallbacks for degenerate cameras.
  *
  * ORDER OF HITS. uvt_renderer_intersect returns the hit with the smallest t
  * in the open interval (tmin, tmax). Primitives are numbered globally:
@@ -50,7 +31,7 @@
  * FILTERED TEXTURES. A material whose sampler's filter is
  * UVT_FILTER_TRILINEAR or UVT_FILTER_EWA is sampled through a MIP pyramid
  * (mip.h) over the footprint of the sample (footprint.h): each camera ray
- * carries its differentials (uvt_camera_ray_differential, scene.h), scaled
+ * carries its differentials (uvt_camera_ray_differential, camera.h), scaled
  * by the size of the sample's stratum, 1 / gx across and 1 / gy down (see
  * uvt_render_options: 1 at 1 spp, 1/2 at 4 spp, 1/8 at 64 spp), so the
  * filter shrinks as the sample count grows and a filtered render converges
@@ -59,14 +40,15 @@
  * filtered material uses, and by uvt_renderer_update_textures for materials
  * changed later; never during a render, so renders stay read-only and
  * bit-identical for any thread count. A filtered material whose pyramid is
- * missing samples bilinearly in uvt_render_ray and uvt_render_pixel, and
- * makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
+ * missing samples bilinearly in uvt_renderer_shade_ray and
+ * uvt_render_pixel, and makes uvt_render fail with UVT_ERR_ARG. Memory: about 4/3 of the texture
  * per pyramid. Nearest and bilinear materials ignore the differentials and
  * render exactly as before.
  */
 #ifndef UVTRACE_RENDER_H
 #define UVTRACE_RENDER_H
 
+#include "camera.h"
 #include "scene.h"
 
 #ifdef __cplusplus
@@ -285,8 +267,10 @@ enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };
  *                   interpolation is zero) the geometric normal. Neither
  *                   normal is flipped toward the ray.
  *   material        the material index (-1 = default): a mesh face's entry
- *                   in face_materials when it has one, else the object's. */
-typedef struct uvt_scene_hit {
+ *                   in face_materials when it has one, else the object's.
+ * Named for the function that fills it, uvt_renderer_intersect (the names
+ * ending in _hit are the hit tests: uvt_sphere_hit, uvt_triangle_hit, ...). */
+typedef struct uvt_intersection {
     uvt_hit hit;
     int kind;
     size_t object;
@@ -295,13 +279,13 @@ typedef struct uvt_scene_hit {
     uvt_vec2 uv;
     uvt_vec3 shading_normal;
     int material;
-} uvt_scene_hit;
+} uvt_intersection;
 
 /* The closest hit with tmin < t < tmax (see ORDER OF HITS). Writes *out
  * (which may be NULL) only when it returns true. A ray whose direction is
  * zero or not finite, or a NaN interval, hits nothing. */
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                            uvt_scene_hit *out);
+                            uvt_intersection *out);
 
 /* Whether anything is hit with tmin < t < tmax; stops at the first hit found.
  * Always equals uvt_renderer_intersect(r, ray, tmin, tmax, NULL). */
@@ -332,20 +316,23 @@ bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uv
  * to +-UVT_REAL_MAX, a NaN one is written as 0, in every AOV; in the image
  * that uvt_render writes, a value beyond the float range is stored as
  * +-FLT_MAX, so no pixel is ever inf or NaN. */
-uvt_vec3 uvt_render_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
+uvt_vec3 uvt_renderer_shade_ray(const uvt_renderer *r, uvt_ray ray, uvt_aov aov);
 
-/* The same for a ray with differentials (scene.h): trilinear and EWA
- * materials filter over its footprint (footprint.h). uvt_render_ray(r, ray,
- * aov) is this with zero differentials, i.e. a footprint of zero, which
- * every filter reads as the base level. NULL rd gives 0. */
-uvt_vec3 uvt_render_ray_differential(const uvt_renderer *r, const uvt_ray_differential *rd,
-                                     uvt_aov aov);
+/* The same for a ray with differentials (camera.h): trilinear and EWA
+ * materials filter over its footprint (footprint.h).
+ * uvt_renderer_shade_ray(r, ray, aov) is this with zero differentials, i.e.
+ * a footprint of zero, which every filter reads as the base level. NULL rd
+ * gives 0. */
+uvt_vec3 uvt_renderer_shade_ray_differential(const uvt_renderer *r,
+                                             const uvt_ray_differential *rd, uvt_aov aov);
 
 /* Pixel (x, y) (0, 0 = top-left) as uvt_render would write it (the same
  * float values): the mean of opt->spp samples placed as described in
  * uvt_render_options. opt NULL means the defaults; spp is clamped to
  * 1 .. UVT_RENDER_MAX_SPP; threads, progress, cancelled and region are
- * ignored ((x, y) is a pixel of the full image). */
+ * ignored ((x, y) is a pixel of the full image). Named after uvt_render,
+ * whose one pixel it is (the functions named uvt_renderer_* query the
+ * renderer one ray at a time). */
 uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y);
 
