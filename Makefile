@@ -435,7 +435,7 @@ ifeq ($(HAVE_OIIO),1)
   BENCH_PEER_LIBS += $(shell pkg-config --libs OpenImageIO)
 endif
 BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers \
-             $(BENCH_B)/bench_filter $(BENCH_B)/bench_mip $(BENCH_B)/ray_batch
+             $(BENCH_B)/bench_filter $(BENCH_B)/bench_mip $(BENCH_B)/ray_batch $(BENCH_B)/bench_build
 
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
@@ -451,6 +451,10 @@ $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_f
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)
+	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
+
+# BVH build time beside Embree (issue 15); it reads lib/bvh.h.
+$(BENCH_B)/bench_build: tests/bench/bench_build.cpp $(BENCH_B)/common.o $(STATIC) lib/bvh.h
 	$(CXX) $(CPPFLAGS) $(PUB_CPPFLAGS) $(BENCH_PEER_FLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(BENCH_PEER_LIBS) $(LIBS)
 
 # Filtered lookups (issue 9), beside OpenImageIO's TextureSystem when installed.

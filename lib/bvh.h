@@ -187,6 +187,13 @@ typedef struct uvt__bvh_binary {
 uvt_status uvt__bvh_build_binary(const uvt_scene *scene, const size_t *first_global, size_t n,
                                  uvt__bvh_binary *out);
 
+/* The same tree built with up to `threads` threads (0: one per online
+ * core; bvh_build.c says where they are used). The nodes and prims are the
+ * same bytes for every thread count; uvt__bvh_build_binary is this with
+ * threads = 0. */
+uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *first_global, size_t n,
+                                         int threads, uvt__bvh_binary *out);
+
 void uvt__bvh_binary_free(uvt__bvh_binary *bin);
 
 /* Builds over every face of scene->meshes (indices already validated).

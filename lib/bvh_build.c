@@ -2,30 +2,181 @@
  * binned surface area heuristic over every face of a scene. Step 2, the
  * collapse into 4-wide nodes and the copy of the faces' corners, is in
  * bvh.c, which calls uvt__bvh_build_binary().
+ *
+ * How the build spends its time, and what keeps it short.
+ *  - A face is a 32-byte build item: its box in float, already rounded
+ *    outward from the uvt_real corners (round_down / round_up below), its
+ *    number and whether it is a quad. The union of such boxes is exact in
+ *    float (a minimum or maximum of floats is one of them), and rounding
+ *    is monotonic, so a node's box is the same float box as rounding the
+ *    node's exact uvt_real bounds outward: it still contains every corner.
+ *    The centroid is the float midpoint 0.5 lo + 0.5 hi (no overflow: each
+ *    half is at most FLT_MAX / 2), used only to choose splits.
+ *  - One pass over a node's items bins all three axes at once (Wald 2007
+ *    bins one axis at a time in the description; the counts are the
+ *    same). A bin holds a float box and two counts (faces, quads), so the
+ *    SAH weight, faces + (UVT__BVH_QUAD_COST - 1) quads, is exact and
+ *    does not depend on the order the items are visited in.
+ *  - The chosen split partitions the items in place (two-sided scan), and
+ *    the children's boxes and weights come from the bins' sweep; the
+ *    children's centroid bounds are grown by the same partition pass. No
+ *    node rereads its items to find its own bounds.
+ *  - Threads: a node of at least UVT__BVH_PAR_MIN faces, when more than
+ *    one thread is left to it, builds its second subtree on a new thread
+ *    (pthreads) into a node array of its own, and appends it after the
+ *    first subtree, adding the first subtree's size to the second's child
+ *    links. Every split depends only on the items of its node, in the
+ *    order the (sequential) partition of its parent left them, so the
+ *    nodes and the leaf order are the same bytes for any thread count. A
+ *    thread that cannot be started (or memory for its array) means the
+ *    subtree is built on the calling thread: the same result, later.
+ *  The face boxes of the first pass are computed by up to the same
+ *  threads, over fixed slices of the faces (again the same bytes).
  */
 #include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "bvh.h"
 #include "internal.h"
 
-/* ---- build -------------------------------------------------------------- */
-
-/* A primitive during the build: its reference, bounds and centroid. */
+/* A face during the build (32 bytes): its float box rounded outward,
+ * its index in scene order (0 .. n - 1) and 1 for a quad, 0 otherwise. */
 typedef struct build_item {
-    uvt__bvh_prim prim;
-    double lo[3], hi[3], c[3];
-    double cost; /* of its test: 1 (triangle) or UVT__BVH_QUAD_COST */
+    float lo[3];
+    uint32_t id;
+    float hi[3];
+    uint32_t quad;
 } build_item;
 
-typedef struct build_ctx {
+/* Four float lanes: SSE2 registers where bvh.h enables them, else a
+ * struct. Every operation gives the same bits in both: min(a, b) is
+ * a < b ? a : b and max(a, b) is a > b ? a : b per lane (what MINPS and
+ * MAXPS do, NaN and signed zeros included), +, - and * are single IEEE
+ * operations (no contraction), and truncation is only applied to lanes
+ * already clamped to 0 .. UVT__BVH_BINS - 1. Lane 3 is unused. */
+#if UVT__BVH_SSE
+typedef __m128 v4f;
+/* The three coordinates of an item's corner, lane 3 (the item's id or
+ * quad flag, denormal as a float: slow in arithmetic) cleared. */
+static v4f v4_item(const float *p)
+{
+    const __m128 keep3 = _mm_castsi128_ps(_mm_set_epi32(0, -1, -1, -1));
+    return _mm_and_ps(_mm_loadu_ps(p), keep3);
+}
+static v4f v4_set(float x) { return _mm_set1_ps(x); }
+static v4f v4_min(v4f a, v4f b) { return _mm_min_ps(a, b); }
+static v4f v4_max(v4f a, v4f b) { return _mm_max_ps(a, b); }
+static v4f v4_add(v4f a, v4f b) { return _mm_add_ps(a, b); }
+static v4f v4_sub(v4f a, v4f b) { return _mm_sub_ps(a, b); }
+static v4f v4_mul(v4f a, v4f b) { return _mm_mul_ps(a, b); }
+static void v4_get(v4f a, float out[4]) { _mm_storeu_ps(out, a); }
+static v4f v4_of(const float in[4]) { return _mm_loadu_ps(in); }
+static void v4_trunc(v4f a, int out[4]) { _mm_storeu_si128((__m128i *)(void *)out, _mm_cvttps_epi32(a)); }
+#else
+typedef struct v4f {
+    float f[4];
+} v4f;
+/* the three coordinates of an item's corner; lane 3 = 0 */
+static v4f v4_item(const float *p)
+{
+    v4f r;
+    r.f[0] = p[0];
+    r.f[1] = p[1];
+    r.f[2] = p[2];
+    r.f[3] = 0;
+    return r;
+}
+static v4f v4_set(float x)
+{
+    v4f r;
+    int k;
+    for (k = 0; k < 4; k++) r.f[k] = x;
+    return r;
+}
+static v4f v4_min(v4f a, v4f b)
+{
+    int k;
+    for (k = 0; k < 4; k++) a.f[k] = a.f[k] < b.f[k] ? a.f[k] : b.f[k];
+    return a;
+}
+static v4f v4_max(v4f a, v4f b)
+{
+    int k;
+    for (k = 0; k < 4; k++) a.f[k] = a.f[k] > b.f[k] ? a.f[k] : b.f[k];
+    return a;
+}
+static v4f v4_add(v4f a, v4f b)
+{
+    int k;
+    for (k = 0; k < 4; k++) a.f[k] = a.f[k] + b.f[k];
+    return a;
+}
+static v4f v4_sub(v4f a, v4f b)
+{
+    int k;
+    for (k = 0; k < 4; k++) a.f[k] = a.f[k] - b.f[k];
+    return a;
+}
+static v4f v4_mul(v4f a, v4f b)
+{
+    int k;
+    for (k = 0; k < 4; k++) a.f[k] = a.f[k] * b.f[k];
+    return a;
+}
+static void v4_get(v4f a, float out[4]) { memcpy(out, a.f, sizeof a.f); }
+static v4f v4_of(const float in[4])
+{
+    v4f r;
+    memcpy(r.f, in, sizeof r.f);
+    return r;
+}
+static void v4_trunc(v4f a, int out[4])
+{
+    int k;
+    for (k = 0; k < 4; k++) out[k] = (int)a.f[k];
+}
+#endif
+
+typedef struct box3 {
+    v4f lo, hi;
+} box3;
+
+/* A node's faces as its parent's split found them: their box, their
+ * centroids' box, how many faces and how many of them quads. */
+typedef struct range_info {
+    box3 box, cbox;
+    size_t n, nq;
+} range_info;
+
+/* A bin of one axis (32 bytes). */
+typedef struct sah_bin {
+    box3 box;
+    uint32_t n, nq;
+} sah_bin;
+
+/* One builder: the shared items, its own node array, and how many
+ * threads it may use (itself included). */
+typedef struct build_task {
     build_item *items;
     uvt__bvh_node *nodes;
     size_t n_nodes, n_leaves;
-    int max_depth;
-} build_ctx;
+    int max_depth, threads;
+    /* a subtree handed to a new thread */
+    size_t begin, end;
+    int depth;
+    range_info info;
+} build_task;
+
+/* Limits on thread use: a subtree of fewer faces than UVT__BVH_PAR_MIN is
+ * built on the thread that reached it (below that a thread's start costs
+ * more than half the subtree's build saves), and at most
+ * UVT__BVH_MAX_THREADS threads are used. */
+#define UVT__BVH_PAR_MIN 65536
+#define UVT__BVH_MAX_THREADS 64
 
 /* The largest float <= x (the smallest >= x for round_up), saturating. */
 static float round_down(double x)
@@ -49,47 +200,80 @@ static float round_up(double x)
 }
 
 /* Half the surface area of a box (the SAH only uses ratios). */
-static double half_area(const double lo[3], const double hi[3])
+static double half_area(const box3 *b)
 {
-    double dx = hi[0] - lo[0], dy = hi[1] - lo[1], dz = hi[2] - lo[2];
+    float lo[4], hi[4];
+    double dx, dy, dz;
+    v4_get(b->lo, lo);
+    v4_get(b->hi, hi);
+    dx = (double)hi[0] - lo[0];
+    dy = (double)hi[1] - lo[1];
+    dz = (double)hi[2] - lo[2];
     if (!(dx >= 0) || !(dy >= 0) || !(dz >= 0)) return 0;
     return dx * dy + dy * dz + dz * dx;
 }
 
-static void box_empty(double lo[3], double hi[3])
+static void box_empty(box3 *b)
 {
-    int k;
-    for (k = 0; k < 3; k++) {
-        lo[k] = HUGE_VAL;
-        hi[k] = -HUGE_VAL;
+    b->lo = v4_set(INFINITY);
+    b->hi = v4_set(-INFINITY);
+}
+
+static void box_grow(box3 *b, v4f lo, v4f hi)
+{
+    b->lo = v4_min(lo, b->lo);
+    b->hi = v4_max(hi, b->hi);
+}
+
+static void box_add(box3 *b, const box3 *c) { box_grow(b, c->lo, c->hi); }
+
+/* An item's centroid: 0.5 lo + 0.5 hi per lane. */
+static v4f centroid(const build_item *it)
+{
+    v4f half = v4_set(0.5f);
+    return v4_add(v4_mul(v4_item(it->lo), half), v4_mul(v4_item(it->hi), half));
+}
+
+/* Bin numbers of centroid c on each axis, given the node's lowest centroid
+ * cmin and scale = bins / extent per axis: clamped to 0 .. nb - 1 before
+ * truncation (NaN, from a face with a corner at infinity, goes to 0). The
+ * same formula is used for counting and for partitioning, so they always
+ * agree. */
+static void bins_of(v4f c, v4f cmin, v4f scale, v4f top, int out[4])
+{
+    v4f x = v4_mul(v4_sub(c, cmin), scale);
+    x = v4_min(v4_max(x, v4_set(0)), top);
+    v4_trunc(x, out);
+}
+
+/* The SAH weight of n faces of which nq are quads. */
+static double weight(size_t n, size_t nq)
+{
+    return (double)(n - nq) + UVT__BVH_QUAD_COST * (double)nq;
+}
+
+static void info_of(const build_item *items, size_t begin, size_t end, range_info *info)
+{
+    size_t i;
+    box_empty(&info->box);
+    box_empty(&info->cbox);
+    info->n = end - begin;
+    info->nq = 0;
+    for (i = begin; i < end; i++) {
+        v4f c = centroid(&items[i]);
+        box_grow(&info->box, v4_item(items[i].lo), v4_item(items[i].hi));
+        box_grow(&info->cbox, c, c);
+        info->nq += items[i].quad;
     }
 }
 
-static void box_grow(double lo[3], double hi[3], const double plo[3], const double phi[3])
-{
-    int k;
-    for (k = 0; k < 3; k++) {
-        if (plo[k] < lo[k]) lo[k] = plo[k];
-        if (phi[k] > hi[k]) hi[k] = phi[k];
-    }
-}
-
-/* Bin of centroid coordinate c on [cmin, cmin + extent): the same formula is
- * used for counting and for partitioning, so they always agree. */
-static int bin_of(double c, double cmin, double k)
-{
-    int b = (int)((c - cmin) * k);
-    if (b < 0) b = 0;
-    if (b > UVT__BVH_BINS - 1) b = UVT__BVH_BINS - 1;
-    return b;
-}
-
-/* Orders items by centroid along axis, ties by global index: a strict
- * total order, so the median split is deterministic. */
+/* Orders items by centroid along axis, ties by index: a strict total
+ * order, so the median split is deterministic. */
 static bool item_less(const build_item *a, const build_item *b, int axis)
 {
-    if (a->c[axis] != b->c[axis]) return a->c[axis] < b->c[axis];
-    return a->prim.global < b->prim.global;
+    float ca = 0.5f * a->lo[axis] + 0.5f * a->hi[axis], cb = 0.5f * b->lo[axis] + 0.5f * b->hi[axis];
+    if (ca != cb) return ca < cb;
+    return a->id < b->id;
 }
 
 static void item_swap(build_item *a, build_item *b)
@@ -120,192 +304,367 @@ static void select_kth(build_item *items, size_t n, size_t k, int axis)
     }
 }
 
-static void make_leaf(build_ctx *ctx, size_t node, size_t begin, size_t end)
+/* The binned SAH split of items[begin .. end - 1] (Wald 2007): count the
+ * faces and grow boxes in nb bins of centroid position on all three axes
+ * in one pass, then sweep the nb - 1 planes between bins. nb is
+ * UVT__BVH_BINS, or the node's face count when that is smaller (a node of
+ * 5 faces has at most 4 useful planes per axis; its 5 bins cost a third of
+ * 16). Cost of a split = UVT__BVH_TRAVERSE_COST + (A_L W_L + A_R W_R) / A,
+ * of a leaf W (W: the faces' test costs). If a split is taken (cheaper
+ * than the leaf, or the node has more than UVT__BVH_MAX_LEAF faces),
+ * partitions the items in place, fills the children's infos and returns
+ * the index of the first right item; otherwise returns begin. */
+static size_t sah_split(build_item *items, size_t begin, size_t end, const range_info *info,
+                        range_info *left, range_info *right)
 {
-    ctx->nodes[node].offset = (uint32_t)begin;
-    ctx->nodes[node].count = (uint32_t)(end - begin);
-    ctx->n_leaves++;
-}
+    box3 bins[3][UVT__BVH_BINS], rbox[UVT__BVH_BINS];
+    uint32_t cnt[3][UVT__BVH_BINS], cq[3][UVT__BVH_BINS];
+    size_t rn[UVT__BVH_BINS], rq[UVT__BVH_BINS];
+    float clo[4], chi[4], sc[4];
+    v4f scale, cmin = info->cbox.lo, top;
+    double parent = half_area(&info->box), total = weight(info->n, info->nq), best_cost = total;
+    int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
+    size_t i, l, r;
 
-static void build_node(build_ctx *ctx, size_t begin, size_t end, int depth)
-{
-    size_t node = ctx->n_nodes++, n = end - begin, i, mid = 0;
-    double lo[3], hi[3], clo[3], chi[3], total = 0;
-    int k, best_axis = -1, best_plane = 0;
-    bool split = false;
-
-    if (depth > ctx->max_depth) ctx->max_depth = depth;
-    box_empty(lo, hi);
-    box_empty(clo, chi);
+    v4_get(info->cbox.lo, clo);
+    v4_get(info->cbox.hi, chi);
+    for (k = 0; k < 3; k++) {
+        float extent = chi[k] - clo[k];
+        sc[k] = extent > 0 ? (float)nb * (1 - 1e-6f) / extent : 0;
+        for (b = 0; b < nb; b++) {
+            box_empty(&bins[k][b]);
+            cnt[k][b] = cq[k][b] = 0;
+        }
+    }
+    sc[3] = 0;
+    scale = v4_of(sc);
+    top = v4_set((float)(nb - 1));
     for (i = begin; i < end; i++) {
-        box_grow(lo, hi, ctx->items[i].lo, ctx->items[i].hi);
-        box_grow(clo, chi, ctx->items[i].c, ctx->items[i].c);
-        total += ctx->items[i].cost;
+        const build_item *it = &items[i];
+        v4f lo = v4_item(it->lo), hi = v4_item(it->hi);
+        int bi[4];
+        bins_of(centroid(it), cmin, scale, top, bi);
+        for (k = 0; k < 3; k++) {
+            box_grow(&bins[k][bi[k]], lo, hi);
+            cnt[k][bi[k]]++;
+            cq[k][bi[k]] += it->quad;
+        }
     }
     for (k = 0; k < 3; k++) {
-        ctx->nodes[node].box[k] = round_down(lo[k]);
-        ctx->nodes[node].box[3 + k] = round_up(hi[k]);
+        box3 lbox;
+        size_t ln = 0, lq = 0;
+        if (!(sc[k] > 0)) continue;
+        /* rbox[b], rn[b], rq[b]: everything in bins b .. nb - 1. */
+        rbox[nb - 1] = bins[k][nb - 1];
+        rn[nb - 1] = cnt[k][nb - 1];
+        rq[nb - 1] = cq[k][nb - 1];
+        for (b = nb - 2; b >= 1; b--) {
+            rbox[b] = rbox[b + 1];
+            box_add(&rbox[b], &bins[k][b]);
+            rn[b] = rn[b + 1] + cnt[k][b];
+            rq[b] = rq[b + 1] + cq[k][b];
+        }
+        box_empty(&lbox);
+        for (b = 1; b < nb; b++) {
+            double cost;
+            box_add(&lbox, &bins[k][b - 1]);
+            ln += cnt[k][b - 1];
+            lq += cq[k][b - 1];
+            if (ln == 0 || rn[b] == 0) continue;
+            /* flat boxes (parent = 0): any split that separates is fine */
+            cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + (half_area(&lbox) * weight(ln, lq) +
+                                                          half_area(&rbox[b]) * weight(rn[b], rq[b])) /
+                                                             parent
+                              : UVT__BVH_TRAVERSE_COST + total;
+            if (cost < best_cost || (best_axis < 0 && info->n > UVT__BVH_MAX_LEAF)) {
+                best_cost = cost;
+                best_axis = k;
+                best_plane = b;
+                left->box = lbox;
+                left->n = ln;
+                left->nq = lq;
+                right->box = rbox[b];
+                right->n = rn[b];
+                right->nq = rq[b];
+            }
+        }
     }
-    ctx->nodes[node].count = 0;
-    ctx->nodes[node].offset = 0;
+    if (best_axis < 0 || !(best_cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
+
+    /* Partition: items of bins < best_plane to the front. Each item is
+     * final once it is passed by l (left) or r (right); its centroid then
+     * grows its side's centroid box. */
+    box_empty(&left->cbox);
+    box_empty(&right->cbox);
+    l = begin;
+    r = end;
+    for (;;) {
+        v4f c;
+        int bi[4];
+        while (l < r) {
+            c = centroid(&items[l]);
+            bins_of(c, cmin, scale, top, bi);
+            if (bi[best_axis] >= best_plane) break;
+            box_grow(&left->cbox, c, c);
+            l++;
+        }
+        while (l < r) {
+            c = centroid(&items[r - 1]);
+            bins_of(c, cmin, scale, top, bi);
+            if (bi[best_axis] < best_plane) break;
+            box_grow(&right->cbox, c, c);
+            r--;
+        }
+        if (l >= r) break;
+        item_swap(&items[l], &items[r - 1]);
+    }
+    return l;
+}
+
+static void make_leaf(build_task *t, size_t node, size_t begin, size_t end)
+{
+    t->nodes[node].offset = (uint32_t)begin;
+    t->nodes[node].count = (uint32_t)(end - begin);
+    t->n_leaves++;
+}
+
+static void build_node(build_task *t, size_t begin, size_t end, int depth, const range_info *info);
+
+static void *task_main(void *arg)
+{
+    build_task *t = (build_task *)arg;
+    build_node(t, t->begin, t->end, t->depth, &t->info);
+    return NULL;
+}
+
+/* Builds the second child, items[mid .. end - 1], on a new thread while
+ * this one builds the first; false (nothing done) if no thread or memory
+ * could be had. */
+static bool build_pair_parallel(build_task *t, size_t node, size_t begin, size_t mid, size_t end, int depth,
+                                const range_info *linfo, const range_info *rinfo)
+{
+    build_task sub;
+    pthread_t th;
+    size_t j, base;
+    int keep = t->threads;
+
+    memset(&sub, 0, sizeof sub);
+    sub.items = t->items;
+    sub.nodes = (uvt__bvh_node *)malloc((2 * (end - mid) - 1) * sizeof *sub.nodes);
+    if (!sub.nodes) return false;
+    sub.threads = keep / 2;
+    sub.begin = mid;
+    sub.end = end;
+    sub.depth = depth + 1;
+    sub.info = *rinfo;
+    sub.max_depth = 0;
+    if (pthread_create(&th, NULL, task_main, &sub) != 0) {
+        free(sub.nodes);
+        return false;
+    }
+    t->threads = keep - keep / 2;
+    build_node(t, begin, mid, depth + 1, linfo);
+    t->threads = keep;
+    pthread_join(th, NULL);
+
+    base = t->n_nodes;
+    t->nodes[node].offset = (uint32_t)base;
+    for (j = 0; j < sub.n_nodes; j++) {
+        uvt__bvh_node nd = sub.nodes[j];
+        if (nd.count == 0) nd.offset += (uint32_t)base;
+        t->nodes[base + j] = nd;
+    }
+    t->n_nodes += sub.n_nodes;
+    t->n_leaves += sub.n_leaves;
+    if (sub.max_depth > t->max_depth) t->max_depth = sub.max_depth;
+    free(sub.nodes);
+    return true;
+}
+
+static void build_node(build_task *t, size_t begin, size_t end, int depth, const range_info *info)
+{
+    size_t node = t->n_nodes++, n = end - begin, mid = begin;
+    range_info linfo, rinfo;
+    int k;
+
+    if (depth > t->max_depth) t->max_depth = depth;
+    {
+        float lo[4], hi[4];
+        v4_get(info->box.lo, lo);
+        v4_get(info->box.hi, hi);
+        for (k = 0; k < 3; k++) {
+            t->nodes[node].box[k] = lo[k];
+            t->nodes[node].box[3 + k] = hi[k];
+        }
+    }
+    t->nodes[node].count = 0;
+    t->nodes[node].offset = 0;
 
     if (n <= 1) {
-        make_leaf(ctx, node, begin, end);
+        make_leaf(t, node, begin, end);
         return;
     }
-
-    if (depth < UVT__BVH_SAH_DEPTH) {
-        /* Binned SAH (Wald 2007): per axis, count primitives and grow boxes
-         * in 16 bins of centroid position, then sweep the 15 planes between
-         * bins. Cost of a split = 1 + (A_L N_L + A_R N_R) / A, of a leaf N. */
-        double parent = half_area(lo, hi), best_cost = total;
-        for (k = 0; k < 3; k++) {
-            double extent = chi[k] - clo[k], scale, blo[UVT__BVH_BINS][3], bhi[UVT__BVH_BINS][3];
-            double rlo[3], rhi[3], right_area[UVT__BVH_BINS];
-            size_t count[UVT__BVH_BINS], right_n[UVT__BVH_BINS], left_n = 0;
-            double wsum[UVT__BVH_BINS], right_w[UVT__BVH_BINS], left_w = 0;
-            double llo[3], lhi[3];
-            int b;
-            if (!(extent > 0)) continue;
-            scale = UVT__BVH_BINS * (1 - 1e-9) / extent;
-            for (b = 0; b < UVT__BVH_BINS; b++) {
-                count[b] = 0;
-                wsum[b] = 0;
-                box_empty(blo[b], bhi[b]);
-            }
-            for (i = begin; i < end; i++) {
-                b = bin_of(ctx->items[i].c[k], clo[k], scale);
-                count[b]++;
-                wsum[b] += ctx->items[i].cost;
-                box_grow(blo[b], bhi[b], ctx->items[i].lo, ctx->items[i].hi);
-            }
-            /* right_area[b], right_n[b]: everything in bins b .. BINS-1. */
-            box_empty(rlo, rhi);
-            {
-                size_t rn = 0;
-                double rw = 0;
-                for (b = UVT__BVH_BINS - 1; b >= 1; b--) {
-                    box_grow(rlo, rhi, blo[b], bhi[b]);
-                    rn += count[b];
-                    rw += wsum[b];
-                    right_w[b] = rw;
-                    right_area[b] = half_area(rlo, rhi);
-                    right_n[b] = rn;
-                }
-            }
-            box_empty(llo, lhi);
-            for (b = 1; b < UVT__BVH_BINS; b++) {
-                double cost;
-                box_grow(llo, lhi, blo[b - 1], bhi[b - 1]);
-                left_n += count[b - 1];
-                left_w += wsum[b - 1];
-                if (left_n == 0 || right_n[b] == 0) continue;
-                /* flat boxes (parent = 0): any split that separates is fine */
-                cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + (half_area(llo, lhi) * left_w +
-                                                              right_area[b] * right_w[b]) /
-                                                                 parent
-                                  : UVT__BVH_TRAVERSE_COST + total;
-                if (cost < best_cost || (best_axis < 0 && n > UVT__BVH_MAX_LEAF)) {
-                    best_cost = cost;
-                    best_axis = k;
-                    best_plane = b;
-                }
-            }
-        }
-        if (best_axis >= 0 && (best_cost < total || n > UVT__BVH_MAX_LEAF)) {
-            double scale = UVT__BVH_BINS * (1 - 1e-9) / (chi[best_axis] - clo[best_axis]);
-            size_t l = begin, r = end;
-            while (l < r) {
-                if (bin_of(ctx->items[l].c[best_axis], clo[best_axis], scale) < best_plane) {
-                    l++;
-                } else {
-                    r--;
-                    item_swap(&ctx->items[l], &ctx->items[r]);
-                }
-            }
-            mid = l;
-            split = mid > begin && mid < end;
-        }
-    }
-    if (!split) {
+    if (depth < UVT__BVH_SAH_DEPTH) mid = sah_split(t->items, begin, end, info, &linfo, &rinfo);
+    if (mid == begin) {
+        float lo[4], hi[4];
         if (n <= UVT__BVH_MAX_LEAF) {
-            make_leaf(ctx, node, begin, end);
+            make_leaf(t, node, begin, end);
             return;
         }
         /* Object median along the widest centroid axis: halves the count,
          * so the depth stays below UVT__BVH_SAH_DEPTH + log2(n). */
+        v4_get(info->cbox.lo, lo);
+        v4_get(info->cbox.hi, hi);
         k = 0;
-        if (chi[1] - clo[1] > chi[k] - clo[k]) k = 1;
-        if (chi[2] - clo[2] > chi[k] - clo[k]) k = 2;
+        if (hi[1] - lo[1] > hi[k] - lo[k]) k = 1;
+        if (hi[2] - lo[2] > hi[k] - lo[k]) k = 2;
         mid = begin + n / 2;
-        select_kth(ctx->items + begin, n, n / 2, k);
+        select_kth(t->items + begin, n, n / 2, k);
+        info_of(t->items, begin, mid, &linfo);
+        info_of(t->items, mid, end, &rinfo);
     }
-    build_node(ctx, begin, mid, depth + 1);
-    ctx->nodes[node].offset = (uint32_t)ctx->n_nodes;
-    build_node(ctx, mid, end, depth + 1);
+    if (t->threads > 1 && n >= UVT__BVH_PAR_MIN &&
+        build_pair_parallel(t, node, begin, mid, end, depth, &linfo, &rinfo))
+        return;
+    build_node(t, begin, mid, depth + 1, &linfo);
+    t->nodes[node].offset = (uint32_t)t->n_nodes;
+    build_node(t, mid, end, depth + 1, &rinfo);
 }
 
-uvt_status uvt__bvh_build_binary(const uvt_scene *scene, const size_t *first_global, size_t n,
-                                 uvt__bvh_binary *out)
+/* ---- the first pass: one item per face ---------------------------------- */
+
+typedef struct setup_job {
+    const uvt_scene *scene;
+    const size_t *first_global;
+    build_item *items;
+    uvt__bvh_prim *prims;
+    size_t begin, end; /* items, in scene order */
+    double scale;
+} setup_job;
+
+static void *setup_items(void *arg)
 {
-    size_t m, f, i, b_items, b_nodes, b_prims;
-    build_ctx ctx;
+    setup_job *job = (setup_job *)arg;
+    const uvt_scene *scene = job->scene;
+    size_t m = 0, start = 0, i = job->begin, f;
     double scale = 0;
 
-    memset(out, 0, sizeof *out);
-    if (n == 0) return UVT_OK;
-    /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
-    if (!uvt__mul_size(n, sizeof *ctx.items, &b_items) ||
-        !uvt__mul_size(2 * n - 1, sizeof *ctx.nodes, &b_nodes) ||
-        !uvt__mul_size(n, sizeof *out->prims, &b_prims))
-        return UVT_ERR_LIMIT;
-    ctx.items = (build_item *)malloc(b_items);
-    ctx.nodes = (uvt__bvh_node *)malloc(b_nodes);
-    out->prims = (uvt__bvh_prim *)malloc(b_prims);
-    if (!ctx.items || !ctx.nodes || !out->prims) {
-        free(ctx.items);
-        free(ctx.nodes);
-        free(out->prims);
-        out->prims = NULL;
-        return UVT_ERR_NOMEM;
-    }
-    ctx.n_nodes = ctx.n_leaves = 0;
-    ctx.max_depth = 0;
-
-    i = 0;
-    for (m = 0; m < scene->n_meshes; m++) {
+    while (start + scene->meshes[m].n_faces <= i) start += scene->meshes[m++].n_faces;
+    for (; i < job->end; m++, start += scene->meshes[m - 1].n_faces) {
         const uvt_mesh *mesh = &scene->meshes[m];
-        for (f = 0; f < mesh->n_faces; f++, i++) {
+        for (f = i - start; f < mesh->n_faces && i < job->end; f++, i++) {
             const uvt_face *face = &mesh->faces[f];
-            build_item *it = &ctx.items[i];
+            build_item *it = &job->items[i];
+            double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
             int v, k;
-            it->prim.mesh = (uint32_t)m;
-            it->prim.face = (uint32_t)f;
-            it->prim.global = (uint32_t)(first_global[m] + f);
-            box_empty(it->lo, it->hi);
+            job->prims[i].mesh = (uint32_t)m;
+            job->prims[i].face = (uint32_t)f;
+            job->prims[i].global = (uint32_t)(job->first_global[m] + f);
             for (v = 0; v < face->n; v++) {
                 uvt_vec3 p = mesh->positions[face->v[v]];
                 double c[3];
                 c[0] = p.x;
                 c[1] = p.y;
                 c[2] = p.z;
-                box_grow(it->lo, it->hi, c, c);
-                for (k = 0; k < 3; k++)
+                for (k = 0; k < 3; k++) {
+                    if (c[k] < lo[k]) lo[k] = c[k];
+                    if (c[k] > hi[k]) hi[k] = c[k];
                     if (fabs(c[k]) > scale) scale = fabs(c[k]);
+                }
             }
-            for (k = 0; k < 3; k++) it->c[k] = 0.5 * it->lo[k] + 0.5 * it->hi[k];
-            it->cost = face->n == 4 ? UVT__BVH_QUAD_COST : 1;
+            for (k = 0; k < 3; k++) {
+                it->lo[k] = round_down(lo[k]);
+                it->hi[k] = round_up(hi[k]);
+            }
+            it->id = (uint32_t)i;
+            it->quad = face->n == 4;
         }
     }
+    job->scale = scale;
+    return NULL;
+}
 
-    build_node(&ctx, 0, n, 0);
+static int default_threads(void)
+{
+    long c = sysconf(_SC_NPROCESSORS_ONLN);
+    return c < 1 ? 1 : c > UVT__BVH_MAX_THREADS ? UVT__BVH_MAX_THREADS : (int)c;
+}
 
-    for (i = 0; i < n; i++) out->prims[i] = ctx.items[i].prim;
-    free(ctx.items);
-    out->nodes = ctx.nodes;
-    out->n_nodes = ctx.n_nodes;
-    out->n_leaves = ctx.n_leaves;
-    out->max_depth = ctx.max_depth;
+uvt_status uvt__bvh_build_binary(const uvt_scene *scene, const size_t *first_global, size_t n,
+                                 uvt__bvh_binary *out)
+{
+    return uvt__bvh_build_binary_threads(scene, first_global, n, 0, out);
+}
+
+uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *first_global, size_t n,
+                                         int threads, uvt__bvh_binary *out)
+{
+    size_t i, b_items, b_nodes, b_prims;
+    build_task task;
+    range_info info;
+    uvt__bvh_prim *scene_prims;
+    setup_job jobs[UVT__BVH_MAX_THREADS];
+    pthread_t th[UVT__BVH_MAX_THREADS];
+    int n_jobs, started = 0, j;
+    double scale = 0;
+
+    memset(out, 0, sizeof *out);
+    if (n == 0) return UVT_OK;
+    if (threads <= 0) threads = default_threads();
+    if (threads > UVT__BVH_MAX_THREADS) threads = UVT__BVH_MAX_THREADS;
+    /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
+    if (!uvt__mul_size(n, sizeof *task.items, &b_items) ||
+        !uvt__mul_size(2 * n - 1, sizeof *task.nodes, &b_nodes) ||
+        !uvt__mul_size(n, sizeof *out->prims, &b_prims))
+        return UVT_ERR_LIMIT;
+    memset(&task, 0, sizeof task);
+    task.items = (build_item *)malloc(b_items);
+    task.nodes = (uvt__bvh_node *)malloc(b_nodes);
+    scene_prims = (uvt__bvh_prim *)malloc(b_prims);
+    out->prims = (uvt__bvh_prim *)malloc(b_prims);
+    if (!task.items || !task.nodes || !scene_prims || !out->prims) {
+        free(task.items);
+        free(task.nodes);
+        free(scene_prims);
+        free(out->prims);
+        out->prims = NULL;
+        return UVT_ERR_NOMEM;
+    }
+
+    /* Fixed slices of UVT__BVH_PAR_MIN faces or more; a slice whose thread
+     * does not start is done here. */
+    n_jobs = (int)(n / UVT__BVH_PAR_MIN);
+    if (n_jobs > threads) n_jobs = threads;
+    if (n_jobs < 1) n_jobs = 1;
+    for (j = 0; j < n_jobs; j++) {
+        jobs[j].scene = scene;
+        jobs[j].first_global = first_global;
+        jobs[j].items = task.items;
+        jobs[j].prims = scene_prims;
+        jobs[j].begin = n / (size_t)n_jobs * (size_t)j;
+        jobs[j].end = j == n_jobs - 1 ? n : n / (size_t)n_jobs * (size_t)(j + 1);
+    }
+    for (j = 1; j < n_jobs; j++) {
+        if (pthread_create(&th[j], NULL, setup_items, &jobs[j]) != 0) break;
+        started = j;
+    }
+    setup_items(&jobs[0]);
+    for (j = started + 1; j < n_jobs; j++) setup_items(&jobs[j]);
+    for (j = 1; j <= started; j++) pthread_join(th[j], NULL);
+    for (j = 0; j < n_jobs; j++)
+        if (jobs[j].scale > scale) scale = jobs[j].scale;
+
+    task.threads = threads;
+    info_of(task.items, 0, n, &info);
+    build_node(&task, 0, n, 0, &info);
+
+    for (i = 0; i < n; i++) out->prims[i] = scene_prims[task.items[i].id];
+    free(scene_prims);
+    free(task.items);
+    out->nodes = task.nodes;
+    out->n_nodes = task.n_nodes;
+    out->n_leaves = task.n_leaves;
+    out->max_depth = task.max_depth;
     out->scale = scale;
     return UVT_OK;
 }
