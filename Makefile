@@ -435,7 +435,8 @@ ifeq ($(HAVE_OIIO),1)
   BENCH_PEER_LIBS += $(shell pkg-config --libs OpenImageIO)
 endif
 BENCH_BIN := $(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_peers \
-             $(BENCH_B)/bench_filter $(BENCH_B)/bench_mip $(BENCH_B)/ray_batch $(BENCH_B)/bench_build
+             $(BENCH_B)/bench_filter $(BENCH_B)/bench_mip $(BENCH_B)/ray_batch $(BENCH_B)/bench_build \
+             $(BENCH_B)/bench_threads
 
 bench:
 	@$(MAKE) --no-print-directory bench-build REAL=double SAN=0
@@ -447,7 +448,7 @@ bench-build: $(BENCH_BIN)
 $(BENCH_B)/common.o: tests/bench/common.c tests/bench/common.h $(HEADERS) $(STAMP) | $(BENCH_B)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -c $< -o $@
 
-$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_filter $(BENCH_B)/ray_batch: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
+$(BENCH_B)/bench_prim $(BENCH_B)/bench_render $(BENCH_B)/peak $(BENCH_B)/bench_filter $(BENCH_B)/ray_batch $(BENCH_B)/bench_threads: $(BENCH_B)/%: tests/bench/%.c $(BENCH_B)/common.o $(STATIC)
 	$(CC) $(CPPFLAGS) $(PUB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $(LDFLAGS) $< $(BENCH_B)/common.o -o $@ $(STATIC) $(TEST_LIBS)
 
 $(BENCH_B)/bench_peers: tests/bench/bench_peers.cpp $(BENCH_B)/common.o $(STATIC)

@@ -175,7 +175,7 @@ typedef struct build_task {
  * built on the thread that reached it (below that a thread's start costs
  * more than half the subtree's build saves), and at most
  * UVT__BVH_MAX_THREADS threads are used. */
-#define UVT__BVH_PAR_MIN 65536
+#define UVT__BVH_PAR_MIN 4096
 #define UVT__BVH_MAX_THREADS 64
 
 /* The largest float <= x (the smallest >= x for round_up), saturating. */

@@ -9,6 +9,10 @@
 //               and the face copy of lib/bvh.c);
 //   embree T    rtcNewScene .. rtcCommitScene with a device of T threads,
 //               timed as tests/bench/bench_peers.cpp times it.
+// uvtrace / embree 1 thr: (renderer - binary 2 + binary 1) / embree 1 (the
+// renderer's build with a one-thread binary tree); 2 thr: renderer / embree
+// 2. CPU s: process CPU time of one build with one thread (binary tree,
+// Embree), less disturbed than wall time by other processes' load.
 // "same" says whether the binary trees of every thread count are the same
 // bytes (nodes and prims). SAH cost: the tree's expected cost per ray by
 // the build's own model, in units of a triangle test:
@@ -25,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -115,10 +120,24 @@ static double embree_build_s(RTCDevice dev, const uvt_mesh &m, bool quads)
 }
 #endif
 
-template <class F> static double median_of(F &&f)
+static double cpu_now()
 {
-    std::vector<double> v((size_t)reps);
-    for (int i = 0; i < reps; i++) v[(size_t)i] = f();
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+// The median wall time of reps runs of f (which returns its own wall time);
+// *cpu: the median CPU time of the process (all its threads) over a run.
+template <class F> static double median_of(F &&f, double *cpu = nullptr)
+{
+    std::vector<double> v((size_t)reps), c((size_t)reps);
+    for (int i = 0; i < reps; i++) {
+        double c0 = cpu_now();
+        v[(size_t)i] = f();
+        c[(size_t)i] = cpu_now() - c0;
+    }
+    if (cpu) *cpu = bench_stats_of(c.data(), reps).median;
     return bench_stats_of(v.data(), reps).median;
 }
 
@@ -138,7 +157,7 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
         uvt_scene_free(&scene);
         return;
     }
-    double tb[2];
+    double tb[2], cb[2], ce1 = -1;
     uvt__bvh_binary ref;
     bool same = true;
     if (build_binary(&scene, &fg, n, 1, &ref) != UVT_OK) {
@@ -155,7 +174,7 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
             if (st != UVT_OK || !same_tree(ref, b, n)) same = false;
             uvt__bvh_binary_free(&b);
             return dt;
-        });
+        }, &cb[t - 1]);
     }
     for (int t = 3; t <= 8; t += 5) {
         uvt__bvh_binary b;
@@ -176,13 +195,16 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
         RTCDevice dev = rtcNewDevice(t == 1 ? "threads=1" : "threads=2");
         if (!dev) continue;
         embree_build_s(dev, scene.meshes[0], quads); // warm the thread pool
-        te[t - 1] = median_of([&] { return embree_build_s(dev, scene.meshes[0], quads); });
+        double ce;
+        te[t - 1] = median_of([&] { return embree_build_s(dev, scene.meshes[0], quads); }, &ce);
+        if (t == 1) ce1 = ce;
         rtcReleaseDevice(dev);
     }
 #endif
-    printf("| %s | %s | %zu | %.4g | %.4g | %.4g | %.4g | %.4g | %.2f | %.2f | %.4f | %zu | %s |\n", UVT_REAL_NAME, name,
-           n, tb[0], tb[1], tr, te[0], te[1], te[0] > 0 ? (tr - tb[1] + tb[0]) / te[0] : -1,
-           te[1] > 0 ? tr / te[1] : -1, sah_cost(ref, scene), ref.n_nodes, same ? "yes" : "NO");
+    printf("| %s | %s | %zu | %.4g | %.4g | %.4g | %.4g | %.4g | %.2f | %.2f | %.4g / %.4g = %.2f | %.4f | %zu | %s |\n",
+           UVT_REAL_NAME, name, n, tb[0], tb[1], tr, te[0], te[1], te[0] > 0 ? (tr - tb[1] + tb[0]) / te[0] : -1,
+           te[1] > 0 ? tr / te[1] : -1, cb[0], ce1, ce1 > 0 ? cb[0] / ce1 : -1, sah_cost(ref, scene), ref.n_nodes,
+           same ? "yes" : "NO");
     fflush(stdout);
     uvt__bvh_binary_free(&ref);
     uvt_scene_free(&scene);
@@ -215,8 +237,8 @@ int main(int argc, char **argv)
             if (f) fclose(f);
         }
         printf("| precision | mesh | faces | binary 1 thr s | binary 2 thr s | renderer s | embree 1 thr s | embree 2 thr "
-               "s | uvtrace / embree 1 thr | uvtrace / embree 2 thr | SAH cost | binary nodes | same for 1, 2, 3, 8 "
-               "threads |\n|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
+               "s | uvtrace / embree 1 thr | uvtrace / embree 2 thr | CPU s binary / embree, 1 thr | SAH cost | binary "
+               "nodes | same for 1, 2, 3, 8 threads |\n|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
     }
     for (int q = 0; q < 2; q++) {
         const char *name = q ? "spot-quads" : "spot-tris";
