@@ -9,7 +9,11 @@
  *     of at most UVT__BVH_MAX_LEAF faces, an object-median split where the
  *     SAH cannot separate the centroids. Flattened depth first
  *     (uvt__bvh_node): an inner node's first child follows it, its second
- *     child is at `offset`. Used only during the build.
+ *     child is at `offset`. Used only during the build. All three axes
+ *     are binned in one pass over 32-byte float items (fewer bins than 16
+ *     for nodes of fewer faces), and subtrees of 4096 faces or more are
+ *     built on threads of their own: the same bytes for any thread count
+ *     (bvh_build.c explains both).
  *  2. Collapsed into 4-wide nodes (uvt__bvh4_node, bvh.c: collapse): a wide
  *     node takes a binary node's two children and opens the inner child of
  *     largest surface area until it has four. Leaves stay as they were.

@@ -172,9 +172,10 @@ typedef struct build_task {
 } build_task;
 
 /* Limits on thread use: a subtree of fewer faces than UVT__BVH_PAR_MIN is
- * built on the thread that reached it (below that a thread's start costs
- * more than half the subtree's build saves), and at most
- * UVT__BVH_MAX_THREADS threads are used. */
+ * built on the thread that reached it (starting a thread takes some tens
+ * of microseconds, a subtree of 4096 faces about 1.5 ms of one core:
+ * tests/bench/bench_build.cpp, Spot's 5856 triangles in 2.5 ms), and at
+ * most UVT__BVH_MAX_THREADS threads are used. */
 #define UVT__BVH_PAR_MIN 4096
 #define UVT__BVH_MAX_THREADS 64
 

@@ -810,21 +810,6 @@ static void test_validation(void)
     uvt_renderer_free(r);
 }
 
-static bool load_spot(const char *file, uvt_mesh *m)
-{
-    const char *dirs[2];
-    char path[1024];
-    int i;
-    dirs[0] = getenv("UVT_SPOT");
-    dirs[1] = "textures/spot";
-    for (i = 0; i < 2; i++) {
-        if (!dirs[i]) continue;
-        snprintf(path, sizeof path, "%s/%s", dirs[i], file);
-        if (uvt_mesh_load_obj(path, m, NULL) == UVT_OK) return true;
-    }
-    return false;
-}
-
 static void test_spot(void)
 {
     static const char *const files[2] = {"spot_triangulated.obj", "spot_quadrangulated.obj"};
@@ -834,7 +819,7 @@ static void test_spot(void)
         uvt_mesh m;
         uvt_renderer *r = NULL;
         char name[64];
-        if (!load_spot(files[i], &m)) {
+        if (!test_load_spot(files[i], &m)) {
             printf("SKIP Spot (%s not found; set UVT_SPOT)\n", files[i]);
             continue;
         }

@@ -78,21 +78,6 @@ static uvt_scene scene_of(uvt_mesh *meshes, size_t n_meshes)
     return s;
 }
 
-static bool load_spot(const char *file, uvt_mesh *m)
-{
-    const char *dirs[2];
-    char path[1024];
-    int i;
-    dirs[0] = getenv("UVT_SPOT");
-    dirs[1] = "textures/spot";
-    for (i = 0; i < 2; i++) {
-        if (!dirs[i]) continue;
-        snprintf(path, sizeof path, "%s/%s", dirs[i], file);
-        if (uvt_mesh_load_obj(path, m, NULL) == UVT_OK) return true;
-    }
-    return false;
-}
-
 /* ---- tree checks ---------------------------------------------------------- */
 
 static size_t count_faces(const uvt_scene *s)
@@ -436,7 +421,7 @@ static void test_spot(void)
         uvt_mesh m;
         uvt_scene s;
         size_t fg = 0;
-        if (!load_spot(files[i], &m)) {
+        if (!test_load_spot(files[i], &m)) {
             printf("SKIP Spot (%s not found; set UVT_SPOT)\n", files[i]);
             continue;
         }

@@ -1,6 +1,6 @@
 /* testutil.h - small helpers several test programs share: a fixed-seed
- * random generator, a column finder for checking diagnostics, and the
- * template of a temporary folder under $TMPDIR. */
+ * random generator, a column finder for checking diagnostics, the
+ * template of a temporary folder under $TMPDIR, and Spot's OBJ files. */
 #ifndef UVT_TESTUTIL_H
 #define UVT_TESTUTIL_H
 
@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "uvtrace/obj.h"
 
 /* A mkdtemp() template under $TMPDIR, or /tmp when TMPDIR is unset or
  * empty: test_tmp_template(buf, sizeof buf, "uvt_test_scene") gives
@@ -53,6 +55,24 @@ static inline int test_column_of(const char *text, int line, const char *needle)
     for (hit = s; hit + nn <= e; hit++)
         if (memcmp(hit, needle, nn) == 0) return (int)(hit - s) + 1;
     return -1;
+}
+
+/* Loads Spot's OBJ file `file` (spot_triangulated.obj or
+ * spot_quadrangulated.obj) from $UVT_SPOT, else from textures/spot (the
+ * tests run from the repository root); false if neither has it. */
+static inline bool test_load_spot(const char *file, uvt_mesh *m)
+{
+    const char *dirs[2];
+    char path[1024];
+    int i;
+    dirs[0] = getenv("UVT_SPOT");
+    dirs[1] = "textures/spot";
+    for (i = 0; i < 2; i++) {
+        if (!dirs[i]) continue;
+        snprintf(path, sizeof path, "%s/%s", dirs[i], file);
+        if (uvt_mesh_load_obj(path, m, NULL) == UVT_OK) return true;
+    }
+    return false;
 }
 
 #endif

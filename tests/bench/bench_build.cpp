@@ -8,7 +8,9 @@
 //               the binary tree with one thread per core, then the collapse
 //               and the face copy of lib/bvh.c);
 //   embree T    rtcNewScene .. rtcCommitScene with a device of T threads,
-//               timed as tests/bench/bench_peers.cpp times it.
+//               on shared buffers of float corners and indices made before
+//               (bench_peers.cpp also times the copy into Embree's buffers:
+//               a few ms at 10^6 faces).
 // uvtrace / embree 1 thr: (renderer - binary 2 + binary 1) / embree 1 (the
 // renderer's build with a one-thread binary tree); 2 thr: renderer / embree
 // 2. CPU s: process CPU time of one build with one thread (binary tree,
@@ -91,25 +93,40 @@ static bool same_tree(const uvt__bvh_binary &a, const uvt__bvh_binary &b, size_t
 }
 
 #ifdef BENCH_HAVE_EMBREE
-static double embree_build_s(RTCDevice dev, const uvt_mesh &m, bool quads)
+// The mesh as Embree reads it: float corners, and 3 or 4 indices per face
+// (a triangle of a quad mesh repeats its last corner, Embree's convention).
+struct embree_input {
+    std::vector<float> v;
+    std::vector<unsigned> ix;
+    bool quads = false;
+};
+
+static embree_input embree_input_of(const uvt_mesh &m, bool quads)
 {
+    embree_input in;
+    in.quads = quads;
+    for (size_t i = 0; i < m.n_positions; i++)
+        for (double c : { (double)m.positions[i].x, (double)m.positions[i].y, (double)m.positions[i].z })
+            in.v.push_back((float)c);
+    in.v.push_back(0); // Embree reads 16 bytes at the last vertex
+    size_t nc = quads ? 4 : 3;
+    for (size_t i = 0; i < m.n_faces; i++)
+        for (size_t c = 0; c < nc; c++) in.ix.push_back((unsigned)m.faces[i].v[c < (size_t)m.faces[i].n ? c : 2]);
+    return in;
+}
+
+// Seconds from rtcNewScene to rtcCommitScene over the shared buffers: the
+// BVH build, without converting the mesh (done once, before).
+static double embree_build_s(RTCDevice dev, const embree_input &in)
+{
+    size_t nc = in.quads ? 4 : 3;
     double t0 = bench_now();
     RTCScene sc = rtcNewScene(dev);
-    RTCGeometry g = rtcNewGeometry(dev, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
-    float *v = (float *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                m.n_positions);
-    for (size_t i = 0; i < m.n_positions; i++) {
-        v[3 * i] = (float)m.positions[i].x, v[3 * i + 1] = (float)m.positions[i].y;
-        v[3 * i + 2] = (float)m.positions[i].z;
-    }
-    unsigned *ix = (unsigned *)rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0,
-                                                       quads ? RTC_FORMAT_UINT4 : RTC_FORMAT_UINT3,
-                                                       (quads ? 4 : 3) * sizeof(unsigned), m.n_faces);
-    for (size_t i = 0; i < m.n_faces; i++) {
-        const uvt_face &f = m.faces[i];
-        int nc = quads ? 4 : 3;
-        for (int c = 0; c < nc; c++) ix[nc * i + c] = (unsigned)f.v[c < f.n ? c : 2];
-    }
+    RTCGeometry g = rtcNewGeometry(dev, in.quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, in.v.data(), 0, 3 * sizeof(float),
+                               (in.v.size() - 1) / 3);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, in.quads ? RTC_FORMAT_UINT4 : RTC_FORMAT_UINT3,
+                               in.ix.data(), 0, nc * sizeof(unsigned), in.ix.size() / nc);
     rtcCommitGeometry(g);
     rtcAttachGeometry(sc, g);
     rtcReleaseGeometry(g);
@@ -191,12 +208,13 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
     });
     double te[2] = { -1, -1 };
 #ifdef BENCH_HAVE_EMBREE
+    embree_input in = embree_input_of(scene.meshes[0], quads);
     for (int t = 1; t <= 2; t++) {
         RTCDevice dev = rtcNewDevice(t == 1 ? "threads=1" : "threads=2");
         if (!dev) continue;
-        embree_build_s(dev, scene.meshes[0], quads); // warm the thread pool
+        embree_build_s(dev, in); // warm the thread pool
         double ce;
-        te[t - 1] = median_of([&] { return embree_build_s(dev, scene.meshes[0], quads); }, &ce);
+        te[t - 1] = median_of([&] { return embree_build_s(dev, in); }, &ce);
         if (t == 1) ce1 = ce;
         rtcReleaseDevice(dev);
     }
