@@ -14,7 +14,8 @@
 // uvtrace / embree 1 thr: (renderer - binary 2 + binary 1) / embree 1 (the
 // renderer's build with a one-thread binary tree); 2 thr: renderer / embree
 // 2. CPU s: process CPU time of one build with one thread (binary tree,
-// Embree), less disturbed than wall time by other processes' load.
+// Embree), less disturbed than wall time by other processes' load; CPU s
+// renderer: all the threads of uvt_renderer_new's build (the work it does).
 // "same" says whether the binary trees of every thread count are the same
 // bytes (nodes and prims). SAH cost: the tree's expected cost per ray by
 // the build's own model, in units of a triangle test:
@@ -174,7 +175,7 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
         uvt_scene_free(&scene);
         return;
     }
-    double tb[2], cb[2], ce1 = -1;
+    double tb[2], cb[2], ce1 = -1, cr = -1;
     uvt__bvh_binary ref;
     bool same = true;
     if (build_binary(&scene, &fg, n, 1, &ref) != UVT_OK) {
@@ -205,7 +206,7 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
         uvt_renderer_stats(r, &st);
         uvt_renderer_free(r);
         return st.build_seconds;
-    });
+    }, &cr);
     double te[2] = { -1, -1 };
 #ifdef BENCH_HAVE_EMBREE
     embree_input in = embree_input_of(scene.meshes[0], quads);
@@ -219,10 +220,11 @@ static void run_mesh(const char *name, uvt_mesh mesh, bool quads, bool once, int
         rtcReleaseDevice(dev);
     }
 #endif
-    printf("| %s | %s | %zu | %.4g | %.4g | %.4g | %.4g | %.4g | %.2f | %.2f | %.4g / %.4g = %.2f | %.4f | %zu | %s |\n",
+    printf("| %s | %s | %zu | %.4g | %.4g | %.4g | %.4g | %.4g | %.2f | %.2f | %.4g / %.4g = %.2f | %.4g / %.4g = %.2f | "
+           "%.4f | %zu | %s |\n",
            UVT_REAL_NAME, name, n, tb[0], tb[1], tr, te[0], te[1], te[0] > 0 ? (tr - tb[1] + tb[0]) / te[0] : -1,
-           te[1] > 0 ? tr / te[1] : -1, cb[0], ce1, ce1 > 0 ? cb[0] / ce1 : -1, sah_cost(ref, scene), ref.n_nodes,
-           same ? "yes" : "NO");
+           te[1] > 0 ? tr / te[1] : -1, cb[0], ce1, ce1 > 0 ? cb[0] / ce1 : -1, cr, ce1, ce1 > 0 ? cr / ce1 : -1,
+           sah_cost(ref, scene), ref.n_nodes, same ? "yes" : "NO");
     fflush(stdout);
     uvt__bvh_binary_free(&ref);
     uvt_scene_free(&scene);
@@ -255,8 +257,9 @@ int main(int argc, char **argv)
             if (f) fclose(f);
         }
         printf("| precision | mesh | faces | binary 1 thr s | binary 2 thr s | renderer s | embree 1 thr s | embree 2 thr "
-               "s | uvtrace / embree 1 thr | uvtrace / embree 2 thr | CPU s binary / embree, 1 thr | SAH cost | binary "
-               "nodes | same for 1, 2, 3, 8 threads |\n|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
+               "s | uvtrace / embree 1 thr | uvtrace / embree 2 thr | CPU s binary / embree, 1 thr | CPU s renderer / "
+               "embree 1 thr | SAH cost | binary nodes | same for 1, 2, 3, 8 threads |\n"
+               "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
     }
     for (int q = 0; q < 2; q++) {
         const char *name = q ? "spot-quads" : "spot-tris";

@@ -4,8 +4,10 @@
  * so that both see the same load from other processes. Prints, per scene:
  * the scene load and uvt_renderer_new times (serial parts: file reading,
  * texture decode, BVH build), the render's wall time with 1 and 2 threads
- * (median of REPS, and min), its CPU time / wall time (how many cores it
- * got), the speed-up median(1 thread) / median(2 threads), and the load
+ * (median of REPS, and min), its CPU time (all threads; 2 threads doing
+ * more work than 1 -- a lock, false sharing -- shows here even when other
+ * processes take the cores) and CPU / wall (how many cores it got), the
+ * speed-up median(1 thread) / median(2 threads), and the load
  * average before and after. Images of 1 and 2 threads are compared byte
  * for byte (the project's guarantee).
  *
@@ -79,7 +81,7 @@ static void run_scene(const char *path, int w, int h, int spp, int reps)
                 break;
             }
             wall[k][rep] = bench_now() - t0;
-            cpu[k][rep] = (cpu_now() - c0) / wall[k][rep];
+            cpu[k][rep] = cpu_now() - c0;
             if (rep == 0 && k == 0) {
                 first = img;
                 continue;
@@ -96,9 +98,10 @@ static void run_scene(const char *path, int w, int h, int spp, int reps)
         mn2 = s2.min;
         c1 = bench_stats_of(cpu[0], reps).median;
         c2 = bench_stats_of(cpu[1], reps).median;
-        printf("| %s | %s | %dx%d %d spp | %.3f | %.4f | %.3f [%.3f] | %.3f [%.3f] | %.2f / %.2f | **%.2f** (min/min %.2f) | %s |\n",
-               UVT_REAL_NAME, path, w, h, spp, t_load, t_new, m1, mn1, m2, mn2, c1, c2, m1 / m2, mn1 / mn2,
-               same ? "yes" : "NO");
+        printf("| %s | %s | %dx%d %d spp | %.3f | %.4f | %.3f [%.3f] | %.3f [%.3f] | %.3f / %.3f | %.2f / %.2f | "
+               "**%.2f** (min/min %.2f) | %s |\n",
+               UVT_REAL_NAME, path, w, h, spp, t_load, t_new, m1, mn1, m2, mn2, c1, c2, c1 / m1, c2 / m2, m1 / m2,
+               mn1 / mn2, same ? "yes" : "NO");
         fflush(stdout);
     }
     uvt_image_free(&first);
@@ -129,7 +132,7 @@ int main(int argc, char **argv)
     }
     print_load("before");
     printf("| precision | scene | size | load s | renderer_new s | 1 thread s median [min] | 2 threads s median [min] | "
-           "CPU / wall 1 / 2 | speed-up | same image |\n|---|---|---|--:|--:|--:|--:|--:|--:|---|\n");
+           "CPU s 1 / 2 | CPU / wall 1 / 2 | speed-up | same image |\n|---|---|---|--:|--:|--:|--:|--:|--:|--:|---|\n");
     for (i = 0; i < n_scenes; i++) run_scene(scenes[i], w, h, spp, reps);
     print_load("after");
     return 0;
