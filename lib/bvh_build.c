@@ -200,18 +200,14 @@ static float round_up(double x)
     return f;
 }
 
-/* Half the surface area of a box (the SAH only uses ratios). */
-static double half_area(const box3 *b)
+/* Half the surface area of a box scaled by s per axis (the SAH only uses
+ * ratios of areas, so s = 1 / the parent's largest extent keeps them in
+ * [0, 3] whatever the scene's scale: no overflow in float). */
+static float rel_area(const box3 *b, v4f s)
 {
-    float lo[4], hi[4];
-    double dx, dy, dz;
-    v4_get(b->lo, lo);
-    v4_get(b->hi, hi);
-    dx = (double)hi[0] - lo[0];
-    dy = (double)hi[1] - lo[1];
-    dz = (double)hi[2] - lo[2];
-    if (!(dx >= 0) || !(dy >= 0) || !(dz >= 0)) return 0;
-    return dx * dy + dy * dz + dz * dx;
+    float d[4];
+    v4_get(v4_mul(v4_sub(b->hi, b->lo), s), d);
+    return d[0] * d[1] + d[1] * d[2] + d[2] * d[0];
 }
 
 static void box_empty(box3 *b)
@@ -321,12 +317,19 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     box3 bins[3][UVT__BVH_BINS], rbox[UVT__BVH_BINS];
     uint32_t cnt[3][UVT__BVH_BINS], cq[3][UVT__BVH_BINS];
     size_t rn[UVT__BVH_BINS], rq[UVT__BVH_BINS];
-    float clo[4], chi[4], sc[4];
-    v4f scale, cmin = info->cbox.lo, top;
-    double parent = half_area(&info->box), total = weight(info->n, info->nq), best_cost = total;
+    double wb[UVT__BVH_BINS], rw[UVT__BVH_BINS], parent, total = weight(info->n, info->nq), best_cost = total;
+    float clo[4], chi[4], sc[4], ra[UVT__BVH_BINS], lo[4], hi[4], big;
+    v4f scale, cmin = info->cbox.lo, top, rel;
     int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
     size_t i, l, r;
 
+    v4_get(info->box.lo, lo);
+    v4_get(info->box.hi, hi);
+    big = hi[0] - lo[0];
+    if (hi[1] - lo[1] > big) big = hi[1] - lo[1];
+    if (hi[2] - lo[2] > big) big = hi[2] - lo[2];
+    rel = v4_set(big >= FLT_MIN && big <= FLT_MAX ? 1 / big : 0);
+    parent = rel_area(&info->box, rel);
     v4_get(info->cbox.lo, clo);
     v4_get(info->cbox.hi, chi);
     for (k = 0; k < 3; k++) {
@@ -342,11 +345,11 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     top = v4_set((float)(nb - 1));
     for (i = begin; i < end; i++) {
         const build_item *it = &items[i];
-        v4f lo = v4_item(it->lo), hi = v4_item(it->hi);
+        v4f ilo = v4_item(it->lo), ihi = v4_item(it->hi);
         int bi[4];
         bins_of(centroid(it), cmin, scale, top, bi);
         for (k = 0; k < 3; k++) {
-            box_grow(&bins[k][bi[k]], lo, hi);
+            box_grow(&bins[k][bi[k]], ilo, ihi);
             cnt[k][bi[k]]++;
             cq[k][bi[k]] += it->quad;
         }
@@ -354,16 +357,22 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     for (k = 0; k < 3; k++) {
         box3 lbox;
         size_t ln = 0, lq = 0;
+        double lw = 0;
         if (!(sc[k] > 0)) continue;
-        /* rbox[b], rn[b], rq[b]: everything in bins b .. nb - 1. */
+        for (b = 0; b < nb; b++) wb[b] = weight(cnt[k][b], cq[k][b]);
+        /* rbox, rn, rq, rw, ra [b]: everything in bins b .. nb - 1. */
         rbox[nb - 1] = bins[k][nb - 1];
         rn[nb - 1] = cnt[k][nb - 1];
         rq[nb - 1] = cq[k][nb - 1];
+        rw[nb - 1] = wb[nb - 1];
+        ra[nb - 1] = rel_area(&rbox[nb - 1], rel);
         for (b = nb - 2; b >= 1; b--) {
             rbox[b] = rbox[b + 1];
             box_add(&rbox[b], &bins[k][b]);
             rn[b] = rn[b + 1] + cnt[k][b];
             rq[b] = rq[b + 1] + cq[k][b];
+            rw[b] = rw[b + 1] + wb[b];
+            ra[b] = rel_area(&rbox[b], rel);
         }
         box_empty(&lbox);
         for (b = 1; b < nb; b++) {
@@ -371,11 +380,11 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
             box_add(&lbox, &bins[k][b - 1]);
             ln += cnt[k][b - 1];
             lq += cq[k][b - 1];
+            lw += wb[b - 1];
             if (ln == 0 || rn[b] == 0) continue;
             /* flat boxes (parent = 0): any split that separates is fine */
-            cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + (half_area(&lbox) * weight(ln, lq) +
-                                                          half_area(&rbox[b]) * weight(rn[b], rq[b])) /
-                                                             parent
+            cost = parent > 0 ? UVT__BVH_TRAVERSE_COST +
+                                    ((double)rel_area(&lbox, rel) * lw + (double)ra[b] * rw[b]) / parent
                               : UVT__BVH_TRAVERSE_COST + total;
             if (cost < best_cost || (best_axis < 0 && info->n > UVT__BVH_MAX_LEAF)) {
                 best_cost = cost;

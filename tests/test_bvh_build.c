@@ -387,6 +387,20 @@ static bool same_tree(const uvt__bvh_binary *a, const uvt__bvh_binary *b, size_t
            memcmp(a->prims, b->prims, n * sizeof *a->prims) == 0;
 }
 
+/* FNV-1a over the tree's nodes and prims: printed, so that the SSE2 and
+ * the portable build (make SIMD=portable) can be seen to build the same
+ * bytes (bvh_build.c promises it; one program cannot run both paths). */
+static unsigned long long tree_hash(const uvt__bvh_binary *b, size_t n)
+{
+    unsigned long long h = 1469598103934665603ull;
+    const unsigned char *p = (const unsigned char *)b->nodes;
+    size_t i;
+    for (i = 0; i < b->n_nodes * sizeof *b->nodes; i++) h = (h ^ p[i]) * 1099511628211ull;
+    p = (const unsigned char *)b->prims;
+    for (i = 0; i < n * sizeof *b->prims; i++) h = (h ^ p[i]) * 1099511628211ull;
+    return h;
+}
+
 /* Builds with 1, 2, 3, 8 and the default number of threads: the same
  * bytes each time; checks the tree, and its SAH cost against the
  * reference (ref: compare; max_ratio: the margin). */
@@ -406,10 +420,14 @@ static void test_scene(const char *name, const uvt_scene *s, const size_t *first
     }
     if (ref && n > 0) {
         double got = tree_cost(&one, s), want = ref_cost(s);
-        printf("%-26s faces %7lu  nodes %7lu  depth %2d  SAH cost %.4f (reference %.4f, ratio %.4f)\n", name,
-               (unsigned long)n, (unsigned long)one.n_nodes, one.max_depth, got, want, got / want);
+        printf("%-26s faces %7lu  nodes %7lu  depth %2d  SAH cost %.4f (reference %.4f, ratio %.4f)  tree %016llx\n",
+               name, (unsigned long)n, (unsigned long)one.n_nodes, one.max_depth, got, want, got / want,
+               tree_hash(&one, n));
         if (!CHECK(got <= 1.01 * want)) fprintf(stderr, "    %s: SAH cost %g, reference %g\n", name, got, want);
     }
+    else if (n > 0)
+        printf("%-26s faces %7lu  nodes %7lu  depth %2d  tree %016llx\n", name, (unsigned long)n,
+               (unsigned long)one.n_nodes, one.max_depth, tree_hash(&one, n));
     uvt__bvh_binary_free(&one);
 }
 
