@@ -9,7 +9,11 @@
  *     of at most UVT__BVH_MAX_LEAF faces, an object-median split where the
  *     SAH cannot separate the centroids. Flattened depth first
  *     (uvt__bvh_node): an inner node's first child follows it, its second
- *     child is at `offset`. Used only during the build.
+ *     child is at `offset`. Used only during the build. All three axes
+ *     are binned in one pass over 32-byte float items (fewer bins than 16
+ *     for nodes of fewer faces), and subtrees of 4096 faces or more are
+ *     built on threads of their own: the same bytes for any thread count
+ *     (bvh_build.c explains both).
  *  2. Collapsed into 4-wide nodes (uvt__bvh4_node, bvh.c: collapse): a wide
  *     node takes a binary node's two children and opens the inner child of
  *     largest surface area until it has four. Leaves stay as they were.
@@ -186,6 +190,13 @@ typedef struct uvt__bvh_binary {
 
 uvt_status uvt__bvh_build_binary(const uvt_scene *scene, const size_t *first_global, size_t n,
                                  uvt__bvh_binary *out);
+
+/* The same tree built with up to `threads` threads (0: one per online
+ * core; bvh_build.c says where they are used). The nodes and prims are the
+ * same bytes for every thread count; uvt__bvh_build_binary is this with
+ * threads = 0. */
+uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *first_global, size_t n,
+                                         int threads, uvt__bvh_binary *out);
 
 void uvt__bvh_binary_free(uvt__bvh_binary *bin);
 
