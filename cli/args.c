@@ -76,6 +76,7 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
 {
     cli_args a;
     const char *v[1], *rv[4];
+    uvt_filter filter;
     int rc;
 
     memset(ra, 0, sizeof *ra);
@@ -87,50 +88,18 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
     while (cli_args_next(&a)) {
         cli_match_result m;
         if (cli_args_help(&a, render_help, &rc)) return rc;
-        if ((m = cli_match(&a, "--output", "-o", 1, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_path(&a, "--output", "-o", &ra->out)) ||
+            (m = cli_match_int(&a, "--spp", "-s", 1, UVT_RENDER_MAX_SPP, &ra->spp)) ||
+            (m = cli_match_int(&a, "--threads", "-t", 0, 4096, &ra->threads)) ||
+            (m = cli_match_aov(&a, &ra->aov)) ||
+            (m = cli_match_size(&a, "--size", NULL, &ra->width, &ra->height)) ||
+            (m = cli_match_flag(&a, "--quiet", "-q", &ra->quiet))) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (v[0][0] == '\0') return cli_usage("render", "--output: empty file name");
-            ra->out = v[0];
             continue;
         }
-        if ((m = cli_match(&a, "--spp", "-s", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_int("render", "--spp", v[0], 1, UVT_RENDER_MAX_SPP, &ra->spp))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--threads", "-t", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_int("render", "--threads", v[0], 0, 4096, &ra->threads))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--aov", "-a", 1, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_filter(&a, "-f", &filter)) != CLI_NO_MATCH) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (!uvt_aov_parse(v[0], &ra->aov))
-                return cli_usage("render",
-                                 "--aov: unknown '%s' (color, uv, normal, depth, barycentric or lod)",
-                                 v[0]);
-            continue;
-        }
-        if ((m = cli_match(&a, "--filter", "-f", 1, v)) != CLI_NO_MATCH) {
-            uvt_filter f;
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (!uvt_filter_parse(v[0], &f))
-                return cli_usage("render", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)",
-                                 v[0]);
-            ra->filter = (int)f;
-            continue;
-        }
-        if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_size("render", "--size", v[0], &ra->width, &ra->height))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--quiet", "-q", 0, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            ra->quiet = true;
+            ra->filter = (int)filter;
             continue;
         }
         if ((m = cli_match(&a, "--tile", NULL, 1, v)) != CLI_NO_MATCH) {
@@ -150,9 +119,7 @@ int cli_render_parse(int argc, char **argv, cli_render_args *ra)
             ra->have_region = true;
             continue;
         }
-        if (cli_is_option(&a)) return cli_usage("render", "unknown option '%s'", argv[a.i]);
-        if (ra->scene) return cli_usage("render", "unexpected argument '%s' (one SCENE only)", argv[a.i]);
-        ra->scene = argv[a.i];
+        if ((rc = cli_args_scene(&a, &ra->scene)) >= 0) return rc;
     }
     if (!ra->scene) return cli_usage("render", "missing SCENE");
     if (!ra->out) return cli_usage("render", "missing -o OUT");
@@ -213,7 +180,6 @@ void cli_assemble_args_free(cli_assemble_args *aa)
 int cli_assemble_parse(int argc, char **argv, cli_assemble_args *aa)
 {
     cli_args a;
-    const char *v[1];
     int rc;
 
     memset(aa, 0, sizeof *aa);
@@ -226,15 +192,9 @@ int cli_assemble_parse(int argc, char **argv, cli_assemble_args *aa)
     while (cli_args_next(&a)) {
         cli_match_result m;
         if (cli_args_help(&a, assemble_help, &rc)) return rc;
-        if ((m = cli_match(&a, "--output", "-o", 1, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_path(&a, "--output", "-o", &aa->out)) ||
+            (m = cli_match_flag(&a, "--quiet", "-q", &aa->quiet))) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (v[0][0] == '\0') return cli_usage("assemble", "--output: empty file name");
-            aa->out = v[0];
-            continue;
-        }
-        if ((m = cli_match(&a, "--quiet", "-q", 0, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            aa->quiet = true;
             continue;
         }
         if (cli_is_option(&a)) return cli_usage("assemble", "unknown option '%s'", argv[a.i]);
@@ -276,7 +236,7 @@ int cli_explain_parse(int argc, char **argv, cli_explain_args *ea)
 {
     cli_args a;
     const char *v[2];
-    bool have_pixel = false, have_sample = false;
+    bool have_pixel = false;
     int rc;
 
     memset(ea, 0, sizeof *ea);
@@ -293,36 +253,18 @@ int cli_explain_parse(int argc, char **argv, cli_explain_args *ea)
             have_pixel = true;
             continue;
         }
-        if ((m = cli_match(&a, "--sample", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_int("explain", "--sample", v[0], 0, UVT_RENDER_MAX_SPP - 1, &ea->sample))
-                return CLI_EXIT_USAGE;
-            have_sample = true;
-            continue;
-        }
-        if ((m = cli_match(&a, "--spp", "-s", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_int("explain", "--spp", v[0], 1, UVT_RENDER_MAX_SPP, &ea->spp))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR || !cli_parse_size("explain", "--size", v[0], &ea->width, &ea->height))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--json", NULL, 0, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_int(&a, "--sample", NULL, 0, UVT_RENDER_MAX_SPP - 1, &ea->sample)) ||
+            (m = cli_match_int(&a, "--spp", "-s", 1, UVT_RENDER_MAX_SPP, &ea->spp)) ||
+            (m = cli_match_size(&a, "--size", NULL, &ea->width, &ea->height)) ||
+            (m = cli_match_flag(&a, "--json", NULL, &ea->json))) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            ea->json = true;
             continue;
         }
-        if (cli_is_option(&a)) return cli_usage("explain", "unknown option '%s'", argv[a.i]);
-        if (ea->scene) return cli_usage("explain", "unexpected argument '%s' (one SCENE only)", argv[a.i]);
-        ea->scene = argv[a.i];
+        if ((rc = cli_args_scene(&a, &ea->scene)) >= 0) return rc;
     }
     if (!ea->scene) return cli_usage("explain", "missing SCENE");
     if (!have_pixel) return cli_usage("explain", "missing --pixel X Y");
-    if (have_sample && ea->sample >= ea->spp)
+    if (ea->sample >= ea->spp) /* never for the default 0: spp >= 1 */
         return cli_usage("explain", "--sample %d: a render with --spp %d has samples 0..%d (give --spp)",
                          ea->sample, ea->spp, ea->spp - 1);
     return -1;
@@ -414,15 +356,10 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
             wa->kind = this_kind;
             continue;
         }
-        if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR || !cli_parse_size("warp", "--size", v[0], &wa->width, &wa->height))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--filter", NULL, 1, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_size(&a, "--size", NULL, &wa->width, &wa->height)) ||
+            (m = cli_match_filter(&a, NULL, &wa->sampler.filter)) ||
+            (m = cli_match_flag(&a, "--raw", NULL, &wa->raw))) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (!uvt_filter_parse(v[0], &wa->sampler.filter))
-                return cli_usage("warp", "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)", v[0]);
             continue;
         }
         if ((m = cli_match(&a, "--anisotropy", NULL, 1, v)) != CLI_NO_MATCH) {
@@ -450,11 +387,6 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
             if (m == CLI_MATCH_ERROR || !args_parse_reals("--background", v, 3, wa->background))
                 return CLI_EXIT_USAGE;
             wa->have_background = true;
-            continue;
-        }
-        if ((m = cli_match(&a, "--raw", NULL, 0, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            wa->raw = true;
             continue;
         }
         if (cli_is_option(&a)) return cli_usage("warp", "unknown option '%s'", argv[a.i]);
@@ -641,69 +573,24 @@ int cli_preview_parse(int argc, char **argv, cli_preview_args *pa)
     while (cli_args_next(&a)) {
         cli_match_result m;
         if (cli_args_help(&a, preview_help, &rc)) return rc;
-        if ((m = cli_match(&a, "--spp", "-s", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_int("preview", "--spp", v[0], 1, UVT_RENDER_MAX_SPP, &pa->spp))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--threads", "-t", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR || !cli_parse_int("preview", "--threads", v[0], 0, 4096, &pa->threads))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--aov", "-a", 1, v)) != CLI_NO_MATCH) {
+        if ((m = cli_match_int(&a, "--spp", "-s", 1, UVT_RENDER_MAX_SPP, &pa->spp)) ||
+            (m = cli_match_int(&a, "--threads", "-t", 0, 4096, &pa->threads)) ||
+            (m = cli_match_aov(&a, &pa->aov)) ||
+            (m = cli_match_size(&a, "--size", NULL, &pa->width, &pa->height)) ||
+            (m = cli_match_path(&a, "--output", "-o", &pa->output)) ||
+            (m = cli_match_int(&a, "--frames", NULL, 1, 1000000, &pa->frames)) ||
+            (m = cli_match_flag(&a, "--until-done", NULL, &pa->until_done)) ||
+            (m = cli_match_size(&a, "--resize", NULL, &pa->resize_w, &pa->resize_h)) ||
+            (m = cli_match_path(&a, "--screenshot", NULL, &pa->screenshot)) ||
+            (m = cli_match_flag(&a, "--verbose", "-v", &pa->verbose))) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (!uvt_aov_parse(v[0], &pa->aov))
-                return cli_usage("preview",
-                                 "--aov: unknown '%s' (color, uv, normal, depth or barycentric)", v[0]);
-            continue;
-        }
-        if ((m = cli_match(&a, "--size", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR || !cli_parse_size("preview", "--size", v[0], &pa->width, &pa->height))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--output", "-o", 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (v[0][0] == '\0') return cli_usage("preview", "--output: empty file name");
-            pa->output = v[0];
-            continue;
-        }
-        if ((m = cli_match(&a, "--frames", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR || !cli_parse_int("preview", "--frames", v[0], 1, 1000000, &pa->frames))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--until-done", NULL, 0, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            pa->until_done = true;
             continue;
         }
         if ((m = cli_match(&a, "--keys", NULL, 1, v)) != CLI_NO_MATCH) {
             if (m == CLI_MATCH_ERROR || !args_parse_keys(v[0], pa)) return CLI_EXIT_USAGE;
             continue;
         }
-        if ((m = cli_match(&a, "--resize", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR ||
-                !cli_parse_size("preview", "--resize", v[0], &pa->resize_w, &pa->resize_h))
-                return CLI_EXIT_USAGE;
-            continue;
-        }
-        if ((m = cli_match(&a, "--screenshot", NULL, 1, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (v[0][0] == '\0') return cli_usage("preview", "--screenshot: empty file name");
-            pa->screenshot = v[0];
-            continue;
-        }
-        if ((m = cli_match(&a, "--verbose", "-v", 0, v)) != CLI_NO_MATCH) {
-            if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            pa->verbose = true;
-            continue;
-        }
-        if (cli_is_option(&a)) return cli_usage("preview", "unknown option '%s'", argv[a.i]);
-        if (pa->scene) return cli_usage("preview", "unexpected argument '%s' (one SCENE only)", argv[a.i]);
-        pa->scene = argv[a.i];
+        if ((rc = cli_args_scene(&a, &pa->scene)) >= 0) return rc;
     }
     if (!pa->scene) return cli_usage("preview", "missing SCENE");
     if (pa->screenshot && pa->frames == 0) pa->until_done = true;

@@ -142,14 +142,6 @@ static bool check_coverage(const piece_file *pf, int n)
     return false;
 }
 
-static void report_diag(const char *path, uvt_diag *diag, uvt_status st)
-{
-    char msg[1024];
-    if (diag->file[0] == '\0') snprintf(diag->file, sizeof diag->file, "%s", path);
-    if (diag->message[0] == '\0') snprintf(diag->message, sizeof diag->message, "%s", uvt_strerror(st));
-    cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
-}
-
 /* Loads piece i's image and copies it into full. full is allocated by the
  * first piece: 4 channels when that piece has an alpha channel (2 or 4
  * channels: the coverage that uvtrace render writes into PNG, EXR, TIFF),
@@ -172,7 +164,7 @@ static bool paste(const piece_file *pf, unsigned flags, uvt_image *full)
     memset(&diag, 0, sizeof diag);
     st = uvt_image_load(pf->image, flags, &img, &diag);
     if (st != UVT_OK) {
-        report_diag(pf->image, &diag, st);
+        cli_report(pf->image, &diag, st);
         return false;
     }
     if (img.width != r[2] - r[0] || img.height != r[3] - r[1]) {
@@ -246,7 +238,7 @@ int cli_assemble_main(int argc, char **argv)
     memset(&diag, 0, sizeof diag);
     st = uvt_image_save(aa.out, &full, flags, &diag);
     if (st != UVT_OK) {
-        report_diag(aa.out, &diag, st);
+        cli_report(aa.out, &diag, st);
         goto done;
     }
     rc = CLI_EXIT_OK;

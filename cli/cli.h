@@ -36,6 +36,21 @@ int cli_usage(const char *cmd, const char *fmt, ...)
 #endif
     ;
 
+/* A failed library call on the file path, reported on stderr (cli/report.c)
+ * as "uvtrace: " and uvt_diag_format's "file:line:column: message", with
+ * diag->file defaulting to path and diag->message to uvt_strerror(st):
+ * "uvtrace: scene.txt:3:7: expected 3 numbers, got 2", or for a diag the
+ * call left empty after UVT_ERR_NOMEM, "uvtrace: out.png: out of memory". */
+void cli_report(const char *path, uvt_diag *diag, uvt_status st);
+
+/* Loads the scene file path into *scene (reported with cli_report on
+ * failure) and makes its renderer ("uvtrace: PATH: cannot prepare the
+ * scene: ..." on failure); with filter >= 0, a uvt_filter, every material
+ * samples with it (render --filter) before the renderer is made. True when
+ * both are ready (free them with uvt_renderer_free and uvt_scene_free);
+ * false with nothing to free. */
+bool cli_load_scene(const char *path, int filter, uvt_scene *scene, uvt_renderer **renderer);
+
 /* A walk over a subcommand's arguments. Options may come before, between or
  * after the positional arguments; "--" ends the options. */
 typedef struct cli_args {
@@ -80,6 +95,34 @@ typedef enum { CLI_NO_MATCH = 0, CLI_MATCH = 1, CLI_MATCH_ERROR = -1 } cli_match
  * ("--quiet=1") is also an error. */
 cli_match_result cli_match(cli_args *a, const char *long_name, const char *short_name,
                            int nvalues, const char **values);
+
+/* cli_match for the options every subcommand spells the same way, with
+ * the value checked and stored: each returns CLI_NO_MATCH, CLI_MATCH (*out
+ * set) or CLI_MATCH_ERROR (reported), so that a loop can
+ * try several with || and handle an error once:
+ *   cli_match_int     an integer in min..max ("--spp: 0 is out of range
+ *                     (1 to 65536)", cli_parse_int)
+ *   cli_match_size    WxH (cli_parse_size)
+ *   cli_match_flag    no value; *out = true
+ *   cli_match_path    a file name, not empty ("--output: empty file name")
+ *   cli_match_aov     an AOV name (uvt_aov_parse), for --aov / -a
+ *   cli_match_filter  a filter name (uvt_filter_parse), for --filter */
+cli_match_result cli_match_int(cli_args *a, const char *long_name, const char *short_name, long min,
+                               long max, int *out);
+cli_match_result cli_match_size(cli_args *a, const char *long_name, const char *short_name, int *w,
+                                int *h);
+cli_match_result cli_match_flag(cli_args *a, const char *long_name, const char *short_name, bool *out);
+cli_match_result cli_match_path(cli_args *a, const char *long_name, const char *short_name,
+                                const char **out);
+cli_match_result cli_match_aov(cli_args *a, uvt_aov *out);
+cli_match_result cli_match_filter(cli_args *a, const char *short_name, uvt_filter *out);
+
+/* The one positional argument SCENE of render, explain and preview, at
+ * argv[a->i] after none of the command's options matched: an option there
+ * is "unknown option '--x'", a second SCENE "unexpected argument 'b' (one
+ * SCENE only)" (both usage errors: CLI_EXIT_USAGE is returned); else *scene
+ * is set and the result is -1. */
+int cli_args_scene(cli_args *a, const char **scene);
 
 /* True when argv[a->i] is an option (starts with '-' and is not "-" itself),
  * so a caller that matched none of its options can report it as unknown. */
@@ -202,7 +245,7 @@ typedef struct cli_warp_args {
 int cli_warp_parse(int argc, char **argv, cli_warp_args *args);
 
 /* `uvtrace preview SCENE [options]`. The keys a script presses (--keys) and
- * the window's keyboard both become these commands (cli/preview.c). */
+ * the window's keyboard both become these commands (cli/preview_input.c). */
 typedef enum cli_preview_cmd {
     CLI_PREVIEW_NONE,
     CLI_PREVIEW_NEAREST,

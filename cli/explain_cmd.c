@@ -471,26 +471,11 @@ int cli_explain_main(int argc, char **argv)
     uvt_camera camera;
     uvt_render_options opt;
     uvt_explain e;
-    uvt_diag diag;
     uvt_status st;
-    char msg[1024];
     int rc;
 
     if ((rc = cli_explain_parse(argc, argv, &ea)) >= 0) return rc;
-    memset(&diag, 0, sizeof diag);
-    st = uvt_scene_load(ea.scene, &scene, &diag);
-    if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ea.scene);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
-        return CLI_EXIT_FAIL;
-    }
-    st = uvt_renderer_new(&scene, &renderer);
-    if (st != UVT_OK) {
-        cli_error("%s: cannot prepare the scene: %s", ea.scene, uvt_strerror(st));
-        uvt_scene_free(&scene);
-        return CLI_EXIT_FAIL;
-    }
+    if (!cli_load_scene(ea.scene, -1, &scene, &renderer)) return CLI_EXIT_FAIL;
     camera = scene.camera;
     if (ea.width > 0) {
         camera.width = ea.width;

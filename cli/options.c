@@ -75,6 +75,15 @@ bool cli_is_option(const cli_args *a)
     return !a->no_more_options && s[0] == '-' && s[1] != '\0';
 }
 
+int cli_args_scene(cli_args *a, const char **scene)
+{
+    const char *arg = a->argv[a->i];
+    if (cli_is_option(a)) return cli_usage(a->cmd, "unknown option '%s'", arg);
+    if (*scene) return cli_usage(a->cmd, "unexpected argument '%s' (one SCENE only)", arg);
+    *scene = arg;
+    return -1;
+}
+
 cli_match_result cli_match(cli_args *a, const char *long_name, const char *short_name,
                            int nvalues, const char **values)
 {
@@ -122,6 +131,67 @@ cli_match_result cli_match(cli_args *a, const char *long_name, const char *short
     }
     for (k = 0; k < nvalues; k++) values[k] = a->argv[++a->i];
     return CLI_MATCH;
+}
+
+cli_match_result cli_match_int(cli_args *a, const char *long_name, const char *short_name, long min,
+                               long max, int *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m == CLI_MATCH && !cli_parse_int(a->cmd, long_name, v[0], min, max, out)) return CLI_MATCH_ERROR;
+    return m;
+}
+
+cli_match_result cli_match_size(cli_args *a, const char *long_name, const char *short_name, int *w,
+                                int *h)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m == CLI_MATCH && !cli_parse_size(a->cmd, long_name, v[0], w, h)) return CLI_MATCH_ERROR;
+    return m;
+}
+
+cli_match_result cli_match_flag(cli_args *a, const char *long_name, const char *short_name, bool *out)
+{
+    cli_match_result m = cli_match(a, long_name, short_name, 0, NULL);
+    if (m == CLI_MATCH) *out = true;
+    return m;
+}
+
+cli_match_result cli_match_path(cli_args *a, const char *long_name, const char *short_name,
+                                const char **out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m != CLI_MATCH) return m;
+    if (v[0][0] == '\0') {
+        cli_usage(a->cmd, "%s: empty file name", long_name);
+        return CLI_MATCH_ERROR;
+    }
+    *out = v[0];
+    return m;
+}
+
+cli_match_result cli_match_aov(cli_args *a, uvt_aov *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, "--aov", "-a", 1, v);
+    if (m == CLI_MATCH && !uvt_aov_parse(v[0], out)) {
+        cli_usage(a->cmd, "--aov: unknown '%s' (color, uv, normal, depth, barycentric or lod)", v[0]);
+        return CLI_MATCH_ERROR;
+    }
+    return m;
+}
+
+cli_match_result cli_match_filter(cli_args *a, const char *short_name, uvt_filter *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, "--filter", short_name, 1, v);
+    if (m == CLI_MATCH && !uvt_filter_parse(v[0], out)) {
+        cli_usage(a->cmd, "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)", v[0]);
+        return CLI_MATCH_ERROR;
+    }
+    return m;
 }
 
 bool cli_parse_int(const char *cmd, const char *what, const char *s, long min, long max, int *out)

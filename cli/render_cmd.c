@@ -99,17 +99,6 @@ static void progress_clear(progress_state *p)
     }
 }
 
-/* ---- Output ---------------------------------------------------------------- */
-
-/* "uvtrace: file:line:column: message" for a failed library call. */
-static void report(const char *file, uvt_diag *diag, uvt_status st)
-{
-    char msg[1024];
-    if (diag->file[0] == '\0') snprintf(diag->file, sizeof diag->file, "%s", file);
-    if (diag->message[0] == '\0') snprintf(diag->message, sizeof diag->message, "%s", uvt_strerror(st));
-    cli_error("%s", uvt_diag_format(diag, msg, sizeof msg));
-}
-
 /* ---- The command ----------------------------------------------------------- */
 
 int cli_render_main(int argc, char **argv)
@@ -139,27 +128,12 @@ int cli_render_main(int argc, char **argv)
     memset(&diag, 0, sizeof diag);
     st = cli_save_check(ra.out, ra.width > 0 ? ra.width : 1, ra.width > 0 ? ra.height : 1, 3, &diag);
     if (st != UVT_OK) {
-        report(ra.out, &diag, st);
+        cli_report(ra.out, &diag, st);
         return CLI_EXIT_FAIL;
     }
 
     t0 = now_seconds();
-    memset(&diag, 0, sizeof diag);
-    st = uvt_scene_load(ra.scene, &scene, &diag);
-    if (st != UVT_OK) {
-        report(ra.scene, &diag, st);
-        return CLI_EXIT_FAIL;
-    }
-    if (ra.filter >= 0) {
-        size_t i;
-        for (i = 0; i < scene.n_materials; i++) scene.materials[i].sampler.filter = (uvt_filter)ra.filter;
-    }
-    st = uvt_renderer_new(&scene, &renderer);
-    if (st != UVT_OK) {
-        cli_error("%s: cannot prepare the scene: %s", ra.scene, uvt_strerror(st));
-        uvt_scene_free(&scene);
-        return CLI_EXIT_FAIL;
-    }
+    if (!cli_load_scene(ra.scene, ra.filter, &scene, &renderer)) return CLI_EXIT_FAIL;
 
     camera = scene.camera;
     if (ra.width > 0) {
@@ -169,7 +143,7 @@ int cli_render_main(int argc, char **argv)
     memset(&diag, 0, sizeof diag);
     st = cli_save_check(ra.out, camera.width, camera.height, 3, &diag);
     if (st != UVT_OK) {
-        report(ra.out, &diag, st);
+        cli_report(ra.out, &diag, st);
         uvt_renderer_free(renderer);
         uvt_scene_free(&scene);
         return CLI_EXIT_FAIL;
@@ -215,7 +189,7 @@ int cli_render_main(int argc, char **argv)
         memset(&diag, 0, sizeof diag);
         st = cli_save(ra.out, &img, flags, &diag);
         if (st != UVT_OK) {
-            report(ra.out, &diag, st);
+            cli_report(ra.out, &diag, st);
         } else if (cli_interrupted()) {
             cli_error("interrupted while writing %s, which was finished first", ra.out);
         } else {

@@ -63,7 +63,6 @@ int cli_warp_main(int argc, char **argv)
     uvt_image in = {0, 0, 0, NULL}, out = {0, 0, 0, NULL};
     uvt_diag diag;
     uvt_status st;
-    char msg[1024];
     int rc, out_w, out_h;
 
     if ((rc = cli_warp_parse(argc, argv, &wa)) >= 0) return rc;
@@ -82,17 +81,13 @@ int cli_warp_main(int argc, char **argv)
     memset(&diag, 0, sizeof diag);
     st = cli_save_check(wa.out, wa.width > 0 ? wa.width : 1, wa.width > 0 ? wa.height : 1, 1, &diag);
     if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        cli_report(wa.out, &diag, st);
         return CLI_EXIT_FAIL;
     }
     memset(&diag, 0, sizeof diag);
     st = uvt_image_load(wa.in, wa.raw ? UVT_IO_RAW : 0u, &in, &diag);
     if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.in);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        cli_report(wa.in, &diag, st);
         return CLI_EXIT_FAIL;
     }
     out_w = wa.width;
@@ -110,9 +105,7 @@ int cli_warp_main(int argc, char **argv)
     memset(&diag, 0, sizeof diag);
     st = cli_save_check(wa.out, out_w, out_h, in.channels, &diag);
     if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+        cli_report(wa.out, &diag, st);
         uvt_image_free(&in);
         return CLI_EXIT_FAIL;
     }
@@ -131,9 +124,7 @@ int cli_warp_main(int argc, char **argv)
         memset(&diag, 0, sizeof diag);
         st = cli_save(wa.out, &out, wa.raw ? UVT_IO_RAW : 0u, &diag);
         if (st != UVT_OK) {
-            if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", wa.out);
-            if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-            cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
+            cli_report(wa.out, &diag, st);
         } else if (cli_interrupted()) {
             cli_error("interrupted while writing %s, which was finished first", wa.out);
         } else {

@@ -86,7 +86,7 @@ if [ $rc -eq 2 ]; then ok; else bad "--spp 0: exit 2 (got $rc)"; fi
 uvt preview $S --keys N,X
 if [ $rc -eq 2 ] && grep -q "unknown key 'X'" "$tmp/err"; then ok; else bad "--keys with an unknown key: exit 2 (got $rc)"; fi
 uvt preview $S --aov colour
-if [ $rc -eq 2 ]; then ok; else bad "--aov colour: exit 2 (got $rc)"; fi
+if [ $rc -eq 2 ] && grep -q "barycentric or lod)" "$tmp/err"; then ok; else bad "--aov colour: exit 2, listing every AOV the preview shows (got $rc)"; fi
 uvt preview "$tmp/missing.scene"
 if [ $rc -eq 1 ] && grep -q "missing.scene" "$tmp/err"; then ok; else bad "a missing scene file: exit 1 naming it (got $rc)"; fi
 # No display at all: exit 1, one line that says what to do.
