@@ -9,36 +9,11 @@
 # "explain: N passed, N failed".
 set -u
 
-if [ $# -ne 1 ] || [ ! -x "$1" ]; then
-    echo "usage: tests/cli/explain.sh PATH/TO/uvtrace" >&2
-    exit 2
-fi
-case $1 in
-/*) UVT=$1 ;;
-*) UVT=$(pwd)/$1 ;;
-esac
-cd "$(dirname "$0")/../.." || exit 1
-
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-trap 'rm -rf "$tmp"; exit 1' INT TERM
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -s "$tmp/err" ]; then sed -n '1,4s/^/    stderr: /p' "$tmp/err"; fi
-}
-uvt() {
-    "$UVT" "$@" >"$tmp/out" 2>"$tmp/err"
-    rc=$?
-}
+suite=explain
+. "$(dirname "$0")/lib.sh"
 if ! command -v python3 >/dev/null 2>&1; then
-    echo "SKIP explain tests: python3 is not installed"
-    echo "explain: 0 passed, 0 failed"
-    exit 0
+    skip "explain tests: python3 is not installed"
+    finish
 fi
 
 # compare.py JSON PFM_UV PFM_BARY PFM_COLOR: prints what differs, exits 1 if anything does.
@@ -92,9 +67,8 @@ PY
 
 # ---- every example scene: explain == render ---------------------------------
 # A build without OpenImageIO cannot read the PNG textures of some example
-# scenes: those scenes (and the checks that need them) are skipped, and say so.
-if "$UVT" --version | grep -q OpenImageIO; then oiio=1; else oiio=0; fi
-skip() { echo "SKIP $1"; }
+# scenes: those scenes (and the checks that need them) are skipped, and say so
+# ($oiio, tests/cli/lib.sh).
 skipped=0
 hits=0
 misses=0
@@ -158,27 +132,27 @@ assert got == list(want), (got, want)
 ' "$tmp/e4.json" "$tmp/g4.pfm"; then ok; else bad "--spp 4: color.pixel is the 4-sample pixel"; fi
 
 # ---- text ------------------------------------------------------------------------
+# text_has WHAT S...: after `uvt explain`, exit 0 and every S in its output.
+text_has() {
+    what=$1
+    shift
+    missing=
+    for s in "$@"; do
+        grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
+    done
+    if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "$what (exit $rc), missing:$missing"; fi
+}
 if [ $oiio = 1 ]; then
 uvt explain examples/scenes/sphere_map.scene --pixel 320 240
-missing=
-for s in "1. the camera ray" "dir = normalize(w + a r + b s)" "2. the hit" "sphere 0" "theta = atan2" \
-    "u = (theta + pi) / 2 pi" "v = phi / pi" "x = u W" "y = v H" "bilinear:" "weight" \
-    "blend to exactly" "albedo" "light 0" "n . l" "8-bit sRGB"; do
-    grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
-done
-if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "text for a sphere pixel (exit $rc), missing:$missing"; fi
+text_has "text for a sphere pixel" "1. the camera ray" "dir = normalize(w + a r + b s)" "2. the hit" \
+    "sphere 0" "theta = atan2" "u = (theta + pi) / 2 pi" "v = phi / pi" "x = u W" "y = v H" "bilinear:" \
+    "weight" "blend to exactly" "albedo" "light 0" "n . l" "8-bit sRGB"
 uvt explain examples/scenes/triangle_uv.scene --pixel 200 180
-missing=
-for s in "triangle: mesh 0, face 0" "(s, t, w) =" "(u0, v0) =" "u = s u0 + t u1 + w u2 =" "v = s v0 + t v1 + w v2 ="; do
-    grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
-done
-if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "text for a triangle pixel (exit $rc), missing:$missing"; fi
+text_has "text for a triangle pixel" "triangle: mesh 0, face 0" "(s, t, w) =" "(u0, v0) =" \
+    "u = s u0 + t u1 + w u2 =" "v = s v0 + t v1 + w v2 ="
 uvt explain examples/scenes/wrap_modes.scene --pixel 600 220
-missing=
-for s in "quad: mesh" "(alpha, beta) =" "(u3, v3) =" "weights (1-alpha)(1-beta)" "less whole wrap periods"; do
-    grep -qF "$s" "$tmp/out" || missing="$missing '$s'"
-done
-if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "text for a quad pixel (exit $rc), missing:$missing"; fi
+text_has "text for a quad pixel" "quad: mesh" "(alpha, beta) =" "(u3, v3) =" "weights (1-alpha)(1-beta)" \
+    "less whole wrap periods"
 else
     skip "text for sphere, triangle and quad pixels: their scenes' textures need OpenImageIO"
 fi
@@ -207,5 +181,4 @@ if [ $rc -eq 1 ] && grep -q "golden.scene.missing" "$tmp/err"; then ok; else bad
 uvt explain --help
 if [ $rc -eq 0 ] && grep -q -- "--pixel X Y" "$tmp/out" && grep -q -- "--json" "$tmp/out" && grep -q -- "--sample K" "$tmp/out"; then ok; else bad "explain --help"; fi
 
-echo "explain: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

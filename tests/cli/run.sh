@@ -22,41 +22,13 @@
 #     flip between hit and miss, so up to 2 % of the values may exceed it.
 set -u
 
-if [ $# -ne 1 ] || [ ! -x "$1" ]; then
-    echo "usage: tests/cli/run.sh PATH/TO/uvtrace" >&2
-    exit 2
-fi
-case $1 in
-/*) UVT=$1 ;;
-*) UVT=$(pwd)/$1 ;;
-esac
-cd "$(dirname "$0")/../.." || exit 1
-ROOT=$(pwd)
-
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-trap 'rm -rf "$tmp"; exit 1' INT TERM
+suite=cli
+. "$(dirname "$0")/lib.sh"
 mkdir "$tmp/o"
 O=$tmp/o # output folder: must stay empty after every failing run
 
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -s "$tmp/err" ]; then sed -n '1,4s/^/    stderr: /p' "$tmp/err"; fi
-}
-skip() { echo "SKIP $1"; }
-
 # Under valgrind (make test-valgrind) everything is ~30x slower.
 slow=${UVT_UNDER_VALGRIND:-0}
-
-# uvt ARGS...: runs uvtrace, stdout to $tmp/out, stderr to $tmp/err, sets $rc.
-uvt() {
-    "$UVT" "$@" >"$tmp/out" 2>"$tmp/err"
-    rc=$?
-}
 
 o_is_empty() { [ -z "$(ls -A "$O")" ]; }
 
@@ -118,8 +90,6 @@ for opt in --affine --homography --quad --size --filter --wrap --background --he
 done
 if [ $rc -eq 0 ] && [ -z "$missing" ]; then ok; else bad "warp --help (exit $rc, missing:$missing)"; fi
 
-# Does this build have OpenImageIO?
-if "$UVT" --version | grep -q OpenImageIO; then oiio=1; else oiio=0; fi
 
 # ---- usage errors: exit 2 --------------------------------------------------
 G=tests/cli/golden/golden.scene
@@ -807,5 +777,4 @@ else
     bad "ambient overflow render exit $rc"
 fi
 
-echo "cli: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

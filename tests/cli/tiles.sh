@@ -8,35 +8,8 @@
 # with "tiles: N passed, N failed".
 set -u
 
-if [ $# -ne 1 ] || [ ! -x "$1" ]; then
-    echo "usage: tests/cli/tiles.sh PATH/TO/uvtrace" >&2
-    exit 2
-fi
-case $1 in
-/*) UVT=$1 ;;
-*) UVT=$(pwd)/$1 ;;
-esac
-cd "$(dirname "$0")/../.." || exit 1
-ROOT=$(pwd)
-
-tmp=$(mktemp -d) || exit 1
-trap 'rm -rf "$tmp"' EXIT
-trap 'rm -rf "$tmp"; exit 1' INT TERM
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -s "$tmp/err" ]; then sed -n '1,4s/^/    stderr: /p' "$tmp/err"; fi
-}
-skip() { echo "SKIP $1"; }
-uvt() {
-    "$UVT" "$@" >"$tmp/out" 2>"$tmp/err"
-    rc=$?
-}
-if "$UVT" --version | grep -q OpenImageIO; then oiio=1; else oiio=0; fi
+suite=tiles
+. "$(dirname "$0")/lib.sh"
 
 # The golden scene (every kind of primitive and lookup) at 61 x 150: five
 # bands of 32 rows (the last one 22 rows), an odd width, 3 samples a pixel
@@ -239,5 +212,4 @@ else
     skip "shellcheck examples/distributed: shellcheck is not installed"
 fi
 
-echo "tiles: $passed passed, $failed failed"
-[ $failed -eq 0 ]
+finish

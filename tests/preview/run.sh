@@ -22,44 +22,13 @@
 # least 2 % of the values differ by more than 8 codes.
 set -u
 
-if [ $# -ne 1 ] || [ ! -x "$1" ]; then
-    echo "usage: tests/preview/run.sh PATH/TO/uvtrace" >&2
-    exit 2
-fi
-case $1 in
-/*) UVT=$1 ;;
-*) UVT=$(pwd)/$1 ;;
-esac
-cd "$(dirname "$0")/../.." || exit 1
-
-tmp=$(mktemp -d) || exit 1
+suite=preview
+stderr_lines=6
+. "$(dirname "$0")/../cli/lib.sh"
 xvfb_pid=
 cleanup() {
     if [ -n "$xvfb_pid" ]; then kill "$xvfb_pid" 2>/dev/null; wait "$xvfb_pid" 2>/dev/null; fi
     rm -rf "$tmp"
-}
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() {
-    failed=$((failed + 1))
-    echo "FAIL: $1"
-    if [ -s "$tmp/err" ]; then sed -n '1,6s/^/    stderr: /p' "$tmp/err"; fi
-}
-skip() { echo "SKIP $1"; }
-finish() {
-    echo "preview: $passed passed, $failed failed"
-    [ $failed -eq 0 ]
-    exit
-}
-
-# uvt ARGS...: runs uvtrace, stdout to $tmp/out, stderr to $tmp/err, sets $rc.
-uvt() {
-    "$UVT" "$@" >"$tmp/out" 2>"$tmp/err"
-    rc=$?
 }
 
 S=tests/preview/small.scene
