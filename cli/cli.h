@@ -51,6 +51,14 @@ void cli_report(const char *path, uvt_diag *diag, uvt_status st);
  * false with nothing to free. */
 bool cli_load_scene(const char *path, int filter, uvt_scene *scene, uvt_renderer **renderer);
 
+/* OUT of render and warp: cli_check_out is cli_save_check (cli/signals.c),
+ * cli_write cli_save, each with a failure reported through cli_report;
+ * cli_write is also false when a stop signal came while it wrote (the file
+ * is then whole, and "interrupted while writing OUT, which was finished
+ * first" says so). True when OUT can be written, or was. */
+bool cli_check_out(const char *path, int width, int height, int channels);
+bool cli_write(const char *path, const uvt_image *img, unsigned flags);
+
 /* A walk over a subcommand's arguments. Options may come before, between or
  * after the positional arguments; "--" ends the options. */
 typedef struct cli_args {

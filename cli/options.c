@@ -16,24 +16,28 @@
 
 #include "cli.h"
 
+/* "uvtrace: <message>\n" on stderr, for cli_error and cli_usage. */
+static void error_line(const char *fmt, va_list ap)
+{
+    fputs("uvtrace: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
-    fputs("uvtrace: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    error_line(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
 }
 
 int cli_usage(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
-    fputs("uvtrace: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    error_line(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
     if (cmd)
         fprintf(stderr, "try 'uvtrace %s --help'\n", cmd);
     else
@@ -194,21 +198,25 @@ cli_match_result cli_match_filter(cli_args *a, const char *short_name, uvt_filte
     return m;
 }
 
+/* After strtol or strtod stopped at end: was all of s the number (not
+ * empty, no leading space, nothing after it)? Else "WHAT: expected KIND,
+ * got 'S'". */
+static bool parsed_whole(const char *cmd, const char *what, const char *s, const char *end,
+                         const char *kind)
+{
+    if (*s != '\0' && !isspace((unsigned char)*s) && *end == '\0') return true;
+    cli_usage(cmd, "%s: expected %s, got '%s'", what, kind, s);
+    return false;
+}
+
 bool cli_parse_int(const char *cmd, const char *what, const char *s, long min, long max, int *out)
 {
     char *end;
     long v;
 
-    if (*s == '\0' || isspace((unsigned char)*s)) {
-        cli_usage(cmd, "%s: expected an integer, got '%s'", what, s);
-        return false;
-    }
     errno = 0;
     v = strtol(s, &end, 10);
-    if (*end != '\0') {
-        cli_usage(cmd, "%s: expected an integer, got '%s'", what, s);
-        return false;
-    }
+    if (!parsed_whole(cmd, what, s, end, "an integer")) return false;
     if (errno == ERANGE || v < min || v > max || v < INT_MIN || v > INT_MAX) {
         cli_usage(cmd, "%s: %s is out of range (%ld to %ld)", what, s, min, max);
         return false;
@@ -222,16 +230,9 @@ bool cli_parse_real(const char *cmd, const char *what, const char *s, double *ou
     char *end;
     double v;
 
-    if (*s == '\0' || isspace((unsigned char)*s)) {
-        cli_usage(cmd, "%s: expected a number, got '%s'", what, s);
-        return false;
-    }
     errno = 0;
     v = strtod(s, &end);
-    if (*end != '\0') {
-        cli_usage(cmd, "%s: expected a number, got '%s'", what, s);
-        return false;
-    }
+    if (!parsed_whole(cmd, what, s, end, "a number")) return false;
     /* ERANGE with a huge result is overflow ("1e999"); with a tiny one it is
      * underflow to a subnormal or zero, which is a fine number here. */
     if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1.0)) {

@@ -79,24 +79,27 @@ static void pv_on_signal(int sig)
     pv_interrupted = 1;
 }
 
+/* The title's word for a filter or wrap mode: "ewa" when the view sets
+ * it, "bilinear (scene)" when the scene's materials all use it, else "as
+ * scene". */
+static void pv_mode_label(char *buf, size_t size, const char *const *names, int mode, int scene_mode)
+{
+    if (mode != PV_KEEP)
+        snprintf(buf, size, "%s", names[mode]);
+    else if (scene_mode != PV_KEEP)
+        snprintf(buf, size, "%s (scene)", names[scene_mode]);
+    else
+        snprintf(buf, size, "as scene");
+}
+
 void pv_update_title(pv_ui *ui)
 {
     char title[512], filt[32], wrap[32], spp[48];
     const char *name = strrchr(ui->po->scene, '/');
     name = name ? name + 1 : ui->po->scene;
 
-    if (ui->view.filter != PV_KEEP)
-        snprintf(filt, sizeof filt, "%s", pv_filter_names[ui->view.filter]);
-    else if (ui->scene_filter != PV_KEEP)
-        snprintf(filt, sizeof filt, "%s (scene)", pv_filter_names[ui->scene_filter]);
-    else
-        snprintf(filt, sizeof filt, "as scene");
-    if (ui->view.wrap != PV_KEEP)
-        snprintf(wrap, sizeof wrap, "%s", pv_wrap_names[ui->view.wrap]);
-    else if (ui->scene_wrap != PV_KEEP)
-        snprintf(wrap, sizeof wrap, "%s (scene)", pv_wrap_names[ui->scene_wrap]);
-    else
-        snprintf(wrap, sizeof wrap, "as scene");
+    pv_mode_label(filt, sizeof filt, pv_filter_names, ui->view.filter, ui->scene_filter);
+    pv_mode_label(wrap, sizeof wrap, pv_wrap_names, ui->view.wrap, ui->scene_wrap);
     if (!ui->shown || ui->shown->gen != ui->gen)
         snprintf(spp, sizeof spp, "0/%d spp", ui->view.spp);
     else if (ui->shown->quick)

@@ -109,7 +109,6 @@ int cli_render_main(int argc, char **argv)
     uvt_camera camera;
     uvt_render_options opt;
     uvt_image img = {0, 0, 0, NULL};
-    uvt_diag diag;
     uvt_status st;
     progress_state prog;
     double t0, t_render, seconds;
@@ -125,12 +124,8 @@ int cli_render_main(int argc, char **argv)
 
     /* OUT before the scene (whose meshes may take a while to load), with
      * the --size if there is one; again below with the camera's size. */
-    memset(&diag, 0, sizeof diag);
-    st = cli_save_check(ra.out, ra.width > 0 ? ra.width : 1, ra.width > 0 ? ra.height : 1, 3, &diag);
-    if (st != UVT_OK) {
-        cli_report(ra.out, &diag, st);
+    if (!cli_check_out(ra.out, ra.width > 0 ? ra.width : 1, ra.width > 0 ? ra.height : 1, 3))
         return CLI_EXIT_FAIL;
-    }
 
     t0 = now_seconds();
     if (!cli_load_scene(ra.scene, ra.filter, &scene, &renderer)) return CLI_EXIT_FAIL;
@@ -140,10 +135,7 @@ int cli_render_main(int argc, char **argv)
         camera.width = ra.width;
         camera.height = ra.height;
     }
-    memset(&diag, 0, sizeof diag);
-    st = cli_save_check(ra.out, camera.width, camera.height, 3, &diag);
-    if (st != UVT_OK) {
-        cli_report(ra.out, &diag, st);
+    if (!cli_check_out(ra.out, camera.width, camera.height, 3)) {
         uvt_renderer_free(renderer);
         uvt_scene_free(&scene);
         return CLI_EXIT_FAIL;
@@ -186,13 +178,7 @@ int cli_render_main(int argc, char **argv)
         flags = 0;
         if (ra.aov != UVT_AOV_COLOR) flags = UVT_IO_RAW;
         if (!is_float) cli_aov_to_8bit(&img, ra.aov);
-        memset(&diag, 0, sizeof diag);
-        st = cli_save(ra.out, &img, flags, &diag);
-        if (st != UVT_OK) {
-            cli_report(ra.out, &diag, st);
-        } else if (cli_interrupted()) {
-            cli_error("interrupted while writing %s, which was finished first", ra.out);
-        } else {
+        if (cli_write(ra.out, &img, flags)) {
             rc = CLI_EXIT_OK;
             if (!ra.quiet) {
                 double rays = (double)img.width * (double)img.height * (double)ra.spp;

@@ -1,6 +1,7 @@
 /* report.c - the messages of failed library calls, written the same way by
- * every subcommand (cli.h): a uvt_diag as "file:line:column: message", and
- * the scene loaded and prepared for rendering, or the reason why not. */
+ * every subcommand (cli.h): a uvt_diag as "file:line:column: message"; the
+ * scene loaded and prepared for rendering, or the reason why not; OUT
+ * checked and written, or the reason why not. */
 #include <stdio.h>
 #include <string.h>
 
@@ -33,6 +34,36 @@ bool cli_load_scene(const char *path, int filter, uvt_scene *scene, uvt_renderer
     if (st != UVT_OK) {
         cli_error("%s: cannot prepare the scene: %s", path, uvt_strerror(st));
         uvt_scene_free(scene);
+        return false;
+    }
+    return true;
+}
+
+bool cli_check_out(const char *path, int width, int height, int channels)
+{
+    uvt_diag diag;
+    uvt_status st;
+
+    memset(&diag, 0, sizeof diag);
+    st = cli_save_check(path, width, height, channels, &diag);
+    if (st == UVT_OK) return true;
+    cli_report(path, &diag, st);
+    return false;
+}
+
+bool cli_write(const char *path, const uvt_image *img, unsigned flags)
+{
+    uvt_diag diag;
+    uvt_status st;
+
+    memset(&diag, 0, sizeof diag);
+    st = cli_save(path, img, flags, &diag);
+    if (st != UVT_OK) {
+        cli_report(path, &diag, st);
+        return false;
+    }
+    if (cli_interrupted()) {
+        cli_error("interrupted while writing %s, which was finished first", path);
         return false;
     }
     return true;

@@ -78,12 +78,8 @@ int cli_warp_main(int argc, char **argv)
 
     /* OUT before IN is read (with --size if given), and again below with
      * the output's final size. */
-    memset(&diag, 0, sizeof diag);
-    st = cli_save_check(wa.out, wa.width > 0 ? wa.width : 1, wa.width > 0 ? wa.height : 1, 1, &diag);
-    if (st != UVT_OK) {
-        cli_report(wa.out, &diag, st);
+    if (!cli_check_out(wa.out, wa.width > 0 ? wa.width : 1, wa.width > 0 ? wa.height : 1, 1))
         return CLI_EXIT_FAIL;
-    }
     memset(&diag, 0, sizeof diag);
     st = uvt_image_load(wa.in, wa.raw ? UVT_IO_RAW : 0u, &in, &diag);
     if (st != UVT_OK) {
@@ -102,10 +98,7 @@ int cli_warp_main(int argc, char **argv)
     map.in_h = in.height;
     map.clip = wa.have_background;
 
-    memset(&diag, 0, sizeof diag);
-    st = cli_save_check(wa.out, out_w, out_h, in.channels, &diag);
-    if (st != UVT_OK) {
-        cli_report(wa.out, &diag, st);
+    if (!cli_check_out(wa.out, out_w, out_h, in.channels)) {
         uvt_image_free(&in);
         return CLI_EXIT_FAIL;
     }
@@ -120,16 +113,8 @@ int cli_warp_main(int argc, char **argv)
         cli_error("%s: warp failed: %s", wa.in, uvt_strerror(st));
     } else if (cli_interrupted()) {
         cli_error("interrupted; %s not written", wa.out);
-    } else {
-        memset(&diag, 0, sizeof diag);
-        st = cli_save(wa.out, &out, wa.raw ? UVT_IO_RAW : 0u, &diag);
-        if (st != UVT_OK) {
-            cli_report(wa.out, &diag, st);
-        } else if (cli_interrupted()) {
-            cli_error("interrupted while writing %s, which was finished first", wa.out);
-        } else {
-            rc = CLI_EXIT_OK;
-        }
+    } else if (cli_write(wa.out, &out, wa.raw ? UVT_IO_RAW : 0u)) {
+        rc = CLI_EXIT_OK;
     }
     uvt_image_free(&in);
     uvt_image_free(&out);
