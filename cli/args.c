@@ -372,13 +372,7 @@ int cli_warp_parse(int argc, char **argv, cli_warp_args *wa)
         }
         if ((m = cli_match(&a, "--wrap", NULL, 1, v)) != CLI_NO_MATCH) {
             if (m == CLI_MATCH_ERROR) return CLI_EXIT_USAGE;
-            if (strcmp(v[0], "repeat") == 0)
-                wa->sampler.wrap_u = UVT_WRAP_REPEAT;
-            else if (strcmp(v[0], "clamp") == 0)
-                wa->sampler.wrap_u = UVT_WRAP_CLAMP;
-            else if (strcmp(v[0], "mirror") == 0)
-                wa->sampler.wrap_u = UVT_WRAP_MIRROR;
-            else
+            if (!cli_wrap_parse(v[0], &wa->sampler.wrap_u))
                 return cli_usage("warp", "--wrap: unknown '%s' (repeat, clamp or mirror)", v[0]);
             wa->sampler.wrap_v = wa->sampler.wrap_u;
             continue;

@@ -1,9 +1,11 @@
 /* cli.h - what the files of the uvtrace command share: exit codes, error
- * printing, the small strict option parser (cli/options.c) and the
- * subcommands' command lines, parsed without touching a file (cli/args.c).
+ * printing, the small strict option parser (cli/options.c), the reports of
+ * failed library calls with the scene loading and OUT writing that every
+ * subcommand does alike (cli/report.c), and the subcommands' command
+ * lines, parsed without touching a file (cli/args.c).
  *
  * The command uses only the public headers. Printing lives here, never in
- * lib/ (STYLE.md rule 5).
+ * lib/, whose functions return a status code and fill a uvt_diag.
  */
 #ifndef UVT_CLI_H
 #define UVT_CLI_H
@@ -160,6 +162,14 @@ void cli_lod_color(float lod, float rgb[3]);
  * as they are. `uvtrace render`, `uvtrace assemble` and the preview's S key
  * all write 8-bit AOVs through it. */
 void cli_aov_to_8bit(uvt_image *img, uvt_aov aov);
+
+/* The wrap modes' names, "repeat", "clamp" and "mirror", as the scene
+ * files, `uvtrace warp --wrap`, `uvtrace explain` and the preview's title
+ * spell them (the filters' are uvt_filter_name's). cli_wrap_name gives
+ * "clamp" for a value outside the enum; cli_wrap_parse is false for an
+ * unknown name, leaving *out as it was. */
+const char *cli_wrap_name(uvt_wrap w);
+bool cli_wrap_parse(const char *name, uvt_wrap *out);
 
 /* Is the extension of path (case-insensitive) one whose file holds linear
  * floats (.pfm, .exr, .hdr)? Everything else is taken as 8-bit sRGB. */

@@ -13,17 +13,6 @@
 #include "cli.h"
 
 static const char *const kind_names[] = {"sphere", "triangle", "quad"};
-static const char *const wrap_names[] = {"repeat", "clamp", "mirror"};
-
-static const char *wrap_name(uvt_wrap w)
-{
-    return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
-}
-
-static const char *filter_name(uvt_filter f)
-{
-    return uvt_filter_name(f);
-}
 
 /* ---- text ---------------------------------------------------------------- */
 
@@ -148,15 +137,15 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
     printf(", texture %d (%s), %d x %d texels\n", e->texture,
            scene->textures[e->texture].path ? scene->textures[e->texture].path : "made in code",
            e->tex_width, e->tex_height);
-    printf("   filter %s (uvt_filter %d), wrap %s in u, %s in v\n", filter_name(e->sampler.filter),
-           (int)e->sampler.filter, wrap_name(e->sampler.wrap_u), wrap_name(e->sampler.wrap_v));
+    printf("   filter %s (uvt_filter %d), wrap %s in u, %s in v\n", uvt_filter_name(e->sampler.filter),
+           (int)e->sampler.filter, cli_wrap_name(e->sampler.wrap_u), cli_wrap_name(e->sampler.wrap_v));
     printf("   (u, v) = (%.17g, %.17g); less whole wrap periods: (%.17g, %.17g)\n",
            (double)e->sh.uv.x, (double)e->sh.uv.y, (double)e->uv_reduced.x, (double)e->uv_reduced.y);
     printf("   x = u W = %.17g,   y = v H = %.17g (rows from the bottom)\n", (double)e->tex_x, (double)e->tex_y);
     if (e->n_texels == 0) {
         printf("   %s: a footprint over the MIP pyramid (mip.h, footprint.h); the renderer used\n"
                "   level %.9g; the texels are not listed one by one for this filter\n",
-               filter_name(e->sampler.filter), (double)e->lod);
+               uvt_filter_name(e->sampler.filter), (double)e->lod);
     } else if (e->n_texels == 1) {
         printf("   nearest: column floor(x) = %d -> %d, row floor(y) = %d from the bottom, stored row\n"
                "   H - 1 - %d = %d -> %d after the wrap\n",
@@ -397,8 +386,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             if (scene->textures[e->texture].path) jstr(scene->textures[e->texture].path);
             else printf("null");
             printf(", \"size\": [%d, %d], \"filter\": \"%s\", \"wrap\": [\"%s\", \"%s\"], ", e->tex_width,
-                   e->tex_height, filter_name(e->sampler.filter), wrap_name(e->sampler.wrap_u),
-                   wrap_name(e->sampler.wrap_v));
+                   e->tex_height, uvt_filter_name(e->sampler.filter), cli_wrap_name(e->sampler.wrap_u),
+                   cli_wrap_name(e->sampler.wrap_v));
             printf("\"uv_reduced\": [");
             jn((double)e->uv_reduced.x);
             printf(", ");

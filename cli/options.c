@@ -268,6 +268,24 @@ bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, in
     return true;
 }
 
+static const char *const wrap_names[] = {"repeat", "clamp", "mirror"}; /* uvt_wrap order */
+
+const char *cli_wrap_name(uvt_wrap w)
+{
+    return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
+}
+
+bool cli_wrap_parse(const char *name, uvt_wrap *out)
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        if (strcmp(name, wrap_names[k]) == 0) {
+            *out = (uvt_wrap)k;
+            return true;
+        }
+    return false;
+}
+
 /* Whether path's extension (case-insensitive) is one of the n in ext. */
 static bool ext_is_one_of(const char *path, const char *const *ext, size_t n)
 {

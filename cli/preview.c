@@ -68,9 +68,6 @@
 
 #include "preview_internal.h"
 
-static const char *const pv_filter_names[] = {"nearest", "bilinear", "trilinear", "ewa"};
-static const char *const pv_wrap_names[] = {"repeat", "clamp", "mirror"};
-
 static volatile sig_atomic_t pv_interrupted;
 
 static void pv_on_signal(int sig)
@@ -79,17 +76,17 @@ static void pv_on_signal(int sig)
     pv_interrupted = 1;
 }
 
-/* The title's word for a filter or wrap mode: "ewa" when the view sets
- * it, "bilinear (scene)" when the scene's materials all use it, else "as
- * scene". */
-static void pv_mode_label(char *buf, size_t size, const char *const *names, int mode, int scene_mode)
+/* The title's word for a filter (wrap false) or wrap mode: "ewa" when the
+ * view sets it, "bilinear (scene)" when the scene's materials all use it,
+ * else "as scene". */
+static void pv_mode_label(char *buf, size_t size, bool wrap, int mode, int scene_mode)
 {
-    if (mode != PV_KEEP)
-        snprintf(buf, size, "%s", names[mode]);
-    else if (scene_mode != PV_KEEP)
-        snprintf(buf, size, "%s (scene)", names[scene_mode]);
-    else
+    int m = mode != PV_KEEP ? mode : scene_mode;
+    const char *name = wrap ? cli_wrap_name((uvt_wrap)m) : uvt_filter_name((uvt_filter)m);
+    if (m == PV_KEEP)
         snprintf(buf, size, "as scene");
+    else
+        snprintf(buf, size, "%s%s", name, mode == PV_KEEP ? " (scene)" : "");
 }
 
 void pv_update_title(pv_ui *ui)
@@ -98,8 +95,8 @@ void pv_update_title(pv_ui *ui)
     const char *name = strrchr(ui->po->scene, '/');
     name = name ? name + 1 : ui->po->scene;
 
-    pv_mode_label(filt, sizeof filt, pv_filter_names, ui->view.filter, ui->scene_filter);
-    pv_mode_label(wrap, sizeof wrap, pv_wrap_names, ui->view.wrap, ui->scene_wrap);
+    pv_mode_label(filt, sizeof filt, false, ui->view.filter, ui->scene_filter);
+    pv_mode_label(wrap, sizeof wrap, true, ui->view.wrap, ui->scene_wrap);
     if (!ui->shown || ui->shown->gen != ui->gen)
         snprintf(spp, sizeof spp, "0/%d spp", ui->view.spp);
     else if (ui->shown->quick)
