@@ -263,28 +263,39 @@ static void jn(double v)
     else printf("null");
 }
 
+/* A list of n numbers: [1, 0.5, 2]. */
+static void jlist(const double *v, int n)
+{
+    int k;
+    printf("[");
+    for (k = 0; k < n; k++) {
+        if (k) printf(", ");
+        jn(v[k]);
+    }
+    printf("]");
+}
+
 static void jv3(const char *key, uvt_vec3 v, bool comma)
 {
-    printf("\"%s\": [", key);
-    jn((double)v.x);
-    printf(", ");
-    jn((double)v.y);
-    printf(", ");
-    jn((double)v.z);
-    printf("]%s", comma ? ", " : "");
+    double a[3];
+    a[0] = (double)v.x;
+    a[1] = (double)v.y;
+    a[2] = (double)v.z;
+    printf("\"%s\": ", key);
+    jlist(a, 3);
+    printf("%s", comma ? ", " : "");
 }
 
 static void jcolor(const char *key, uvt_color c, bool comma)
 {
-    printf("\"%s\": [", key);
-    jn(c.r);
-    printf(", ");
-    jn(c.g);
-    printf(", ");
-    jn(c.b);
-    printf(", ");
-    jn(c.a);
-    printf("]%s", comma ? ", " : "");
+    double a[4];
+    a[0] = c.r;
+    a[1] = c.g;
+    a[2] = c.b;
+    a[3] = c.a;
+    printf("\"%s\": ", key);
+    jlist(a, 4);
+    printf("%s", comma ? ", " : "");
 }
 
 static void jkey(const char *key, double v, bool comma)
@@ -309,6 +320,7 @@ static void jstr(const char *s)
 
 static void print_json(const cli_explain_args *ea, const uvt_explain *e, const uvt_scene *scene)
 {
+    double uvr[2];
     int k;
     size_t i;
     printf("{\"scene\": ");
@@ -351,13 +363,12 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             for (k = 0; k < e->n_corners; k++) printf("%s%d", k ? ", " : "", e->vertex[k]);
             printf("], \"corners\": [");
             for (k = 0; k < e->n_corners; k++) {
-                printf("%s[", k ? ", " : "");
-                jn((double)e->corner[k].x);
-                printf(", ");
-                jn((double)e->corner[k].y);
-                printf(", ");
-                jn((double)e->corner[k].z);
-                printf("]");
+                double c[3];
+                c[0] = (double)e->corner[k].x;
+                c[1] = (double)e->corner[k].y;
+                c[2] = (double)e->corner[k].z;
+                printf("%s", k ? ", " : "");
+                jlist(c, 3);
             }
             printf("]");
         }
@@ -370,11 +381,11 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
         } else if (e->has_corner_uv) {
             printf("\"corner_uv\": [");
             for (k = 0; k < e->n_corners; k++) {
-                printf("%s[", k ? ", " : "");
-                jn((double)e->corner_uv[k].x);
-                printf(", ");
-                jn((double)e->corner_uv[k].y);
-                printf("]");
+                double c[2];
+                c[0] = (double)e->corner_uv[k].x;
+                c[1] = (double)e->corner_uv[k].y;
+                printf("%s", k ? ", " : "");
+                jlist(c, 2);
             }
             printf("]");
         }
@@ -388,11 +399,11 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             printf(", \"size\": [%d, %d], \"filter\": \"%s\", \"wrap\": [\"%s\", \"%s\"], ", e->tex_width,
                    e->tex_height, uvt_filter_name(e->sampler.filter), cli_wrap_name(e->sampler.wrap_u),
                    cli_wrap_name(e->sampler.wrap_v));
-            printf("\"uv_reduced\": [");
-            jn((double)e->uv_reduced.x);
+            uvr[0] = (double)e->uv_reduced.x;
+            uvr[1] = (double)e->uv_reduced.y;
+            printf("\"uv_reduced\": ");
+            jlist(uvr, 2);
             printf(", ");
-            jn((double)e->uv_reduced.y);
-            printf("], ");
             jkey("x", (double)e->tex_x, true);
             jkey("y", (double)e->tex_y, true);
             jkey("lod", e->lod, true);
