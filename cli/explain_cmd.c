@@ -275,14 +275,27 @@ static void jlist(const double *v, int n)
     printf("]");
 }
 
-static void jv3(const char *key, uvt_vec3 v, bool comma)
+static void jvec3(uvt_vec3 v)
 {
     double a[3];
     a[0] = (double)v.x;
     a[1] = (double)v.y;
     a[2] = (double)v.z;
-    printf("\"%s\": ", key);
     jlist(a, 3);
+}
+
+static void jvec2(uvt_vec2 v)
+{
+    double a[2];
+    a[0] = (double)v.x;
+    a[1] = (double)v.y;
+    jlist(a, 2);
+}
+
+static void jv3(const char *key, uvt_vec3 v, bool comma)
+{
+    printf("\"%s\": ", key);
+    jvec3(v);
     printf("%s", comma ? ", " : "");
 }
 
@@ -320,7 +333,6 @@ static void jstr(const char *s)
 
 static void print_json(const cli_explain_args *ea, const uvt_explain *e, const uvt_scene *scene)
 {
-    double uvr[2];
     int k;
     size_t i;
     printf("{\"scene\": ");
@@ -363,12 +375,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             for (k = 0; k < e->n_corners; k++) printf("%s%d", k ? ", " : "", e->vertex[k]);
             printf("], \"corners\": [");
             for (k = 0; k < e->n_corners; k++) {
-                double c[3];
-                c[0] = (double)e->corner[k].x;
-                c[1] = (double)e->corner[k].y;
-                c[2] = (double)e->corner[k].z;
                 printf("%s", k ? ", " : "");
-                jlist(c, 3);
+                jvec3(e->corner[k]);
             }
             printf("]");
         }
@@ -381,11 +389,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
         } else if (e->has_corner_uv) {
             printf("\"corner_uv\": [");
             for (k = 0; k < e->n_corners; k++) {
-                double c[2];
-                c[0] = (double)e->corner_uv[k].x;
-                c[1] = (double)e->corner_uv[k].y;
                 printf("%s", k ? ", " : "");
-                jlist(c, 2);
+                jvec2(e->corner_uv[k]);
             }
             printf("]");
         }
@@ -399,10 +404,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             printf(", \"size\": [%d, %d], \"filter\": \"%s\", \"wrap\": [\"%s\", \"%s\"], ", e->tex_width,
                    e->tex_height, uvt_filter_name(e->sampler.filter), cli_wrap_name(e->sampler.wrap_u),
                    cli_wrap_name(e->sampler.wrap_v));
-            uvr[0] = (double)e->uv_reduced.x;
-            uvr[1] = (double)e->uv_reduced.y;
             printf("\"uv_reduced\": ");
-            jlist(uvr, 2);
+            jvec2(e->uv_reduced);
             printf(", ");
             jkey("x", (double)e->tex_x, true);
             jkey("y", (double)e->tex_y, true);
