@@ -157,7 +157,8 @@ else
     skip "text for sphere, triangle and quad pixels: their scenes' textures need OpenImageIO"
 fi
 uvt explain $G --pixel 0 0
-if [ $rc -eq 0 ] && grep -q "the ray hits nothing: the pixel gets the background (0.3, 0.4, 0.6)" "$tmp/out"; then ok; else bad "a miss says so and prints the background"; fi
+# (0.3, 0.4, 0.6) as the build holds it: %.9g of the float 0.3 is 0.300000012.
+if [ $rc -eq 0 ] && grep -qE "the ray hits nothing: the pixel gets the background \(0\.3(00000012)?, 0\.4(00000006)?, 0\.6(00000024)?\)" "$tmp/out"; then ok; else bad "a miss says so and prints the background"; fi
 
 # ---- usage errors ----------------------------------------------------------------
 expect_usage() {
