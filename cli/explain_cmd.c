@@ -13,17 +13,6 @@
 #include "cli.h"
 
 static const char *const kind_names[] = {"sphere", "triangle", "quad"};
-static const char *const wrap_names[] = {"repeat", "clamp", "mirror"};
-
-static const char *wrap_name(uvt_wrap w)
-{
-    return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
-}
-
-static const char *filter_name(uvt_filter f)
-{
-    return uvt_filter_name(f);
-}
 
 /* ---- text ---------------------------------------------------------------- */
 
@@ -148,15 +137,15 @@ static void text_texture(const uvt_explain *e, const uvt_scene *scene)
     printf(", texture %d (%s), %d x %d texels\n", e->texture,
            scene->textures[e->texture].path ? scene->textures[e->texture].path : "made in code",
            e->tex_width, e->tex_height);
-    printf("   filter %s (uvt_filter %d), wrap %s in u, %s in v\n", filter_name(e->sampler.filter),
-           (int)e->sampler.filter, wrap_name(e->sampler.wrap_u), wrap_name(e->sampler.wrap_v));
+    printf("   filter %s (uvt_filter %d), wrap %s in u, %s in v\n", uvt_filter_name(e->sampler.filter),
+           (int)e->sampler.filter, cli_wrap_name(e->sampler.wrap_u), cli_wrap_name(e->sampler.wrap_v));
     printf("   (u, v) = (%.17g, %.17g); less whole wrap periods: (%.17g, %.17g)\n",
            (double)e->sh.uv.x, (double)e->sh.uv.y, (double)e->uv_reduced.x, (double)e->uv_reduced.y);
     printf("   x = u W = %.17g,   y = v H = %.17g (rows from the bottom)\n", (double)e->tex_x, (double)e->tex_y);
     if (e->n_texels == 0) {
         printf("   %s: a footprint over the MIP pyramid (mip.h, footprint.h); the renderer used\n"
                "   level %.9g; the texels are not listed one by one for this filter\n",
-               filter_name(e->sampler.filter), (double)e->lod);
+               uvt_filter_name(e->sampler.filter), (double)e->lod);
     } else if (e->n_texels == 1) {
         printf("   nearest: column floor(x) = %d -> %d, row floor(y) = %d from the bottom, stored row\n"
                "   H - 1 - %d = %d -> %d after the wrap\n",
@@ -274,28 +263,52 @@ static void jn(double v)
     else printf("null");
 }
 
+/* A list of n numbers: [1, 0.5, 2]. */
+static void jlist(const double *v, int n)
+{
+    int k;
+    printf("[");
+    for (k = 0; k < n; k++) {
+        if (k) printf(", ");
+        jn(v[k]);
+    }
+    printf("]");
+}
+
+static void jvec3(uvt_vec3 v)
+{
+    double a[3];
+    a[0] = (double)v.x;
+    a[1] = (double)v.y;
+    a[2] = (double)v.z;
+    jlist(a, 3);
+}
+
+static void jvec2(uvt_vec2 v)
+{
+    double a[2];
+    a[0] = (double)v.x;
+    a[1] = (double)v.y;
+    jlist(a, 2);
+}
+
 static void jv3(const char *key, uvt_vec3 v, bool comma)
 {
-    printf("\"%s\": [", key);
-    jn((double)v.x);
-    printf(", ");
-    jn((double)v.y);
-    printf(", ");
-    jn((double)v.z);
-    printf("]%s", comma ? ", " : "");
+    printf("\"%s\": ", key);
+    jvec3(v);
+    printf("%s", comma ? ", " : "");
 }
 
 static void jcolor(const char *key, uvt_color c, bool comma)
 {
-    printf("\"%s\": [", key);
-    jn(c.r);
-    printf(", ");
-    jn(c.g);
-    printf(", ");
-    jn(c.b);
-    printf(", ");
-    jn(c.a);
-    printf("]%s", comma ? ", " : "");
+    double a[4];
+    a[0] = c.r;
+    a[1] = c.g;
+    a[2] = c.b;
+    a[3] = c.a;
+    printf("\"%s\": ", key);
+    jlist(a, 4);
+    printf("%s", comma ? ", " : "");
 }
 
 static void jkey(const char *key, double v, bool comma)
@@ -362,13 +375,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             for (k = 0; k < e->n_corners; k++) printf("%s%d", k ? ", " : "", e->vertex[k]);
             printf("], \"corners\": [");
             for (k = 0; k < e->n_corners; k++) {
-                printf("%s[", k ? ", " : "");
-                jn((double)e->corner[k].x);
-                printf(", ");
-                jn((double)e->corner[k].y);
-                printf(", ");
-                jn((double)e->corner[k].z);
-                printf("]");
+                printf("%s", k ? ", " : "");
+                jvec3(e->corner[k]);
             }
             printf("]");
         }
@@ -381,11 +389,8 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
         } else if (e->has_corner_uv) {
             printf("\"corner_uv\": [");
             for (k = 0; k < e->n_corners; k++) {
-                printf("%s[", k ? ", " : "");
-                jn((double)e->corner_uv[k].x);
-                printf(", ");
-                jn((double)e->corner_uv[k].y);
-                printf("]");
+                printf("%s", k ? ", " : "");
+                jvec2(e->corner_uv[k]);
             }
             printf("]");
         }
@@ -397,13 +402,11 @@ static void print_json(const cli_explain_args *ea, const uvt_explain *e, const u
             if (scene->textures[e->texture].path) jstr(scene->textures[e->texture].path);
             else printf("null");
             printf(", \"size\": [%d, %d], \"filter\": \"%s\", \"wrap\": [\"%s\", \"%s\"], ", e->tex_width,
-                   e->tex_height, filter_name(e->sampler.filter), wrap_name(e->sampler.wrap_u),
-                   wrap_name(e->sampler.wrap_v));
-            printf("\"uv_reduced\": [");
-            jn((double)e->uv_reduced.x);
+                   e->tex_height, uvt_filter_name(e->sampler.filter), cli_wrap_name(e->sampler.wrap_u),
+                   cli_wrap_name(e->sampler.wrap_v));
+            printf("\"uv_reduced\": ");
+            jvec2(e->uv_reduced);
             printf(", ");
-            jn((double)e->uv_reduced.y);
-            printf("], ");
             jkey("x", (double)e->tex_x, true);
             jkey("y", (double)e->tex_y, true);
             jkey("lod", e->lod, true);
@@ -471,26 +474,11 @@ int cli_explain_main(int argc, char **argv)
     uvt_camera camera;
     uvt_render_options opt;
     uvt_explain e;
-    uvt_diag diag;
     uvt_status st;
-    char msg[1024];
     int rc;
 
     if ((rc = cli_explain_parse(argc, argv, &ea)) >= 0) return rc;
-    memset(&diag, 0, sizeof diag);
-    st = uvt_scene_load(ea.scene, &scene, &diag);
-    if (st != UVT_OK) {
-        if (diag.file[0] == '\0') snprintf(diag.file, sizeof diag.file, "%s", ea.scene);
-        if (diag.message[0] == '\0') snprintf(diag.message, sizeof diag.message, "%s", uvt_strerror(st));
-        cli_error("%s", uvt_diag_format(&diag, msg, sizeof msg));
-        return CLI_EXIT_FAIL;
-    }
-    st = uvt_renderer_new(&scene, &renderer);
-    if (st != UVT_OK) {
-        cli_error("%s: cannot prepare the scene: %s", ea.scene, uvt_strerror(st));
-        uvt_scene_free(&scene);
-        return CLI_EXIT_FAIL;
-    }
+    if (!cli_load_scene(ea.scene, -1, &scene, &renderer)) return CLI_EXIT_FAIL;
     camera = scene.camera;
     if (ea.width > 0) {
         camera.width = ea.width;

@@ -16,24 +16,28 @@
 
 #include "cli.h"
 
+/* "uvtrace: <message>\n" on stderr, for cli_error and cli_usage. */
+static void error_line(const char *fmt, va_list ap)
+{
+    fputs("uvtrace: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
 void cli_error(const char *fmt, ...)
 {
     va_list ap;
-    fputs("uvtrace: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    error_line(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
 }
 
 int cli_usage(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
-    fputs("uvtrace: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    error_line(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
     if (cmd)
         fprintf(stderr, "try 'uvtrace %s --help'\n", cmd);
     else
@@ -73,6 +77,15 @@ bool cli_is_option(const cli_args *a)
 {
     const char *s = a->argv[a->i];
     return !a->no_more_options && s[0] == '-' && s[1] != '\0';
+}
+
+int cli_args_scene(cli_args *a, const char **scene)
+{
+    const char *arg = a->argv[a->i];
+    if (cli_is_option(a)) return cli_usage(a->cmd, "unknown option '%s'", arg);
+    if (*scene) return cli_usage(a->cmd, "unexpected argument '%s' (one SCENE only)", arg);
+    *scene = arg;
+    return -1;
 }
 
 cli_match_result cli_match(cli_args *a, const char *long_name, const char *short_name,
@@ -124,21 +137,86 @@ cli_match_result cli_match(cli_args *a, const char *long_name, const char *short
     return CLI_MATCH;
 }
 
+cli_match_result cli_match_int(cli_args *a, const char *long_name, const char *short_name, long min,
+                               long max, int *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m == CLI_MATCH && !cli_parse_int(a->cmd, long_name, v[0], min, max, out)) return CLI_MATCH_ERROR;
+    return m;
+}
+
+cli_match_result cli_match_size(cli_args *a, const char *long_name, const char *short_name, int *w,
+                                int *h)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m == CLI_MATCH && !cli_parse_size(a->cmd, long_name, v[0], w, h)) return CLI_MATCH_ERROR;
+    return m;
+}
+
+cli_match_result cli_match_flag(cli_args *a, const char *long_name, const char *short_name, bool *out)
+{
+    cli_match_result m = cli_match(a, long_name, short_name, 0, NULL);
+    if (m == CLI_MATCH) *out = true;
+    return m;
+}
+
+cli_match_result cli_match_path(cli_args *a, const char *long_name, const char *short_name,
+                                const char **out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, long_name, short_name, 1, v);
+    if (m != CLI_MATCH) return m;
+    if (v[0][0] == '\0') {
+        cli_usage(a->cmd, "%s: empty file name", long_name);
+        return CLI_MATCH_ERROR;
+    }
+    *out = v[0];
+    return m;
+}
+
+cli_match_result cli_match_aov(cli_args *a, uvt_aov *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, "--aov", "-a", 1, v);
+    if (m == CLI_MATCH && !uvt_aov_parse(v[0], out)) {
+        cli_usage(a->cmd, "--aov: unknown '%s' (color, uv, normal, depth, barycentric or lod)", v[0]);
+        return CLI_MATCH_ERROR;
+    }
+    return m;
+}
+
+cli_match_result cli_match_filter(cli_args *a, const char *short_name, uvt_filter *out)
+{
+    const char *v[1];
+    cli_match_result m = cli_match(a, "--filter", short_name, 1, v);
+    if (m == CLI_MATCH && !uvt_filter_parse(v[0], out)) {
+        cli_usage(a->cmd, "--filter: unknown '%s' (nearest, bilinear, trilinear or ewa)", v[0]);
+        return CLI_MATCH_ERROR;
+    }
+    return m;
+}
+
+/* After strtol or strtod stopped at end: was all of s the number (not
+ * empty, no leading space, nothing after it)? Else "WHAT: expected KIND,
+ * got 'S'". */
+static bool parsed_whole(const char *cmd, const char *what, const char *s, const char *end,
+                         const char *kind)
+{
+    if (*s != '\0' && !isspace((unsigned char)*s) && *end == '\0') return true;
+    cli_usage(cmd, "%s: expected %s, got '%s'", what, kind, s);
+    return false;
+}
+
 bool cli_parse_int(const char *cmd, const char *what, const char *s, long min, long max, int *out)
 {
     char *end;
     long v;
 
-    if (*s == '\0' || isspace((unsigned char)*s)) {
-        cli_usage(cmd, "%s: expected an integer, got '%s'", what, s);
-        return false;
-    }
     errno = 0;
     v = strtol(s, &end, 10);
-    if (*end != '\0') {
-        cli_usage(cmd, "%s: expected an integer, got '%s'", what, s);
-        return false;
-    }
+    if (!parsed_whole(cmd, what, s, end, "an integer")) return false;
     if (errno == ERANGE || v < min || v > max || v < INT_MIN || v > INT_MAX) {
         cli_usage(cmd, "%s: %s is out of range (%ld to %ld)", what, s, min, max);
         return false;
@@ -152,16 +230,9 @@ bool cli_parse_real(const char *cmd, const char *what, const char *s, double *ou
     char *end;
     double v;
 
-    if (*s == '\0' || isspace((unsigned char)*s)) {
-        cli_usage(cmd, "%s: expected a number, got '%s'", what, s);
-        return false;
-    }
     errno = 0;
     v = strtod(s, &end);
-    if (*end != '\0') {
-        cli_usage(cmd, "%s: expected a number, got '%s'", what, s);
-        return false;
-    }
+    if (!parsed_whole(cmd, what, s, end, "a number")) return false;
     /* ERANGE with a huge result is overflow ("1e999"); with a tiny one it is
      * underflow to a subnormal or zero, which is a fine number here. */
     if (!isfinite(v) || (errno == ERANGE && fabs(v) > 1.0)) {
@@ -195,6 +266,24 @@ bool cli_parse_size(const char *cmd, const char *what, const char *s, int *w, in
     *w = ww;
     *h = hh;
     return true;
+}
+
+static const char *const wrap_names[] = {"repeat", "clamp", "mirror"}; /* uvt_wrap order */
+
+const char *cli_wrap_name(uvt_wrap w)
+{
+    return (int)w >= 0 && (int)w < 3 ? wrap_names[w] : "clamp";
+}
+
+bool cli_wrap_parse(const char *name, uvt_wrap *out)
+{
+    int k;
+    for (k = 0; k < 3; k++)
+        if (strcmp(name, wrap_names[k]) == 0) {
+            *out = (uvt_wrap)k;
+            return true;
+        }
+    return false;
 }
 
 /* Whether path's extension (case-insensitive) is one of the n in ext. */
