@@ -38,6 +38,7 @@
 #include "internal.h"
 #include "uvtrace/quad.h"
 #include "uvtrace/triangle.h"
+#include "bvh_simd.h"
 #include "watertight.h"
 
 /* The node layouts of bvh.h: 32 bytes (binary, build only) and 112 bytes
@@ -76,30 +77,115 @@ static double half_area_f(const float b[6])
     return dx * dy + dy * dz + dz * dx;
 }
 
-/* The child word of binary node bi: its leaf code, or (inner) the index of
- * the wide node collapsed from it. */
-static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
-                         int depth, int *max_depth);
+/* What the collapse carries: the binary tree, the wide nodes written so
+ * far, and the face arrays the leaves are appended to. */
+typedef struct collapse_ctx {
+    const uvt__bvh_node *bin;
+    const uvt__bvh_prim *prims;
+    const uvt_scene *scene;
+    uvt__bvh *bvh;
+    int max_depth;
+} collapse_ctx;
 
-static uint32_t child_word(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
-                           int depth, int *max_depth)
+/* The corners of prim's face, written to out[] (x y z per corner); returns
+ * the number of corners, or 0 for a face that no ray can hit (a corner that
+ * is not finite, or a triangle uvt_triangle_hit rejects whatever the ray:
+ * the same test on the same vertices). */
+static int face_corners(const uvt_scene *scene, const uvt__bvh_prim *prim, uvt_real out[12])
 {
-    if (bin[bi].count > 0)
-        return UVT__BVH4_LEAF | (bin[bi].count - 1) << UVT__BVH4_COUNT_SHIFT | bin[bi].offset;
-    return collapse(bin, bi, out, n_out, depth, max_depth);
+    const uvt_mesh *mesh = &scene->meshes[prim->mesh];
+    const uvt_face *face = &mesh->faces[prim->face];
+    uvt_vec3 p[4];
+    int v;
+    for (v = 0; v < face->n; v++) {
+        p[v] = mesh->positions[face->v[v]];
+        if (!uvt_v3_is_finite(p[v])) return 0;
+    }
+    if (face->n == 3) {
+        uvt_vec3 nrm;
+        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) return 0;
+    }
+    for (v = 0; v < face->n; v++) {
+        out[3 * v] = p[v].x;
+        out[3 * v + 1] = p[v].y;
+        out[3 * v + 2] = p[v].z;
+    }
+    return face->n;
+}
+
+/* Appends the faces of the binary leaf bi (triangles as packets of four,
+ * then quads) and returns its child word (bvh.h). */
+static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
+{
+    uvt__bvh *bvh = cx->bvh;
+    const uvt__bvh_prim *pr = cx->prims + cx->bin[bi].offset;
+    uint32_t count = cx->bin[bi].count, i;
+    size_t tri_first = bvh->n_tri4, quad_first = bvh->n_quads;
+    int lane = 4;
+    for (i = 0; i < count; i++) {
+        uvt_real c[12];
+        int n = face_corners(cx->scene, &pr[i], c), r;
+        if (n == 4) {
+            uvt__bvh_quad *q = &bvh->quads[bvh->n_quads++];
+            memcpy(q->p, c, sizeof q->p);
+            q->global = pr[i].global;
+        } else if (n == 3) {
+            uvt__bvh_tri4 *pk;
+            if (lane == 4) {
+                bvh->n_tri4++;
+                lane = 0;
+            }
+            pk = &bvh->tri4[bvh->n_tri4 - 1];
+            for (r = 0; r < 9; r++) pk->p[r][lane] = c[r];
+            pk->global[lane] = pr[i].global;
+            lane++;
+        }
+    }
+    if (lane > 0 && lane < 4) {
+        /* Pad with lane 0 (bvh.h). */
+        uvt__bvh_tri4 *pk = &bvh->tri4[bvh->n_tri4 - 1];
+        int r;
+        for (; lane < 4; lane++) {
+            for (r = 0; r < 9; r++) pk->p[r][lane] = pk->p[r][0];
+            pk->global[lane] = pk->global[0];
+        }
+    }
+    if (bvh->n_quads == quad_first && bvh->n_tri4 > tri_first)
+        return UVT__BVH4_LEAF | (uint32_t)(bvh->n_tri4 - tri_first - 1) << UVT__BVH4_COUNT_SHIFT |
+               (uint32_t)tri_first;
+    {
+        uvt__bvh_leaf *lf = &bvh->leaves[bvh->n_mixed];
+        lf->tri4_first = (uint32_t)tri_first;
+        lf->quad_first = (uint32_t)quad_first;
+        lf->n_tri4 = (uint16_t)(bvh->n_tri4 - tri_first);
+        lf->n_quads = (uint16_t)(bvh->n_quads - quad_first);
+        return UVT__BVH4_LEAF | UVT__BVH4_MIXED | (uint32_t)bvh->n_mixed++;
+    }
+}
+
+/* The child word of binary node bi: its leaf word, or (inner) the index of
+ * the wide node collapsed from it. */
+static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth);
+
+static uint32_t child_word(collapse_ctx *cx, size_t bi, int depth)
+{
+    if (cx->bin[bi].count > 0) return leaf_word(cx, bi);
+    return collapse(cx, bi, depth);
 }
 
 /* Wide node from binary node bi (a leaf only at the root): start from its
  * two children and open the inner child of largest surface area until
  * there are four (Wald, Benthin, Boulos, "Getting Rid of Packets", IEEE RT
  * 2008, build the wide tree this way from a binary SAH tree). Children keep
- * the binary tree's left-to-right order. */
-static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *out, size_t *n_out,
-                         int depth, int *max_depth)
+ * the binary tree's left-to-right order; leaves are written as they are
+ * met, depth first, so the faces of nearby leaves are near in memory. */
+static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
 {
-    size_t kids[4], idx = (*n_out)++;
+    const uvt__bvh_node *bin = cx->bin;
+    uvt__bvh4_node *out = cx->bvh->nodes;
+    size_t kids[4], idx = cx->bvh->n_nodes++;
     int nk, i, k;
-    if (depth > *max_depth) *max_depth = depth;
+    if (depth > cx->max_depth) cx->max_depth = depth;
     if (bin[bi].count > 0) {
         kids[0] = bi;
         nk = 1;
@@ -128,7 +214,7 @@ static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *ou
     }
     for (i = 0; i < 4; i++) {
         uint32_t word = UVT__BVH4_EMPTY;
-        if (i < nk) word = child_word(bin, kids[i], out, n_out, depth + 1, max_depth);
+        if (i < nk) word = child_word(cx, kids[i], depth + 1);
         for (k = 0; k < 3; k++) {
             /* An empty slot: low +inf, high -inf, a box no ray enters. */
             out[idx].b[k][i] = i < nk ? bin[kids[i]].box[k] : INFINITY;
@@ -139,35 +225,19 @@ static uint32_t collapse(const uvt__bvh_node *bin, size_t bi, uvt__bvh4_node *ou
     return (uint32_t)idx;
 }
 
-/* The corners of prim's face, written to out[] (9 or 12 uvt_reals, see
- * bvh.h); returns how many were written: 0 for a face that no ray can hit
- * (a corner that is not finite, or a triangle uvt_triangle_hit rejects
- * whatever the ray: the same test on the same vertices). */
-static uint32_t face_copy(const uvt_mesh *mesh, const uvt__bvh_prim *prim, uvt_real *out)
+/* realloc to n elements of size sz (at least one), keeping the old block
+ * when shrinking fails. */
+static void *shrink(void *p, size_t n, size_t sz)
 {
-    const uvt_face *face = &mesh->faces[prim->face];
-    uvt_vec3 p[4];
-    int v;
-    for (v = 0; v < face->n; v++) {
-        p[v] = mesh->positions[face->v[v]];
-        if (!uvt_v3_is_finite(p[v])) return 0;
-    }
-    if (face->n == 3) {
-        uvt_vec3 nrm;
-        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) return 0;
-    }
-    for (v = 0; v < face->n; v++) {
-        out[3 * v] = p[v].x;
-        out[3 * v + 1] = p[v].y;
-        out[3 * v + 2] = p[v].z;
-    }
-    return (uint32_t)(3 * face->n);
+    void *q = realloc(p, (n ? n : 1) * sz);
+    return q ? q : p;
 }
 
 uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *first_global)
 {
-    size_t n = 0, m, i, n_reals = 0, b_off, b_global, b_verts, b_first;
+    size_t n = 0, m, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max;
     uvt__bvh_binary bin;
+    collapse_ctx cx;
     uvt_status st;
 
     memset(bvh, 0, sizeof *bvh);
@@ -177,22 +247,29 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     }
     if (n == 0) return UVT_OK;
     if (n > UVT__BVH4_MAX_PRIMS) return UVT_ERR_LIMIT;
-    /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
-    if (!uvt__mul_size(n + 1, sizeof *bvh->off, &b_off) ||
-        !uvt__mul_size(n, sizeof *bvh->global, &b_global) ||
+    /* Every byte count checked for overflow (a 32-bit size_t runs out
+     * first). At most one packet, one quad and one leaf record per face. */
+    if (!uvt__mul_size(n, sizeof *bvh->tri4, &b_tri4) || !uvt__mul_size(n, sizeof *bvh->quads, &b_quads) ||
+        !uvt__mul_size(n, sizeof *bvh->leaves, &b_leaves) ||
         !uvt__mul_size(scene->n_meshes, sizeof *bvh->first_global, &b_first))
         return UVT_ERR_LIMIT;
-    /* At most 12 corners' coordinates per face; n <= 2^27 keeps 12 n below
-     * 2^32, the reach of off[]. */
-    if (!uvt__mul_size(12 * n, sizeof *bvh->verts, &b_verts)) return UVT_ERR_LIMIT;
 
     st = uvt__bvh_build_binary(scene, first_global, n, &bin);
     if (st != UVT_OK) return st;
-    bvh->off = (uint32_t *)malloc(b_off);
-    bvh->global = (uint32_t *)malloc(b_global);
-    bvh->verts = (uvt_real *)malloc(b_verts);
+    /* At most one wide node per binary inner node (each consumes at least
+     * one), and one for a root that is a leaf. */
+    n_wide_max = bin.n_nodes - bin.n_leaves;
+    if (n_wide_max == 0) n_wide_max = 1;
+    if (!uvt__mul_size(n_wide_max, sizeof *bvh->nodes, &b_wide)) {
+        uvt__bvh_binary_free(&bin);
+        return UVT_ERR_LIMIT;
+    }
+    bvh->nodes = (uvt__bvh4_node *)malloc(b_wide);
+    bvh->tri4 = (uvt__bvh_tri4 *)malloc(b_tri4);
+    bvh->quads = (uvt__bvh_quad *)malloc(b_quads);
+    bvh->leaves = (uvt__bvh_leaf *)malloc(b_leaves);
     bvh->first_global = (size_t *)malloc(b_first);
-    if (!bvh->off || !bvh->global || !bvh->verts || !bvh->first_global) {
+    if (!bvh->nodes || !bvh->tri4 || !bvh->quads || !bvh->leaves || !bvh->first_global) {
         uvt__bvh_binary_free(&bin);
         uvt__bvh_free(bvh);
         return UVT_ERR_NOMEM;
@@ -200,58 +277,34 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     memcpy(bvh->first_global, first_global, b_first);
     bvh->n_meshes = scene->n_meshes;
 
-    for (i = 0; i < n; i++) {
-        const uvt__bvh_prim *pr = &bin.prims[i];
-        bvh->off[i] = (uint32_t)n_reals;
-        bvh->global[i] = pr->global;
-        n_reals += face_copy(&scene->meshes[pr->mesh], pr, bvh->verts + n_reals);
-    }
-    bvh->off[n] = (uint32_t)n_reals;
-    if (n_reals < 12 * n) {
-        uvt_real *shrunk = (uvt_real *)realloc(bvh->verts, (n_reals ? n_reals : 1) * sizeof *bvh->verts);
-        if (shrunk) bvh->verts = shrunk;
-    }
-
-    /* Collapse the binary tree into 4-wide nodes: at most one per binary
-     * inner node (each wide node consumes at least one), and one for a root
-     * that is a leaf. */
-    {
-        size_t n_wide_max = bin.n_nodes - bin.n_leaves, b_wide;
-        int depth = 0;
-        if (n_wide_max == 0) n_wide_max = 1;
-        if (!uvt__mul_size(n_wide_max, sizeof *bvh->nodes, &b_wide) ||
-            !(bvh->nodes = (uvt__bvh4_node *)malloc(b_wide))) {
-            uvt__bvh_binary_free(&bin);
-            uvt__bvh_free(bvh);
-            return UVT_ERR_NOMEM;
-        }
-        bvh->n_nodes = 0;
-        collapse(bin.nodes, 0, bvh->nodes, &bvh->n_nodes, 0, &depth);
-        if (bvh->n_nodes < n_wide_max) {
-            uvt__bvh4_node *shrunk =
-                (uvt__bvh4_node *)realloc(bvh->nodes, bvh->n_nodes * sizeof *bvh->nodes);
-            if (shrunk) bvh->nodes = shrunk;
-        }
-        bvh->max_depth = depth;
-    }
+    cx.bin = bin.nodes;
+    cx.prims = bin.prims;
+    cx.scene = scene;
+    cx.bvh = bvh;
+    cx.max_depth = 0;
+    collapse(&cx, 0, 0);
+    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, sizeof *bvh->nodes);
+    bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, sizeof *bvh->tri4);
+    bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, sizeof *bvh->quads);
+    bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, sizeof *bvh->leaves);
+    bvh->max_depth = cx.max_depth;
     bvh->n_leaves = bin.n_leaves;
     bvh->n_prims = n;
     bvh->binary_depth = bin.max_depth;
     bvh->scale = (uvt_real)bin.scale;
     uvt__bvh_binary_free(&bin);
-    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + (n + 1) * sizeof *bvh->off +
-                 n * sizeof *bvh->global + n_reals * sizeof *bvh->verts + b_first;
+    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + bvh->n_tri4 * sizeof *bvh->tri4 +
+                 bvh->n_quads * sizeof *bvh->quads + bvh->n_mixed * sizeof *bvh->leaves + b_first;
     return UVT_OK;
 }
-
 
 void uvt__bvh_free(uvt__bvh *bvh)
 {
     if (!bvh) return;
     free(bvh->nodes);
-    free(bvh->off);
-    free(bvh->global);
-    free(bvh->verts);
+    free(bvh->tri4);
+    free(bvh->quads);
+    free(bvh->leaves);
     free(bvh->first_global);
     memset(bvh, 0, sizeof *bvh);
 }
@@ -269,57 +322,112 @@ const char *uvt_bvh_simd(void)
 
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
 #define UVT__REAL_MIN_NORMAL FLT_MIN
+#define UVT__BOX_FLOAT_RAY 0 /* the ray is float already */
 #else
 #define UVT__REAL_MIN_NORMAL DBL_MIN
+#define UVT__BOX_FLOAT_RAY 1
 #endif
+
+/* The box test's widening: relative 4 FLT_EPSILON, and an absolute 2^-100
+ * (times that) for distances near float's underflow (see box4). */
+#define UVT__BOX_REL (4 * FLT_EPSILON)
+#define UVT__BOX_ABS 0x1p-100f
 
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
-    uvt_real o[3], inv[3];
+    /* The box test's ray, in float: on[k] the origin used against the near
+     * planes, of[k] against the far ones, inv[k] = 1 / d_k (see box4). */
+    float on[3], of[3], inv[3];
     /* nr[k], fr[k]: the rows of a node's b[][] holding the near and the far
      * slab planes of axis k (k for the low planes, 3 + k for the high ones;
      * the high one is near when inv[k] < 0), so no per-box select is needed
      * (pbrt's dirIsNeg, Pharr, Jakob, Humphreys, 4th ed., section 6.1.2). */
     size_t nr[3], fr[3];
     uvt_real slack;
-#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-    __m128 o4[3], inv4[3];
-#elif UVT__BVH_SSE
-    __m128d o2[3], inv2[3];
+#if UVT__BOX_FLOAT_RAY
+    /* False when the ray does not fit the float test's range (box4_real). */
+    bool fast;
+    uvt_real o[3], invr[3];
+#endif
+#if UVT__BVH_SSE
+    __m128 on4[3], of4[3], inv4[3];
 #endif
     uvt__wt_ray wt; /* the watertight test's per-ray half (watertight.h) */
 } ray_pre;
+
+/* The float next to f toward -inf (dir < 0) or +inf (dir > 0), for a
+ * finite or infinite f that is not NaN (nextafterf without the call: the
+ * bit pattern of a float is monotone in its magnitude). */
+static inline float float_step(float f, int dir)
+{
+    uint32_t bits;
+    if (f == 0) return dir > 0 ? 0x1p-149f : -0x1p-149f;
+    if (f == (dir > 0 ? INFINITY : -INFINITY)) return f;
+    memcpy(&bits, &f, sizeof bits);
+    bits = (f > 0) == (dir > 0) ? bits + 1 : bits - 1;
+    memcpy(&f, &bits, sizeof f);
+    return f;
+}
+
+/* x rounded to float toward -inf (down) or +inf (up); in the float
+ * build x is a float and comes back unchanged. */
+static inline float float_down(double x)
+{
+    float f = (float)x;
+    return (double)f > x ? float_step(f, -1) : f;
+}
+
+static inline float float_up(double x)
+{
+    float f = (float)x;
+    return (double)f < x ? float_step(f, 1) : f;
+}
 
 /* The caller (render.c) has checked that the ray is finite with a non-zero
  * direction. */
 static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
 {
-    uvt_real omax, dmax;
+    uvt_real omax, dmax, o[3], d[3], inv[3];
     int k;
     if (!uvt__wt_prepare(ray, &pre->wt)) return false;
-    pre->o[0] = ray.origin.x;
-    pre->o[1] = ray.origin.y;
-    pre->o[2] = ray.origin.z;
-    /* A zero component gives +-inf; the sign of inv (not of d, which may be
-     * -0) picks the near slab plane below. */
-    pre->inv[0] = 1 / ray.dir.x;
-    pre->inv[1] = 1 / ray.dir.y;
-    pre->inv[2] = 1 / ray.dir.z;
+    o[0] = ray.origin.x, o[1] = ray.origin.y, o[2] = ray.origin.z;
+    d[0] = ray.dir.x, d[1] = ray.dir.y, d[2] = ray.dir.z;
+#if UVT__BOX_FLOAT_RAY
+    /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
+     * non-zero one) within [2^-60, 2^60]. */
+    pre->fast = bvh->scale <= 0x1p60;
+#endif
     for (k = 0; k < 3; k++) {
-        pre->nr[k] = (size_t)(pre->inv[k] < 0 ? 3 + k : k);
-        pre->fr[k] = (size_t)(pre->inv[k] < 0 ? k : 3 + k);
-#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-        pre->o4[k] = _mm_set1_ps(pre->o[k]);
+        /* A zero component gives +-inf; the sign of inv (not of d, which
+         * may be -0) picks the near slab plane. */
+        inv[k] = 1 / d[k];
+        pre->nr[k] = (size_t)(inv[k] < 0 ? 3 + k : k);
+        pre->fr[k] = (size_t)(inv[k] < 0 ? k : 3 + k);
+#if UVT__BOX_FLOAT_RAY
+        pre->o[k] = o[k];
+        pre->invr[k] = inv[k];
+        if (!(uvt_abs(o[k]) <= 0x1p60) ||
+            (d[k] != 0 && !(uvt_abs(d[k]) >= 0x1p-60 && uvt_abs(d[k]) <= 0x1p60)))
+            pre->fast = false;
+        /* Against a near plane the origin moves along d (rounded up for
+         * d > 0), against a far plane against d: see box4. */
+        pre->on[k] = inv[k] < 0 ? float_down(o[k]) : float_up(o[k]);
+        pre->of[k] = inv[k] < 0 ? float_up(o[k]) : float_down(o[k]);
+        pre->inv[k] = (float)inv[k];
+#else
+        pre->on[k] = pre->of[k] = o[k];
+        pre->inv[k] = inv[k];
+#endif
+#if UVT__BVH_SSE
+        pre->on4[k] = _mm_set1_ps(pre->on[k]);
+        pre->of4[k] = _mm_set1_ps(pre->of[k]);
         pre->inv4[k] = _mm_set1_ps(pre->inv[k]);
-#elif UVT__BVH_SSE
-        pre->o2[k] = _mm_set1_pd(pre->o[k]);
-        pre->inv2[k] = _mm_set1_pd(pre->inv[k]);
 #endif
     }
-    omax = uvt_abs(ray.origin.x);
-    if (uvt_abs(ray.origin.y) > omax) omax = uvt_abs(ray.origin.y);
-    if (uvt_abs(ray.origin.z) > omax) omax = uvt_abs(ray.origin.z);
-    dmax = uvt_abs(uvt_v3_get(ray.dir, pre->wt.kz)); /* kz: the largest |d| component */
+    omax = uvt_abs(o[0]);
+    if (uvt_abs(o[1]) > omax) omax = uvt_abs(o[1]);
+    if (uvt_abs(o[2]) > omax) omax = uvt_abs(o[2]);
+    dmax = uvt_abs(d[pre->wt.kz]); /* kz: the largest |d| component */
     pre->slack = 1024 * UVT_REAL_EPSILON * ((omax + bvh->scale) / dmax);
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
     /* Underflow. The bound above is relative: it fails where the
@@ -335,104 +443,119 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     return true;
 }
 
-/* Conservative slab test of a node's four child boxes against [t0, t1]:
- * bit j of the result is set when child j is entered, and tn[j] is then its
- * (widened) entry distance. Per child, in uvt_real:
- *     n_k = (near plane_k - o_k) * inv_k,  f_k = (far plane_k - o_k) * inv_k,
+/* Conservative slab test of a node's four child boxes against [t0, t1],
+ * in float in both builds: bit j of the result is set when child j is
+ * entered, and tn[j] is then its (widened) entry distance. Per child:
+ *     n_k = (near plane_k - on_k) * inv_k,  f_k = (far plane_k - of_k) * inv_k,
  *     tn = max(n_x, n_y, n_z, t0),  tf = min(f_x, f_y, f_z, t1),
- *     entered  <=>  tn - |tn| 4 eps <= tf + |tf| 4 eps,
+ *     entered  <=>  tn - (|tn| + 2^-100) 4 eps_f <= tf + (|tf| + 2^-100) 4 eps_f,
  * with the max written `n > tn ? n : tn` (and the min likewise), which keeps
  * tn for a NaN n (0 * inf: a ray in a slab's plane): the NaN slab gives no
- * bound. The distances keep the form (b - o) * (1/d) that the exactness
- * argument at the top of this file bounds. SSE's maxps / minps compute
- * exactly `a > b ? a : b` / `a < b ? a : b` (the second operand when either
- * is NaN), subps / mulps / cvtps2pd round as the scalar operations do, so
- * the SSE and the portable path decide every lane identically. */
-#if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                            uvt_real tn_out[4])
+ * bound.
+ *
+ * Why it never skips a box the ray enters. Take d_k > 0 (d_k < 0 is the
+ * mirror image, 0 below). The near plane's exact distance is
+ * (lo - o) / d_k. In the float build on = o. In the double build o is
+ * rounded up to float (on >= o), so lo - on <= lo - o: the exact
+ * (lo - on) / d_k is at most the true distance; the far origin is rounded
+ * down (of <= o), so (hi - of) / d_k is at least the true far distance.
+ * The float arithmetic then adds three roundings (1 / d_k to float,
+ * the subtraction, the product), a relative error of at most
+ * 3 u + O(u^2) with u = eps_f / 2, and the widening by 4 eps_f = 8 u,
+ * itself rounded twice, moves tn below and tf above their exact values
+ * (the gamma_3 argument of pbrt-v4, Bounds3::IntersectP). A distance that
+ * rounds into float's subnormal range has an absolute error up to 2^-149
+ * instead, which the 2^-100 4 eps_f = 2^-121 term covers. With d_k = 0
+ * (inv = +-inf) a ray inside the slab gets -inf / +inf or NaN (no bound),
+ * one outside it +inf as entry: missed, as it should be. t0 is rounded
+ * down to float, t1 up, so [t0, t1] contains the uvt_real interval.
+ * Overflow: the double build uses this test only when |o_k|, the scene's
+ * scale (so every plane) and every non-zero |d_k| lie within 2^-60 ..
+ * 2^60 (ray_prepare): |plane - o| <= 2^61 (1 + u), |inv_k| <= 2^60, so no
+ * distance overflows. Other rays take box4_real, the same test in double.
+ *
+ * SSE's maxps / minps compute exactly `a > b ? a : b` / `a < b ? a : b`
+ * (the second operand when either is NaN), subps / mulps round as the
+ * scalar operations do, so the SSE and the portable path decide every lane
+ * identically. */
+#if UVT__BVH_SSE
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float t0, float t1,
+                            float tn_out[4])
 {
-    const __m128 sign = _mm_set1_ps(-0.0f), w = _mm_set1_ps(4 * UVT_REAL_EPSILON);
+    const __m128 sign = _mm_set1_ps(-0.0f), w = _mm_set1_ps(UVT__BOX_REL), a = _mm_set1_ps(UVT__BOX_ABS);
     __m128 tn = _mm_set1_ps(t0), tf = _mm_set1_ps(t1);
     /* Written out per axis: GCC kept a loop over k and re-read the row
      * indices each time. */
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[0]]), pre->o4[0]), pre->inv4[0]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[0]]), pre->o4[0]), pre->inv4[0]), tf);
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[1]]), pre->o4[1]), pre->inv4[1]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[1]]), pre->o4[1]), pre->inv4[1]), tf);
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[2]]), pre->o4[2]), pre->inv4[2]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[2]]), pre->o4[2]), pre->inv4[2]), tf);
-    tn = _mm_sub_ps(tn, _mm_mul_ps(_mm_andnot_ps(sign, tn), w));
-    tf = _mm_add_ps(tf, _mm_mul_ps(_mm_andnot_ps(sign, tf), w));
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[0]]), pre->on4[0]), pre->inv4[0]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[0]]), pre->of4[0]), pre->inv4[0]), tf);
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[1]]), pre->on4[1]), pre->inv4[1]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[1]]), pre->of4[1]), pre->inv4[1]), tf);
+    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[2]]), pre->on4[2]), pre->inv4[2]), tn);
+    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[2]]), pre->of4[2]), pre->inv4[2]), tf);
+    tn = _mm_sub_ps(tn, _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, tn), a), w));
+    tf = _mm_add_ps(tf, _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, tf), a), w));
     _mm_storeu_ps(tn_out, tn);
     return (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, tf));
 }
-#elif UVT__BVH_SSE
-/* Two lanes of doubles at a time: the float planes of children 2h, 2h + 1
- * widened exactly to double (cvtps2pd). */
-static inline unsigned box2(const uvt__bvh4_node *nd, const ray_pre *pre, int h, __m128d t0,
-                            __m128d t1, uvt_real tn_out[2])
-{
-    const __m128d sign = _mm_set1_pd(-0.0), w = _mm_set1_pd(4 * UVT_REAL_EPSILON);
-    __m128d tn = t0, tf = t1;
-#define UVT__PLANE(row) (h ? _mm_cvtps_pd(_mm_movehl_ps(_mm_loadu_ps(row), _mm_loadu_ps(row))) \
-                           : _mm_cvtps_pd(_mm_loadu_ps(row)))
-    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[0]]), pre->o2[0]), pre->inv2[0]), tn);
-    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[0]]), pre->o2[0]), pre->inv2[0]), tf);
-    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[1]]), pre->o2[1]), pre->inv2[1]), tn);
-    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[1]]), pre->o2[1]), pre->inv2[1]), tf);
-    tn = _mm_max_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->nr[2]]), pre->o2[2]), pre->inv2[2]), tn);
-    tf = _mm_min_pd(_mm_mul_pd(_mm_sub_pd(UVT__PLANE(nd->b[pre->fr[2]]), pre->o2[2]), pre->inv2[2]), tf);
-#undef UVT__PLANE
-    tn = _mm_sub_pd(tn, _mm_mul_pd(_mm_andnot_pd(sign, tn), w));
-    tf = _mm_add_pd(tf, _mm_mul_pd(_mm_andnot_pd(sign, tf), w));
-    _mm_storeu_pd(tn_out, tn);
-    return (unsigned)_mm_movemask_pd(_mm_cmple_pd(tn, tf));
-}
+#endif
 
-static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                            uvt_real tn_out[4])
+/* The slab test one lane at a time in type T: the portable box4 (float)
+ * and box4_real (double) below. |x| is written x < 0 ? -x : x, which gives
+ * what andps with ~sign gives for every value the sum then uses. */
+#define UVT__BOX4_LOOP(T, ON, OF, INV, ABSW, REL)                                                  \
+    unsigned mask = 0;                                                                             \
+    int j, k;                                                                                      \
+    for (j = 0; j < 4; j++) {                                                                      \
+        T tn = t0, tf = t1;                                                                        \
+        for (k = 0; k < 3; k++) {                                                                  \
+            T a = ((T)nd->b[pre->nr[k]][j] - (ON)[k]) * (INV)[k];                                  \
+            T c = ((T)nd->b[pre->fr[k]][j] - (OF)[k]) * (INV)[k];                                  \
+            tn = a > tn ? a : tn;                                                                  \
+            tf = c < tf ? c : tf;                                                                  \
+        }                                                                                          \
+        tn = tn - ((tn < 0 ? -tn : tn) + (ABSW)) * (REL);                                          \
+        tf = tf + ((tf < 0 ? -tf : tf) + (ABSW)) * (REL);                                          \
+        tn_out[j] = float_down(tn);                                                                \
+        if (tn <= tf) mask |= 1u << j;                                                             \
+    }                                                                                              \
+    return mask
+
+#if !UVT__BVH_SSE
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float t0, float t1,
+                            float tn_out[4])
 {
-    __m128d a = _mm_set1_pd(t0), b = _mm_set1_pd(t1);
-    return box2(nd, pre, 0, a, b, tn_out) | box2(nd, pre, 1, a, b, tn_out + 2) << 2;
+    UVT__BOX4_LOOP(float, pre->on, pre->of, pre->inv, UVT__BOX_ABS, UVT__BOX_REL);
 }
-#else
-static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                            uvt_real tn_out[4])
+#endif
+
+#if UVT__BOX_FLOAT_RAY
+/* The double build's test for a ray outside the float test's range: the
+ * same slab test in double on the float planes (widened exactly), with
+ * the widening 4 DBL_EPSILON (|t| + 2^-1000) (the same argument, all three
+ * roundings in double, 2^-1074 the absolute error below DBL_MIN). The entry
+ * distances are rounded down to float for the stack. Rare (a direction
+ * component below 2^-60, a scene beyond 2^60), so plain C. */
+static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                          float tn_out[4])
 {
-    unsigned mask = 0;
-    int j, k;
-    for (j = 0; j < 4; j++) {
-        uvt_real tn = t0, tf = t1;
-        for (k = 0; k < 3; k++) {
-            uvt_real a = ((uvt_real)nd->b[pre->nr[k]][j] - pre->o[k]) * pre->inv[k];
-            uvt_real c = ((uvt_real)nd->b[pre->fr[k]][j] - pre->o[k]) * pre->inv[k];
-            tn = a > tn ? a : tn;
-            tf = c < tf ? c : tf;
-        }
-        tn = tn - uvt_abs(tn) * (4 * UVT_REAL_EPSILON);
-        tf = tf + uvt_abs(tf) * (4 * UVT_REAL_EPSILON);
-        tn_out[j] = tn;
-        if (tn <= tf) mask |= 1u << j;
-    }
-    return mask;
+    UVT__BOX4_LOOP(double, pre->o, pre->o, pre->invr, 0x1p-1000, 4 * DBL_EPSILON);
 }
 #endif
 
 /* The bilinear-patch test of a quad face (the public function: its
  * per-candidate work is dominated by the quadratic, not by per-ray set-up). */
-static bool quad_face_hit(const uvt_real *p, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+static bool quad_face_hit(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                           uvt_hit *hit)
 {
     uvt_quad q;
     int v;
-    for (v = 0; v < 4; v++) q.p[v] = uvt_v3(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
+    for (v = 0; v < 4; v++) q.p[v] = uvt_v3(qf->p[3 * v], qf->p[3 * v + 1], qf->p[3 * v + 2]);
     return uvt_quad_hit(q, ray, tmin, tmax, hit);
 }
 
 typedef struct stack_entry {
     uint32_t word; /* a child word (bvh.h) */
-    uvt_real tnear;
+    float tnear;   /* its widened entry distance (box4) */
 } stack_entry;
 
 /* The set lanes of each 4-bit mask, in lane order, and their number. */
@@ -445,7 +568,7 @@ static const unsigned char lane_of[16][4] = {
 /* The entered children of a node, nearest first: ord[0 .. count - 1] are
  * the lanes of mask sorted by tn (equal tn: lower lane first; the order
  * only affects speed, never the result). */
-static inline int order_lanes(unsigned mask, const uvt_real tn[4], int ord[4])
+static inline int order_lanes(unsigned mask, const float tn[4], int ord[4])
 {
     int n = lane_n[mask], i, j;
     const unsigned char *l = lane_of[mask];
@@ -464,6 +587,61 @@ static inline int order_lanes(unsigned mask, const uvt_real tn[4], int ord[4])
     return n;
 }
 
+/* The node's entered children (box4, or box4_real for a ray outside the
+ * float test's range). */
+static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                                 float t0f, float t1f, float tn[4])
+{
+#if UVT__BOX_FLOAT_RAY
+    if (!pre->fast) return box4_real(nd, pre, t0, t1, tn);
+#else
+    (void)t0, (void)t1;
+#endif
+    return box4(nd, pre, t0f, t1f, tn);
+}
+
+/* The closest-hit state of a query: the winner so far under the tie rule. */
+typedef struct best_state {
+    uvt_real t;
+    uint32_t global;
+    const uvt__bvh_tri4 *pk; /* the winner's packet and lane, when a triangle */
+    int lane;
+    const uvt__bvh_quad *quad; /* the winner, when a quad */
+    uvt__wt_cand c;            /* the triangle winner's candidate */
+    uvt_hit qhit;              /* the quad winner's record */
+} best_state;
+
+/* The triangles of n packets against the ray, each lane's candidate kept
+ * when it beats the winner (smaller t, then smaller global number). */
+static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, uvt_real tmin,
+                             uvt_real tmax, best_state *b)
+{
+    bool better = false;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        uvt__wt_cand4 c;
+        unsigned m = uvt__wt_test4(&pre->wt, &pk[i], tmin, tmax, &c);
+        while (m) {
+            int l = lane_of[m][0];
+            uint32_t g = pk[i].global[l];
+            m &= m - 1;
+            if (!(c.t[l] < b->t || (c.t[l] == b->t && g < b->global))) continue;
+            b->t = c.t[l];
+            b->global = g;
+            b->pk = &pk[i];
+            b->lane = l;
+            b->quad = NULL;
+            b->c.t = c.t[l];
+            b->c.u = c.u[l];
+            b->c.v = c.v[l];
+            b->c.w = c.w[l];
+            b->c.det = c.det[l];
+            better = true;
+        }
+    }
+    return better;
+}
+
 bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_prim *prim)
@@ -471,23 +649,26 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
     ray_pre pre;
     stack_entry stack[UVT__BVH4_STACK];
     int sp = 0;
-    uint32_t word = 0, best_i = UINT32_MAX; /* word 0: the root node */
+    uint32_t word = 0; /* word 0: the root node */
     uvt_real lo_t;
-    uvt_hit best_hit;           /* the winner's record, when it is a quad */
-    uvt__wt_cand best_c;        /* the winner's candidate, when it is a triangle */
+    float t0f, t1f;
+    best_state b;
 
     (void)scene; /* the faces are copied into the BVH (bvh.h) */
     if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
-    memset(&best_hit, 0, sizeof best_hit);
-    memset(&best_c, 0, sizeof best_c);
+    t0f = float_down(lo_t);
+    t1f = float_up(best_t + pre.slack);
+    memset(&b, 0, sizeof b);
+    b.t = best_t;
+    b.global = best_global;
 
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh4_node *nd = &bvh->nodes[word];
-            uvt_real tn[4];
-            unsigned mask = box4(nd, &pre, lo_t, best_t + pre.slack, tn);
+            float tn[4];
+            unsigned mask = node_test(nd, &pre, lo_t, b.t + pre.slack, t0f, t1f, tn);
             if (mask) {
                 int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
                 /* Farther children wait on the stack, farthest deepest. */
@@ -500,56 +681,53 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
                 continue;
             }
         } else {
-            uint32_t i = word & UVT__BVH4_FIRST_MASK;
-            uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
-            for (; i < end; i++) {
-                const uvt_real *p = bvh->verts + bvh->off[i];
-                uint32_t size = bvh->off[i + 1] - bvh->off[i], g;
-                if (size == 9) {
-                    /* Only t and the edge values per candidate; the full
-                     * record is built once, for the winner, below. */
-                    uvt__wt_cand c;
-                    if (!uvt__wt_test(&pre.wt, p, p + 3, p + 6, tmin, tmax, &c)) continue;
-                    g = bvh->global[i];
-                    if (!(c.t < best_t || (c.t == best_t && g < best_global))) continue;
-                    best_c = c;
-                    best_t = c.t;
-                } else if (size == 12) {
+            bool better;
+            if (!(word & UVT__BVH4_MIXED)) {
+                better = leaf_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
+                                   (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, tmin, tmax, &b);
+            } else {
+                const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
+                uint32_t i;
+                better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, tmin, tmax, &b);
+                for (i = 0; i < lf->n_quads; i++) {
+                    const uvt__bvh_quad *q = &bvh->quads[lf->quad_first + i];
                     uvt_hit h;
-                    if (!quad_face_hit(p, ray, tmin, tmax, &h)) continue;
-                    g = bvh->global[i];
-                    if (!(h.t < best_t || (h.t == best_t && g < best_global))) continue;
-                    best_hit = h;
-                    best_t = h.t;
-                } else {
-                    continue; /* never hit (bvh.h) */
+                    if (!quad_face_hit(q, ray, tmin, tmax, &h)) continue;
+                    if (!(h.t < b.t || (h.t == b.t && q->global < b.global))) continue;
+                    b.t = h.t;
+                    b.global = q->global;
+                    b.quad = q;
+                    b.pk = NULL;
+                    b.qhit = h;
+                    better = true;
                 }
-                best_global = g;
-                best_i = i;
             }
+            if (better) t1f = float_up(b.t + pre.slack);
         }
         /* Pop the next child that can still hold a winner. */
         for (;;) {
             if (sp == 0) goto done;
             sp--;
-            if (stack[sp].tnear <= best_t + pre.slack) break;
+            if (stack[sp].tnear <= t1f) break;
         }
         word = stack[sp].word;
     }
 done:
-    if (best_i == UINT32_MAX) return false;
+    if (!b.pk && !b.quad) return false;
     if (hit) {
-        const uvt_real *p = bvh->verts + bvh->off[best_i];
-        if (bvh->off[best_i + 1] - bvh->off[best_i] == 9) {
+        if (b.pk) {
             /* The record uvt_triangle_hit would have returned for this face:
              * the same candidate and the same normal computation. The normal
              * is non-zero (zero-area faces are never hit, bvh.h). */
+            const uvt__bvh_tri4 *pk = b.pk;
+            const int l = b.lane;
             uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(p[0], p[1], p[2]), uvt_v3(p[3], p[4], p[5]),
-                                       uvt_v3(p[6], p[7], p[8]), &nrm);
-            uvt__wt_record(ray, &best_c, nrm, hit);
+            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
+                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
+                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
+            uvt__wt_record(ray, &b.c, nrm, hit);
         } else {
-            *hit = best_hit;
+            *hit = b.qhit;
         }
     }
     if (prim) {
@@ -558,14 +736,26 @@ done:
         size_t lo = 0, hi = bvh->n_meshes - 1;
         while (lo < hi) {
             size_t mid = lo + (hi - lo + 1) / 2;
-            if (bvh->first_global[mid] <= best_global) lo = mid;
+            if (bvh->first_global[mid] <= b.global) lo = mid;
             else hi = mid - 1;
         }
         prim->mesh = (uint32_t)lo;
-        prim->face = (uint32_t)(best_global - bvh->first_global[lo]);
-        prim->global = best_global;
+        prim->face = (uint32_t)(b.global - bvh->first_global[lo]);
+        prim->global = b.global;
     }
     return true;
+}
+
+/* Any triangle of n packets hit. */
+static inline bool any_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, uvt_real tmin,
+                            uvt_real tmax)
+{
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        uvt__wt_cand4 c;
+        if (uvt__wt_test4(&pre->wt, &pk[i], tmin, tmax, &c)) return true;
+    }
+    return false;
 }
 
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
@@ -576,34 +766,37 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
     int sp = 0;
     uint32_t word = 0;
     uvt_real lo_t, hi_t;
+    float t0f, t1f;
 
     (void)scene;
     if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;
+    t0f = float_down(lo_t);
+    t1f = float_up(hi_t);
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh4_node *nd = &bvh->nodes[word];
-            uvt_real tn[4];
-            unsigned mask = box4(nd, &pre, lo_t, hi_t, tn);
+            float tn[4];
+            unsigned mask = node_test(nd, &pre, lo_t, hi_t, t0f, t1f, tn);
             if (mask) {
                 int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
                 for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[ord[j]];
                 word = nd->child[ord[0]];
                 continue;
             }
-        } else {
+        } else if (!(word & UVT__BVH4_MIXED)) {
             /* Any hit ends the query: no record, no closest-hit order. */
-            uint32_t i = word & UVT__BVH4_FIRST_MASK;
-            uint32_t end = i + (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1;
-            for (; i < end; i++) {
-                const uvt_real *p = bvh->verts + bvh->off[i];
-                uint32_t size = bvh->off[i + 1] - bvh->off[i];
-                uvt__wt_cand c;
-                if (size == 9 && uvt__wt_test(&pre.wt, p, p + 3, p + 6, tmin, tmax, &c)) return true;
-                if (size == 12 && quad_face_hit(p, ray, tmin, tmax, NULL)) return true;
-            }
+            if (any_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
+                         (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, tmin, tmax))
+                return true;
+        } else {
+            const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
+            uint32_t i;
+            if (any_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, tmin, tmax)) return true;
+            for (i = 0; i < lf->n_quads; i++)
+                if (quad_face_hit(&bvh->quads[lf->quad_first + i], ray, tmin, tmax, NULL)) return true;
         }
         if (sp == 0) return false;
         word = stack[--sp];

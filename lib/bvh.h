@@ -84,14 +84,15 @@
 #define UVT__BVH_MAX_LEAF 8
 #endif
 /* The SAH's cost of a traversal step, relative to a triangle test.
- * Measured with the 4-wide tree (callgrind, tests/bench/ray_batch.c, Spot,
- * float build, 12288 rays): cost 1 with leaves of at most 4 needs the
- * fewest instructions (15.2 M) but 74 bytes per face; 2 with leaves of at
- * most 8, 14.6 M and 64.2 bytes; 2.25, 15.3 M and 60.4 bytes; 3, 18.0 M and
- * 56 bytes. 2.25 keeps the float build under 64 bytes per triangle. The
- * constants can be overridden with -D for such experiments. */
+ * Measured with the 4-wide tree and leaf packets of four triangles
+ * (callgrind, tests/bench/ray_batch.c, Spot, float build, 12288 rays):
+ * cost 2.25 needs 15.7 M instructions and 66.7 bytes per face (the
+ * packets of small leaves are partly empty), 3 16.0 M and 61.4 bytes,
+ * 4 16.4 M and 57.9 bytes. 3 keeps the float build under 64 bytes per
+ * triangle. The constants can be overridden with -D for such
+ * experiments. */
 #ifndef UVT__BVH_TRAVERSE_COST
-#define UVT__BVH_TRAVERSE_COST 2.25
+#define UVT__BVH_TRAVERSE_COST 3
 #endif
 /* The cost of a bilinear-patch test in triangle tests, for the SAH. With
  * 1 (every face alike) Spot's quads need 28.7 M instructions for the batch
@@ -125,8 +126,11 @@ typedef struct uvt__bvh_node {
  * holds one plane of all four children, so an SSE register loads it whole.
  * child[j] is the child's word:
  *   bit 31 clear: an inner child, the index of its node in nodes[];
- *   bit 31 set:   a leaf of faces[first .. first + count - 1], with
- *                 first = bits 0..26 and count - 1 = bits 27..30;
+ *   bit 31 set, bit 30 clear: a leaf of triangles only, the packets
+ *                 tri4[first .. first + count - 1], first = bits 0..26,
+ *                 count - 1 = bits 27..29;
+ *   bits 31 and 30 set: any other leaf (quads, or triangles and quads, or
+ *                 no face a ray can hit), described by leaves[bits 0..29];
  * an unused slot has the box low = +inf, high = -inf, which no ray enters,
  * and the word UVT__BVH4_EMPTY (never read). */
 typedef struct uvt__bvh4_node {
@@ -135,11 +139,37 @@ typedef struct uvt__bvh4_node {
 } uvt__bvh4_node;
 
 #define UVT__BVH4_LEAF 0x80000000u
+#define UVT__BVH4_MIXED 0x40000000u
 #define UVT__BVH4_EMPTY 0xFFFFFFFFu
 #define UVT__BVH4_COUNT_SHIFT 27
-#define UVT__BVH4_COUNT_MASK 15u
+#define UVT__BVH4_COUNT_MASK 7u
 #define UVT__BVH4_FIRST_MASK 0x07FFFFFFu
+#define UVT__BVH4_MIXED_MASK 0x3FFFFFFFu
 #define UVT__BVH4_MAX_PRIMS ((size_t)1 << 27) /* faces addressable by a leaf word */
+
+/* Four triangles of one leaf, structure of arrays: p[3 v + k][l] is
+ * coordinate k (x, y, z) of corner v of lane l's triangle, global[l] its
+ * global number (render.h). A leaf of n triangles fills ceil(n / 4)
+ * packets; the unused lanes of its last packet repeat that packet's lane
+ * 0 (the same triangle and number: an equal candidate, which the tie rule
+ * drops). 160 bytes in float, 304 in double. */
+typedef struct uvt__bvh_tri4 {
+    uvt_real p[9][4];
+    uint32_t global[4];
+} uvt__bvh_tri4;
+
+/* A quad face (tested as a bilinear patch): corners p0..p3 as x y z. */
+typedef struct uvt__bvh_quad {
+    uvt_real p[12];
+    uint32_t global;
+} uvt__bvh_quad;
+
+/* A leaf that is not triangles only: n_tri4 packets from tri4[tri4_first],
+ * then n_quads quads from quads[quad_first]. */
+typedef struct uvt__bvh_leaf {
+    uint32_t tri4_first, quad_first;
+    uint16_t n_tri4, n_quads;
+} uvt__bvh_leaf;
 
 /* One BVH primitive: face `face` of mesh `mesh`, global number `global`
  * (spheres first, see render.h). */
@@ -150,18 +180,16 @@ typedef struct uvt__bvh_prim {
 typedef struct uvt__bvh {
     uvt__bvh4_node *nodes; /* nodes[0] is the root */
     size_t n_nodes, n_leaves;
-    /* The faces in leaf order (face i = the i-th of the leaves, left to
-     * right): their corners copied to verts[off[i] .. off[i + 1] - 1] as
-     * x y z of p0, p1, p2 (and p3): 9 uvt_reals for a triangle, 12 for a
-     * quad, 0 for a face no ray can hit (a corner that is not finite, or a
-     * triangle uvt_triangle_hit() rejects whatever the ray: the same test on
-     * the same vertices, made once here), so the size tells the kind. A
-     * leaf's corners are adjacent, read with no mesh -> face -> position
-     * indirection (three dependent loads, each a likely cache miss on a
-     * large mesh). Their global numbers: global[i], read only on a hit. */
-    uint32_t *off;   /* n_prims + 1 entries */
-    uint32_t *global;
-    uvt_real *verts;
+    /* The faces, copied leaf by leaf in the order the collapse meets the
+     * leaves (so a leaf's faces are adjacent, read with no mesh -> face ->
+     * position indirection: three dependent loads, each a likely cache
+     * miss on a large mesh). A face no ray can hit (a corner that is not
+     * finite, or a triangle uvt_triangle_hit() rejects whatever the ray:
+     * the same test on the same vertices, made once here) is left out. */
+    uvt__bvh_tri4 *tri4;
+    uvt__bvh_quad *quads;
+    uvt__bvh_leaf *leaves;
+    size_t n_tri4, n_quads, n_mixed;
     size_t *first_global; /* the renderer's, copied: mesh and face of a global number */
     size_t n_meshes;
     size_t n_prims;
