@@ -909,6 +909,191 @@ static void test_wide(void)
     }
 }
 
+/* Leaf packets (bvh.h: triangles tested four at a time, bvh_simd.h).
+ * k = 1 .. 9 copies of one triangle fill 1 to 3 packets (the SAH cannot
+ * split equal centroids below the leaf size), partly empty packets repeat
+ * lane 0; every copy reports the same t, so the tie rule inside a packet
+ * must give the first copy. Then the same copies mixed with zero-area
+ * triangles and quads (never hit, left out of the packets) and a quad in
+ * the same plane (a mixed leaf), against brute force. */
+static void test_packets(void)
+{
+    uvt_scene s;
+    uvt_mesh m;
+    mesh_buf b;
+    uvt_renderer *r = NULL;
+    uvt_scene_hit h;
+    int k, i, variant;
+    char name[64];
+    for (variant = 0; variant < 2; variant++)
+        for (k = 1; k <= 9; k++) {
+            tally ta;
+            long wrong = 0;
+            int first_real = -1;
+            empty_scene(&s);
+            mb_init(&b, 4 * (size_t)k + 16, 2 * (size_t)k + 8);
+            for (i = 0; i < k; i++) {
+                int a;
+                if (variant == 1 && i % 2 == 0) {
+                    /* Before each other copy: a zero-area triangle (never
+                     * hit, left out of the packets) and (i = 0, 2) a quad
+                     * collapsed to a point. */
+                    a = mb_vertex(&b, uvt_v3(0, 0, -2));
+                    mb_vertex(&b, uvt_v3(1, 1, -2));
+                    mb_vertex(&b, uvt_v3(2, 2, -2));
+                    mb_face(&b, 3, a, a + 1, a + 2, 0);
+                    if (i < 4) mb_face(&b, 4, a, a, a, a);
+                }
+                if (first_real < 0) first_real = (int)b.nf;
+                a = mb_vertex(&b, uvt_v3(-1, -1, -2));
+                mb_vertex(&b, uvt_v3(1, -1, -2));
+                mb_vertex(&b, uvt_v3(0, 1, -2));
+                mb_face(&b, 3, a, a + 1, a + 2, 0);
+            }
+            if (variant == 1) {
+                int a = mb_vertex(&b, uvt_v3(-1, -1, -2));
+                mb_vertex(&b, uvt_v3(1, -1, -2));
+                mb_vertex(&b, uvt_v3(1, 1, -2));
+                mb_vertex(&b, uvt_v3(-1, 1, -2));
+                mb_face(&b, 4, a, a + 1, a + 2, a + 3);
+            }
+            m = mb_mesh(&b);
+            s.meshes = &m;
+            s.n_meshes = 1;
+            CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+            snprintf(name, sizeof name, "packets: %d copies%s", k, variant ? " + bad faces + quad" : "");
+            memset(&ta, 0, sizeof ta);
+            for (i = 0; i < 1500; i++) {
+                uvt_vec3 o = rnd_point(-3, 3),
+                         to = uvt_v3((uvt_real)rnd_in(-1.2, 1.2), (uvt_real)rnd_in(-1.2, 1.2), -2);
+                uvt_ray ray = uvt_ray_make(o, uvt_v3_sub(to, o));
+                ref_hit ref;
+                check_ray(r, &s, ray, 0, UVT_REAL_MAX, &ta);
+                /* Only triangles: the first real copy wins every tie. */
+                if (variant == 0 && uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &h) &&
+                    h.primitive != (size_t)first_real)
+                    wrong++;
+                (void)ref;
+            }
+            CHECK_INT(wrong, 0);
+            CHECK(ta.hits > 100);
+            report(name, &ta);
+            run_rays(name, r, &s, 3, 500, 1500, 300);
+            uvt_renderer_free(r);
+            mesh_release(&m);
+        }
+}
+
+/* The box test runs in float in both builds (bvh.c, box4): in the double
+ * build the origin is rounded to float, up against a near plane and down
+ * against a far one. Axis-aligned triangles make flat boxes (near = far
+ * on one axis, so a rounding the wrong way would lose the box), with
+ * corners on float values; the rays hit points within an ulp of a box's
+ * edge from origins that are not floats (double), including a vertex
+ * itself. Then (double) rays whose direction has a component below 2^-60
+ * or every component above 2^60, which take the double slab test. */
+static void test_float_boxes(void)
+{
+    uvt_scene s;
+    uvt_mesh m;
+    mesh_buf b;
+    uvt_renderer *r = NULL;
+    tally ta;
+    int i, axis, near_edge = 0;
+    empty_scene(&s);
+    mb_init(&b, 64, 32);
+    /* On each axis, four unit right triangles in the planes c = 1, 2, 3, 4
+     * (c the axis' coordinate), offset so their boxes are disjoint. */
+    for (axis = 0; axis < 3; axis++)
+        for (i = 0; i < 4; i++) {
+            uvt_real q[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+            int a = 0, v;
+            for (v = 0; v < 3; v++) {
+                uvt_real c[3];
+                c[axis] = (uvt_real)(1 + i);
+                c[(axis + 1) % 3] = q[v][0] + (uvt_real)(2 * i);
+                c[(axis + 2) % 3] = q[v][1] - (uvt_real)(2 * axis);
+                if (v == 0) a = mb_vertex(&b, uvt_v3(c[0], c[1], c[2]));
+                else mb_vertex(&b, uvt_v3(c[0], c[1], c[2]));
+            }
+            mb_face(&b, 3, a, a + 1, a + 2, 0);
+        }
+    m = mb_mesh(&b);
+    s.meshes = &m;
+    s.n_meshes = 1;
+    CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+    print_stats("float boxes", r);
+    memset(&ta, 0, sizeof ta);
+    for (i = 0; i < 40000; i++) {
+        const uvt_face *f = &m.faces[rng_next() % m.n_faces];
+        uvt_vec3 p0 = pos(&m, f, 0), p1 = pos(&m, f, 1), p2 = pos(&m, f, 2), target, o, d;
+        /* A point on the edge p0 p1 or p0 p2 (a side of the face's box) or
+         * within 2^-40 of it toward the centroid: within a float ulp of
+         * the box's boundary; a quarter exactly on it, some at a vertex. */
+        double w = (i % 4 == 0) ? 0 : rnd() * 0x1p-40, a = (i % 8 == 1) ? 1 : rnd();
+        uvt_vec3 q = i % 2 ? p1 : p2, ctr = uvt_v3_scale(uvt_v3_add(uvt_v3_add(p0, p1), p2), (uvt_real)(1.0 / 3));
+        uvt_vec3 e = uvt_v3_add(uvt_v3_scale(p0, (uvt_real)a), uvt_v3_scale(q, (uvt_real)(1 - a)));
+        ref_hit ref;
+        target = uvt_v3_add(uvt_v3_scale(e, (uvt_real)(1 - w)), uvt_v3_scale(ctr, (uvt_real)w));
+        d = uvt_v3((uvt_real)rnd_in(-1, 1), (uvt_real)rnd_in(-1, 1), (uvt_real)rnd_in(-1, 1));
+        o = uvt_v3_sub(target, uvt_v3_scale(d, (uvt_real)rnd_in(0.3, 3)));
+        check_ray(r, &s, uvt_ray_make(o, d), 0, UVT_REAL_MAX, &ta);
+        if (brute(&s, uvt_ray_make(o, d), 0, UVT_REAL_MAX, &ref)) {
+            /* Count hits within a float ulp of the winner's box. */
+            const uvt_face *g = &m.faces[ref.primitive];
+            uvt_vec3 hp = ref.hit.point, lo = pos(&m, g, 0), hi = lo;
+            int v;
+            for (v = 1; v < 3; v++) {
+                uvt_vec3 c = pos(&m, g, v);
+                lo = uvt_v3(c.x < lo.x ? c.x : lo.x, c.y < lo.y ? c.y : lo.y, c.z < lo.z ? c.z : lo.z);
+                hi = uvt_v3(c.x > hi.x ? c.x : hi.x, c.y > hi.y ? c.y : hi.y, c.z > hi.z ? c.z : hi.z);
+            }
+            {
+                /* The distance to the nearest in-plane box side (the flat
+                 * axis is at distance 0 always). */
+                int fa = lo.x == hi.x ? 0 : lo.y == hi.y ? 1 : 2, k2;
+                double best = 1e300;
+                for (k2 = 0; k2 < 3; k2++) {
+                    double hv = k2 == 0 ? (double)hp.x : k2 == 1 ? (double)hp.y : (double)hp.z;
+                    double l2 = k2 == 0 ? (double)lo.x : k2 == 1 ? (double)lo.y : (double)lo.z;
+                    double h2 = k2 == 0 ? (double)hi.x : k2 == 1 ? (double)hi.y : (double)hi.z;
+                    if (k2 == fa) continue;
+                    if (fabs(hv - l2) < best) best = fabs(hv - l2);
+                    if (fabs(hv - h2) < best) best = fabs(hv - h2);
+                }
+                if (best <= 8 * FLT_EPSILON) near_edge++;
+            }
+        }
+    }
+    report("float boxes: hits at box edges", &ta);
+    printf("    hits within 8 float ulps of the winner's box boundary: %d\n", near_edge);
+    CHECK(near_edge > 10000);
+#if !(defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT)
+    memset(&ta, 0, sizeof ta);
+    for (i = 0; i < 6000; i++) {
+        const uvt_face *f = &m.faces[rng_next() % m.n_faces];
+        uvt_vec3 target = face_point(&m, f, i % 3), d, o;
+        int k = (int)(rng_next() % 3);
+        d = uvt_v3((uvt_real)rnd_in(-1, 1), (uvt_real)rnd_in(-1, 1), (uvt_real)rnd_in(-1, 1));
+        o = uvt_v3_sub(target, d);
+        if (i % 2) {
+            /* One component below 2^-60 (not zero). */
+            if (k == 0) d.x = (d.x < 0 ? -1 : 1) * 0x1p-70;
+            else if (k == 1) d.y = (d.y < 0 ? -1 : 1) * 0x1p-70;
+            else d.z = (d.z < 0 ? -1 : 1) * 0x1p-70;
+            o = uvt_v3_sub(target, d);
+        } else {
+            d = uvt_v3_scale(d, 0x1p70); /* every component beyond 2^60 */
+        }
+        check_ray(r, &s, uvt_ray_make(o, d), 0, UVT_REAL_MAX, &ta);
+    }
+    report("float boxes: double slab fallback", &ta);
+    CHECK(ta.hits > 1000);
+#endif
+    uvt_renderer_free(r);
+    mesh_release(&m);
+}
+
 int main(void)
 {
     printf("uvt_real = %s\n", UVT_REAL_NAME);
@@ -918,5 +1103,7 @@ int main(void)
     test_generated();
     test_spot();
     test_wide();
+    test_packets();
+    test_float_boxes();
     return check_done();
 }
