@@ -352,7 +352,7 @@ typedef struct ray_pre {
 #if UVT__BVH_SSE
     __m128 on4[3], of4[3], inv4[3];
 #endif
-    uvt__wt_ray wt; /* the watertight test's per-ray half (watertight.h) */
+    uvt__wt_ray4 wt; /* the triangle tests' per-ray half (watertight.h, bvh_simd.h) */
 } ray_pre;
 
 /* The float next to f toward -inf (dir < 0) or +inf (dir > 0), for a
@@ -385,11 +385,12 @@ static inline float float_up(double x)
 
 /* The caller (render.c) has checked that the ray is finite with a non-zero
  * direction. */
-static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
+static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_real tmax, ray_pre *pre)
 {
     uvt_real omax, dmax, o[3], d[3], inv[3];
     int k;
-    if (!uvt__wt_prepare(ray, &pre->wt)) return false;
+    if (!uvt__wt_prepare(ray, &pre->wt.wt)) return false;
+    uvt__wt_ray4_set(&pre->wt, tmin, tmax);
     o[0] = ray.origin.x, o[1] = ray.origin.y, o[2] = ray.origin.z;
     d[0] = ray.dir.x, d[1] = ray.dir.y, d[2] = ray.dir.z;
 #if UVT__BOX_FLOAT_RAY
@@ -427,7 +428,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, ray_pre *pre)
     omax = uvt_abs(o[0]);
     if (uvt_abs(o[1]) > omax) omax = uvt_abs(o[1]);
     if (uvt_abs(o[2]) > omax) omax = uvt_abs(o[2]);
-    dmax = uvt_abs(d[pre->wt.kz]); /* kz: the largest |d| component */
+    dmax = uvt_abs(d[pre->wt.wt.kz]); /* kz: the largest |d| component */
     pre->slack = 1024 * UVT_REAL_EPSILON * ((omax + bvh->scale) / dmax);
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
     /* Underflow. The bound above is relative: it fails where the
@@ -613,14 +614,13 @@ typedef struct best_state {
 
 /* The triangles of n packets against the ray, each lane's candidate kept
  * when it beats the winner (smaller t, then smaller global number). */
-static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, uvt_real tmin,
-                             uvt_real tmax, best_state *b)
+static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, best_state *b)
 {
     bool better = false;
     uint32_t i;
     for (i = 0; i < n; i++) {
         uvt__wt_cand4 c;
-        unsigned m = uvt__wt_test4(&pre->wt, &pk[i], tmin, tmax, &c);
+        unsigned m = uvt__wt_test4(&pre->wt, &pk[i], &c);
         while (m) {
             int l = lane_of[m][0];
             uint32_t g = pk[i].global[l];
@@ -655,14 +655,18 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
     best_state b;
 
     (void)scene; /* the faces are copied into the BVH (bvh.h) */
-    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, &pre)) return false;
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     t0f = float_down(lo_t);
     t1f = float_up(best_t + pre.slack);
-    memset(&b, 0, sizeof b);
     b.t = best_t;
     b.global = best_global;
+    b.pk = NULL;
+    b.quad = NULL;
+    b.lane = 0;
+    memset(&b.c, 0, sizeof b.c);
+    memset(&b.qhit, 0, sizeof b.qhit);
 
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {
@@ -684,11 +688,11 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
             bool better;
             if (!(word & UVT__BVH4_MIXED)) {
                 better = leaf_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
-                                   (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, tmin, tmax, &b);
+                                   (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, &b);
             } else {
                 const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
                 uint32_t i;
-                better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, tmin, tmax, &b);
+                better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, &b);
                 for (i = 0; i < lf->n_quads; i++) {
                     const uvt__bvh_quad *q = &bvh->quads[lf->quad_first + i];
                     uvt_hit h;
@@ -747,13 +751,12 @@ done:
 }
 
 /* Any triangle of n packets hit. */
-static inline bool any_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, uvt_real tmin,
-                            uvt_real tmax)
+static inline bool any_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n)
 {
     uint32_t i;
     for (i = 0; i < n; i++) {
         uvt__wt_cand4 c;
-        if (uvt__wt_test4(&pre->wt, &pk[i], tmin, tmax, &c)) return true;
+        if (uvt__wt_test4(&pre->wt, &pk[i], &c)) return true;
     }
     return false;
 }
@@ -769,7 +772,7 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
     float t0f, t1f;
 
     (void)scene;
-    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, &pre)) return false;
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;
@@ -781,20 +784,23 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
             float tn[4];
             unsigned mask = node_test(nd, &pre, lo_t, hi_t, t0f, t1f, tn);
             if (mask) {
-                int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
-                for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[ord[j]];
-                word = nd->child[ord[0]];
+                /* Any order finds an occluder: children in lane order, no
+                 * sorting. */
+                const unsigned char *l = lane_of[mask];
+                int n = lane_n[mask], j;
+                for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[l[j]];
+                word = nd->child[l[0]];
                 continue;
             }
         } else if (!(word & UVT__BVH4_MIXED)) {
             /* Any hit ends the query: no record, no closest-hit order. */
             if (any_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
-                         (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, tmin, tmax))
+                         (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1))
                 return true;
         } else {
             const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
             uint32_t i;
-            if (any_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, tmin, tmax)) return true;
+            if (any_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4)) return true;
             for (i = 0; i < lf->n_quads; i++)
                 if (quad_face_hit(&bvh->quads[lf->quad_first + i], ray, tmin, tmax, NULL)) return true;
         }

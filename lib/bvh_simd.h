@@ -115,17 +115,41 @@ static inline unsigned uvt__v4_mask(uvt__v4 x)
 #define UVT__V4_VECTOR 0
 #endif
 
+/* The per-ray constants of the packet test: the watertight test's (steps
+ * 1 and 2, watertight.h) and the interval (tmin, tmax), and in the vector
+ * paths the same values broadcast to four lanes, once per ray. */
+typedef struct uvt__wt_ray4 {
+    uvt__wt_ray wt;
+    uvt_real t0, t1;
+#if UVT__V4_VECTOR
+    uvt__v4 ox, oy, oz, sx, sy, sz, tmin, tmax;
+#endif
+} uvt__wt_ray4;
+
+static inline void uvt__wt_ray4_set(uvt__wt_ray4 *r, uvt_real tmin, uvt_real tmax)
+{
+    r->t0 = tmin;
+    r->t1 = tmax;
+#if UVT__V4_VECTOR
+    r->ox = uvt__v4_set1(r->wt.o[r->wt.kx]);
+    r->oy = uvt__v4_set1(r->wt.o[r->wt.ky]);
+    r->oz = uvt__v4_set1(r->wt.o[r->wt.kz]);
+    r->sx = uvt__v4_set1(r->wt.sx);
+    r->sy = uvt__v4_set1(r->wt.sy);
+    r->sz = uvt__v4_set1(r->wt.sz);
+    r->tmin = uvt__v4_set1(tmin);
+    r->tmax = uvt__v4_set1(tmax);
+#endif
+}
+
 #if UVT__V4_VECTOR
 /* Steps 3 to 7 of uvt__wt_test for the four lanes of pk (see above):
- * bit l of the result is set when lane l is hit with tmin < t < tmax, and
+ * bit l of the result is set when lane l is hit with t0 < t < t1, and
  * then c->t[l], u, v, w, det are what uvt__wt_test returns for it. */
-static inline unsigned uvt__wt_test4(const uvt__wt_ray *pre, const uvt__bvh_tri4 *pk, uvt_real tmin,
-                                     uvt_real tmax, uvt__wt_cand4 *c)
+static inline unsigned uvt__wt_test4(const uvt__wt_ray4 *pre, const uvt__bvh_tri4 *pk, uvt__wt_cand4 *c)
 {
-    const int kx = pre->kx, ky = pre->ky, kz = pre->kz;
-    const uvt__v4 ox = uvt__v4_set1(pre->o[kx]), oy = uvt__v4_set1(pre->o[ky]),
-                  oz = uvt__v4_set1(pre->o[kz]), sx = uvt__v4_set1(pre->sx),
-                  sy = uvt__v4_set1(pre->sy), sz = uvt__v4_set1(pre->sz),
+    const int kx = pre->wt.kx, ky = pre->wt.ky, kz = pre->wt.kz;
+    const uvt__v4 ox = pre->ox, oy = pre->oy, oz = pre->oz, sx = pre->sx, sy = pre->sy, sz = pre->sz,
                   zero = uvt__v4_set1(0), sign = uvt__v4_set1(-(uvt_real)0);
     uvt__v4 az, bz, cz, ax, ay, bx, by, cx, cy, u, v, w, det, tt, absdet, t, bad, dsign;
     unsigned m;
@@ -184,7 +208,7 @@ static inline unsigned uvt__wt_test4(const uvt__wt_ray *pre, const uvt__bvh_tri4
     tt = uvt__v4_xor(tt, dsign);
     absdet = uvt__v4_xor(det, dsign);
     {
-        const uvt__v4 lo = uvt__v4_set1(tmin), hi = uvt__v4_set1(tmax);
+        const uvt__v4 lo = pre->tmin, hi = pre->tmax;
         uvt__v4 ok = uvt__v4_and(uvt__v4_lt(uvt__v4_mul(lo, absdet), tt), uvt__v4_lt(tt, uvt__v4_mul(hi, absdet)));
         ok = uvt__v4_andnot(bad, ok);
         if (!uvt__v4_mask(ok)) return 0;
@@ -203,8 +227,7 @@ static inline unsigned uvt__wt_test4(const uvt__wt_ray *pre, const uvt__bvh_tri4
 }
 #else
 /* Portable: the scalar test on each lane's corners. */
-static inline unsigned uvt__wt_test4(const uvt__wt_ray *pre, const uvt__bvh_tri4 *pk, uvt_real tmin,
-                                     uvt_real tmax, uvt__wt_cand4 *c)
+static inline unsigned uvt__wt_test4(const uvt__wt_ray4 *pre, const uvt__bvh_tri4 *pk, uvt__wt_cand4 *c)
 {
     unsigned m = 0;
     int l, r;
@@ -212,7 +235,7 @@ static inline unsigned uvt__wt_test4(const uvt__wt_ray *pre, const uvt__bvh_tri4
         uvt_real p[9];
         uvt__wt_cand cl;
         for (r = 0; r < 9; r++) p[r] = pk->p[r][l];
-        if (!uvt__wt_test(pre, p, p + 3, p + 6, tmin, tmax, &cl)) continue;
+        if (!uvt__wt_test(&pre->wt, p, p + 3, p + 6, pre->t0, pre->t1, &cl)) continue;
         c->t[l] = cl.t;
         c->u[l] = cl.u;
         c->v[l] = cl.v;
