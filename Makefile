@@ -326,6 +326,15 @@ check-make:
 
 # The source tree's layout: one header per step of the pipeline, no
 # duplicated rules, citations that resolve (tests/layout/*.check).
+# The BVH's SSE2 and portable paths must give the same bits (lib/bvh.h):
+# test_bvh's digest of hit records, compared between the two builds.
+check-simd:
+	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=auto $(BUILD)/$(REAL)/tests/test_bvh
+	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=portable $(BUILD)/$(REAL)-portable/tests/test_bvh
+	@a=$$($(BUILD)/$(REAL)/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
+	 b=$$($(BUILD)/$(REAL)-portable/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
+	 echo "== BVH hits, uvt_real = $(REAL): sse2 $$a, portable $$b"; test -n "$$a" && test "$$a" = "$$b"
+
 check-layout:
 	@echo "== the layout: headers per pipeline step, citations, names"
 	@tests/layout/run.sh | tee -a build/results.txt
@@ -353,6 +362,7 @@ help:
 	@echo "make check-headers  each public header compiles alone, as C99 and as C++"
 	@echo "make check-make   the Makefile: required flags after the user's, this list complete"
 	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
+	@echo "make check-simd   the BVH's SSE2 and portable paths give the same hit bits (test_bvh digests)"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
 	@echo "make test-tsan    the renderer under ThreadSanitizer"
 	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"
@@ -402,7 +412,7 @@ deps:
 # one of the test programs it names must fail. Not part of `make test`.
 # MUTANTS="a b" runs only those.
 MUTANTS ?=
-.PHONY: mutate
+.PHONY: mutate check-simd
 mutate:
 	@tests/mutation/run.sh $(MUTANTS)
 

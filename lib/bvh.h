@@ -12,34 +12,42 @@
  *     child is at `offset`. Used only during the build.
  *  2. Collapsed into 4-wide nodes (uvt__bvh4_node, bvh.c: collapse): a wide
  *     node takes a binary node's two children and opens the inner child of
- *     largest surface area until it has four. Leaves stay as they were.
- * The faces' corners are then copied in leaf order (the `verts` stream
- * below), so a leaf's faces are adjacent in memory.
+ *     largest surface area until it has four. Leaves keep their faces. As
+ *     the collapse meets each leaf, its faces' corners are copied: the
+ *     triangles as packets of four (uvt__bvh_tri4, structure of arrays),
+ *     the quads one by one (uvt__bvh_quad), so a leaf's faces are adjacent
+ *     in memory and nearby leaves are near each other.
  *
- * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries), the
- * four child boxes of a node tested at once (SSE2, or the portable loop
- * that decides the same), the entered children visited nearest first, the
- * others pushed with their entry distance and skipped on pop when that is
- * beyond the best hit (plus the slack of bvh.c). The watertight test's
- * per-ray constants are computed once per ray (watertight.h), the slab test
- * is conservative (bvh.c) so a box holding a winner is never missed, and
- * the tie rule of render.h (smaller t, then smaller global number) picks
- * the winner, so the result equals brute force bit for bit, whatever the
- * visiting order.
+ * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries of 8
+ * bytes), the four child boxes of a node tested at once in float in both
+ * builds (SSE2, or the portable loop that decides the same; the double
+ * build rounds the ray's origin to float up or down per plane so the test
+ * stays conservative, bvh.c: box4), the entered children visited nearest
+ * first, the others pushed with their entry distance and skipped on pop
+ * when that is beyond the best hit (plus the slack of bvh.c); occlusion
+ * queries push them unsorted and stop at the first hit. A leaf's triangle
+ * packets are tested four triangles at a time with the operations of the
+ * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
+ * per-ray constants are computed once per ray, the slab test is
+ * conservative so a box holding a winner is never missed, and the tie rule
+ * of render.h (smaller t, then smaller global number) picks the winner, so
+ * the result equals brute force bit for bit, whatever the visiting order.
  *
- * Worked example: one node and one traversal step. A node (112 bytes):
+ * Worked example: one node, one traversal step, one leaf packet. A node
+ * (112 bytes):
  *     bytes   0..15  b[0] low x of children 0..3    {0, 2, 0, +inf}
  *            16..31  b[1] low y                     {0, 0, 2, +inf}
  *            32..47  b[2] low z                     {0, 0, 0, +inf}
  *            48..63  b[3] high x                    {1, 3, 1, -inf}
  *            64..79  b[4] high y                    {1, 1, 3, -inf}
  *            80..95  b[5] high z                    {1, 1, 1, -inf}
- *            96..111 child[0..3]  {5, 0x90000028, 9, 0xFFFFFFFF}
+ *            96..111 child[0..3]  {5, 0x88000028, 9, 0xFFFFFFFF}
  * i.e. child 0 is node 5 with box [0,1]x[0,1]x[0,1]; child 1 the leaf of
- * faces 40, 41, 42 (0x80000000 | (3 - 1) << 27 | 40) in [2,3]x[0,1]x[0,1];
- * child 2 node 9 in [0,1]x[2,3]x[0,1]; slot 3 unused. The ray o = (-1, 0.5,
- * 0.5), d = (1, 0, 0) has 1/d = (1, +inf, +inf), so the near planes are the
- * low rows b[0..2] and the far ones b[3..5]. Per lane:
+ * the triangle packets 40 and 41 (0x80000000 | (2 - 1) << 27 | 40) in
+ * [2,3]x[0,1]x[0,1]; child 2 node 9 in [0,1]x[2,3]x[0,1]; slot 3 unused.
+ * The ray o = (-1, 0.5, 0.5), d = (1, 0, 0) has 1/d = (1, +inf, +inf), so
+ * the near planes are the low rows b[0..2] and the far ones b[3..5]. Per
+ * lane:
  *     x: near (b[0] - -1) * 1 = {1, 3, 1, +inf}, far {2, 4, 2, -inf}
  *     y: near (b[1] - 0.5) * inf = {-inf, -inf, +inf, +inf},
  *        far (b[4] - 0.5) * inf = {+inf, +inf, +inf, -inf}
@@ -49,16 +57,29 @@
  * {2, 4, 2, -inf}: children 0 and 1 are entered (mask 0b0011), child 2 is
  * missed (y: the ray's 0.5 is below its slab [2, 3]), slot 3 never enters.
  * Nearest first: node 5 is visited next and the leaf is pushed with entry
- * distance 3 (less 4 ulps). If node 5's faces give a hit at t = 1.5, the
- * leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ * distance 3 (less 4 float ulps). If node 5's faces give a hit at t = 1.5,
+ * the leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ * (In the double build an origin x of 0.1 is used as 0.100000001490116
+ * against the near planes and 0.0999999940395355 against the far ones: the
+ * floats just above and below, as d_x > 0.)
  *
- * Memory (uvt_bvh_stats.bytes counts all of it): per face off[] and
- * global[] (8 bytes) and its corners (triangle 9, quad 12 uvt_reals: 36 /
- * 48 bytes in float, 72 / 96 in double); per wide node 112 bytes, about one
- * per 7 triangles with leaves of up to 8 (Spot: 859 nodes for 5856
- * triangles, 16 bytes per face). Spot's triangles: 60.4 bytes per face in
- * float, 96.4 in double; its quads (tested as bilinear patches, so the SAH
- * keeps their leaves small): 112 and 160.
+ * A leaf packet (uvt__bvh_tri4, float: 160 bytes; double: 304): row r =
+ * 3 v + k at bytes 16 r .. 16 r + 15 (32 r in double) holds coordinate k
+ * of corner v of lanes 0..3, then global[0..3] at bytes 144..159 (288..303).
+ * Packet 41 above with the triangles 17, 18, 19 of the mesh holds lanes
+ * {17, 18, 19, 17}: the fourth lane repeats lane 0. One packet test gives
+ * a hit mask, say 0b1011 with t = {2.5, 2.75, -, 2.5} (lane 3 is lane 0
+ * again); the lanes are taken in order under the tie rule: t = 2.5 for 17,
+ * 2.75 does not beat it, lane 3's 2.5 with number 17 does not either.
+ *
+ * Memory (uvt_bvh_stats.bytes counts all of it): per wide node 112 bytes,
+ * about one per 9 triangles with UVT__BVH_TRAVERSE_COST 3 (Spot: 644 nodes
+ * for 5856 triangles, 12 bytes per face); per triangle packet 160 / 304
+ * bytes, 40 / 76 per triangle when full (Spot's are 82 % full: 1796
+ * packets); per quad 52 / 104 bytes and per leaf holding quads a 12-byte
+ * record. Spot's triangles: 61.4 bytes per face in float, 105.6 in double;
+ * the generated 1e5-triangle mesh 61.2 and 105.2; Spot's quads (tested as
+ * bilinear patches, so the SAH keeps their leaves small): 118.8 and 170.8.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -67,10 +88,12 @@
 
 #include "uvtrace/render.h"
 
-/* The box-test path, chosen at build time: SSE2 (part of every x86-64, so
- * no -march flag) unless UVT_SIMD_PORTABLE is defined (`make
- * SIMD=portable`) or the target has no SSE2; then plain C99. Both decide
- * every box identically (bvh.c, box4), so they give the same hits. */
+/* The path of the box and triangle-packet tests, chosen at build time:
+ * SSE2 (part of every x86-64, so no -march flag and no run-time check;
+ * double packets take two __m128d) unless UVT_SIMD_PORTABLE is defined
+ * (`make SIMD=portable`) or the target has no SSE2; then plain C99. Both
+ * decide every box identically (bvh.c, box4) and compute the same bits in
+ * every packet lane (bvh_simd.h), so they give the same hits. */
 #if !defined(UVT_SIMD_PORTABLE) && (defined(__SSE2__) || defined(_M_X64))
 #define UVT__BVH_SSE 1
 #include <emmintrin.h>

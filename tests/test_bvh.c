@@ -1094,6 +1094,58 @@ static void test_float_boxes(void)
     mesh_release(&m);
 }
 
+/* A digest of every hit record and occlusion answer for a fixed set of
+ * rays (its own generator, so it does not depend on the tests before it)
+ * over a mixed mesh of triangles and quads: `make check-simd` compares the
+ * line between the SSE2 and the portable build, which must give the same
+ * bits. FNV-1a over the bytes of each answer. */
+static void test_digest(void)
+{
+    uvt_scene s;
+    uvt_mesh m;
+    uvt_renderer *r = NULL;
+    uint64_t h = 0xcbf29ce484222325u, g = 0x9e3779b97f4a7c15u;
+    long i, hits = 0;
+    empty_scene(&s);
+    m = make_mixed(24);
+    s.meshes = &m;
+    s.n_meshes = 1;
+    CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+    for (i = 0; i < 20000; i++) {
+        double c[6];
+        int k;
+        uvt_scene_hit sh;
+        uvt_ray ray;
+        unsigned char rec[1 + sizeof(size_t) + 10 * sizeof(uvt_real)];
+        uvt_real v[10];
+        size_t n = 0, j;
+        for (k = 0; k < 6; k++) {
+            g = g * 6364136223846793005u + 1442695040888963407u;
+            c[k] = (double)(g >> 11) * (1.0 / 9007199254740992.0) * 6 - 3;
+        }
+        ray = uvt_ray_make(uvt_v3((uvt_real)c[0], (uvt_real)c[1], (uvt_real)c[2]),
+                           uvt_v3((uvt_real)(c[3] - c[0]), (uvt_real)(c[4] - c[1]), (uvt_real)(c[5] - c[2])));
+        memset(rec, 0, sizeof rec);
+        memset(&sh, 0, sizeof sh);
+        rec[n++] = (unsigned char)(uvt_renderer_intersect(r, ray, 0, UVT_REAL_MAX, &sh) |
+                                   uvt_renderer_occluded(r, ray, 0, UVT_REAL_MAX) << 1);
+        hits += rec[0] & 1;
+        memcpy(rec + n, &sh.primitive, sizeof(size_t));
+        n += sizeof(size_t);
+        v[0] = sh.hit.t, v[1] = sh.hit.point.x, v[2] = sh.hit.point.y, v[3] = sh.hit.point.z;
+        v[4] = sh.hit.normal.x, v[5] = sh.hit.normal.y, v[6] = sh.hit.normal.z;
+        v[7] = sh.hit.coords.x, v[8] = sh.hit.coords.y, v[9] = sh.hit.coords.z;
+        memcpy(rec + n, v, sizeof v);
+        n += sizeof v;
+        for (j = 0; j < n; j++) h = (h ^ rec[j]) * 0x100000001b3u;
+    }
+    printf("hits digest (%s, %s): %016llx over %ld hits\n", UVT_REAL_NAME, uvt_bvh_simd(), (unsigned long long)h,
+           hits);
+    CHECK(hits > 1000);
+    uvt_renderer_free(r);
+    mesh_release(&m);
+}
+
 int main(void)
 {
     printf("uvt_real = %s\n", UVT_REAL_NAME);
@@ -1105,5 +1157,6 @@ int main(void)
     test_wide();
     test_packets();
     test_float_boxes();
+    test_digest();
     return check_done();
 }

@@ -81,7 +81,7 @@ int main(int argc, char **argv)
         shadowed += uvt_renderer_occluded(r, uvt_ray_make(o, uvt_v3_sub(light, o)), 0, 1);
     }
     for (i = 0; i < n; i++) ihits += uvt_renderer_intersect(r, inco[i], UVT_R(1e-4) * rad, UVT_REAL_MAX, NULL);
-    printf("ray_batch %s, uvt_real = %s, box tests %s: %zu primary (%ld hits), %zu shadow (%ld occluded), "
+    printf("ray_batch %s, uvt_real = %s, box and packet tests %s: %zu primary (%ld hits), %zu shadow (%ld occluded), "
            "%zu incoherent (%ld hits); intersect calls %zu, occluded calls %zu\n",
            argv[2], UVT_REAL_NAME, uvt_bvh_simd(), n, hits, n, shadowed, n, ihits, 2 * n, n);
     uvt_renderer_free(r);

@@ -637,22 +637,33 @@ for prec in ("float", "double"):
               (prec, pn, s, b, f(rb["err_max"]), rb["err_unit"], rb["wrong"], rb["leaks"], a, f(ra["err_max"]),
                ra["err_unit"], ra["wrong"], ra["leaks"], b, float(rb["ns_median"]) - float(ra["ns_median"]),
                f(rb["ns_median"]), f(ra["ns_median"])))
+# The BVH targets of issue 15: triangles >= 1.0 of Embree in the float build
+# and >= 0.8 in double (closest hit and occlusion), bilinear patches >= 0.7
+# of Embree's quads, at most 64 / 112 bytes per face (float / double).
 for r in emb:
     if r["threads"] == "1":
-        w("- BVH vs Embree rtcIntersect1, one thread, %s, %s: uvtrace / Embree = %.2f (target >= 0.5: %s)." %
-          (r["precision"], r["test"], float(r["ratio"]), "met" if float(r["ratio"]) >= 0.5 else "NOT met"))
+        target = 0.7 if "quads" in r["test"] else (1.0 if r["precision"] == "float" else 0.8)
+        w("- BVH vs Embree (rtcIntersect1 / rtcOccluded1), one thread, %s, %s: uvtrace / Embree = %.2f "
+          "(target >= %.1f: %s)." % (r["precision"], r["test"], float(r["ratio"]), target,
+                                     "met" if float(r["ratio"]) >= target else "NOT met"))
+for r in render:
+    if r["threads"] == "1" and r["rays"] == "primary" and "quad" not in r["mesh"]:
+        bpf, limit = int(r["bvh_bytes"]) / int(r["primitives"]), 64 if r["precision"] == "float" else 112
+        w("- BVH memory, %s, %s: %.1f bytes per face (target <= %d: %s)." %
+          (r["precision"], r["mesh"], bpf, limit, "met" if bpf <= limit else "NOT met"))
 for r in oi:
     w("- Bilinear lookups vs OIIO TextureSystem, %s, %s thread(s): ratio %.2f (target >= 10: %s); max diff %s." %
       (r["precision"], r["threads"], float(r["ratio"]), "met" if float(r["ratio"]) >= 10 else "NOT met",
        f(r["max_diff"])))
 w("")
 if emb:
-    w("Where the gap to Embree comes from: Embree traverses a 4- or 8-wide BVH with SIMD box tests, in float, and "
-      "intersects several triangles of a leaf at once with vector instructions (the AVX2 peak above is about "
-      "%s times the scalar one); uvtrace traverses a binary BVH one box at a time in scalar %s, calls a "
-      "separate, fully checked, watertight (or bilinear-patch) test per primitive, and returns the whole hit "
-      "record. Embree's quads are two flat triangles; uvtrace solves the bilinear patch." %
-      (f(peak_by.get(("avx2fma", "float"), 0) / peak_by.get(("scalar", "float"), 1)), "uvt_real"))
+    w("Where the gap to Embree comes from: both traverse a 4-wide BVH with SIMD box tests in float; Embree "
+      "also intersects a leaf's triangles four or eight at a time (AVX2 here; the AVX2 peak above is about "
+      "%s times the scalar one), with FMA and no exactness constraint. uvtrace tests four triangles at once "
+      "with SSE2 (two __m128d in double) and the operations of its scalar watertight test (no FMA, the "
+      "exact-zero fallback kept), picks the winner by the tie rule, checks a widened, conservative box "
+      "interval, and returns the whole hit record. Embree's quads are two flat triangles; uvtrace solves the "
+      "bilinear patch." % f(peak_by.get(("avx2fma", "float"), 0) / peak_by.get(("scalar", "float"), 1)))
     w("")
 if oi:
     pf = [r for r in prim if r["precision"] == "float" and r["primitive"] == "sampling" and r["variant"] == "bilinear"
