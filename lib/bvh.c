@@ -12,10 +12,13 @@
  *      could win. The slab test errs toward entering: it treats a NaN slab
  *      bound (0 * inf, a ray in a slab's plane) as no bound (Williams, Barrus,
  *      Morley, Shirley, "An Efficient and Robust Ray-Box Intersection
- *      Algorithm", JGT 2005, with the sign taken from 1/d); it widens the
- *      entry and exit distances by 4 UVT_REAL_EPSILON relative, more than the
- *      2 gamma_3 bound of the three roundings in (b - o) * (1/d) (pbrt-v4,
- *      Bounds3::IntersectP); and it widens the interval by an absolute
+ *      Algorithm", JGT 2005, with the sign taken from 1/d); it runs in
+ *      float in both builds, with the origin rounded toward the side that
+ *      shortens the entry and lengthens the exit distance (double build),
+ *      and widens both by 4 FLT_EPSILON relative, more than the 2 gamma_3
+ *      bound of the three roundings in (b - o) * (1/d) (pbrt-v4,
+ *      Bounds3::IntersectP), plus a tiny absolute term for subnormal
+ *      distances (box4 gives the argument); and it widens the interval by an absolute
  *      slack of 1024 UVT_REAL_EPSILON (|o|_max + scale) / |d|_max for the
  *      faces' own rounding error in t. For the watertight triangle test
  *      t = sum e_i z_i / sum e_i is a convex combination of the vertices'
@@ -42,9 +45,13 @@
 #include "watertight.h"
 
 /* The node layouts of bvh.h: 32 bytes (binary, build only) and 112 bytes
- * (wide) in both precisions. */
+ * (wide) in both precisions; a leaf packet 160 / 304 bytes; a leaf of
+ * UVT__BVH_MAX_LEAF triangles fits the 3 count bits of its word (8
+ * packets). */
 typedef char uvt__bvh_node_is_32_bytes[sizeof(uvt__bvh_node) == 32 ? 1 : -1];
 typedef char uvt__bvh4_node_is_112_bytes[sizeof(uvt__bvh4_node) == 112 ? 1 : -1];
+typedef char uvt__bvh_tri4_is_packed[sizeof(uvt__bvh_tri4) == 36 * sizeof(uvt_real) + 16 ? 1 : -1];
+typedef char uvt__bvh_leaf_fits_word[UVT__BVH_MAX_LEAF <= 32 ? 1 : -1];
 
 /* ---- faces -------------------------------------------------------------- */
 
