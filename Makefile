@@ -54,7 +54,7 @@ else
   B := $(BUILD)/$(REAL)
 endif
 
-# SIMD=portable: the BVH's box tests in plain C99 instead of SSE2 (lib/bvh.h),
+# SIMD=portable: the BVH's box and packet tests in plain C99, not SSE2 (lib/bvh.h),
 # built in their own folder (build/double-portable, ...).
 SIMD ?= auto
 ifeq ($(SIMD),portable)
@@ -352,7 +352,7 @@ help:
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
 	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
 	@echo "make REAL=float   build everything in single precision (build/float, libuvtrace-float)"
-	@echo "make SIMD=portable  the BVH's box tests in plain C99, not SSE2 (build/double-portable)"
+	@echo "make SIMD=portable  the BVH's box and packet tests in plain C99, not SSE2 (build/double-portable)"
 	@echo "make test         run every test, in double and float precision; ends with the total"
 	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
 	@echo "make test-one     the unit tests of one precision (REAL=double or float)"
