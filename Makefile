@@ -54,7 +54,7 @@ else
   B := $(BUILD)/$(REAL)
 endif
 
-# SIMD=portable: the BVH's box tests in plain C99 instead of SSE2 (lib/bvh.h),
+# SIMD=portable: the BVH's box and packet tests in plain C99, not SSE2 (lib/bvh.h),
 # built in their own folder (build/double-portable, ...).
 SIMD ?= auto
 ifeq ($(SIMD),portable)
@@ -339,6 +339,15 @@ check-make:
 
 # The source tree's layout: one header per step of the pipeline, no
 # duplicated rules, citations that resolve (tests/layout/*.check).
+# The BVH's SSE2 and portable paths must give the same bits (lib/bvh.h):
+# test_bvh's digest of hit records, compared between the two builds.
+check-simd:
+	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=auto $(BUILD)/$(REAL)/tests/test_bvh
+	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=portable $(BUILD)/$(REAL)-portable/tests/test_bvh
+	@a=$$($(BUILD)/$(REAL)/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
+	 b=$$($(BUILD)/$(REAL)-portable/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
+	 echo "== BVH hits, uvt_real = $(REAL): sse2 $$a, portable $$b"; test -n "$$a" && test "$$a" = "$$b"
+
 check-layout:
 	@echo "== the layout: headers per pipeline step, citations, names"
 	@tests/layout/run.sh | tee -a build/results.txt
@@ -356,7 +365,7 @@ help:
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
 	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
 	@echo "make REAL=float   build everything in single precision (build/float, libuvtrace-float)"
-	@echo "make SIMD=portable  the BVH's box tests in plain C99, not SSE2 (build/double-portable)"
+	@echo "make SIMD=portable  the BVH's box and packet tests in plain C99, not SSE2 (build/double-portable)"
 	@echo "make test         run every test, in double and float precision; ends with the total"
 	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
 	@echo "make test-one     the unit tests of one precision (REAL=double or float)"
@@ -368,6 +377,7 @@ help:
 	@echo "make test-examples  run the programs of examples/, check texture_sample's numbers"
 	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
 	@echo "make tables       rewrite lib/srgb8_table.h and lib/ewa_table.h from binary128"
+	@echo "make check-simd   the BVH's SSE2 and portable paths give the same hit bits (test_bvh digests)"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
 	@echo "make test-tsan    the renderer under ThreadSanitizer"
 	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"
@@ -417,7 +427,7 @@ deps:
 # one of the test programs it names must fail. Not part of `make test`.
 # MUTANTS="a b" runs only those.
 MUTANTS ?=
-.PHONY: mutate
+.PHONY: mutate check-simd
 mutate:
 	@tests/mutation/run.sh $(MUTANTS)
 

@@ -16,34 +16,42 @@
  *     (bvh_build.c explains both).
  *  2. Collapsed into 4-wide nodes (uvt__bvh4_node, bvh.c: collapse): a wide
  *     node takes a binary node's two children and opens the inner child of
- *     largest surface area until it has four. Leaves stay as they were.
- * The faces' corners are then copied in leaf order (the `verts` stream
- * below), so a leaf's faces are adjacent in memory.
+ *     largest surface area until it has four. Leaves keep their faces. As
+ *     the collapse meets each leaf, its faces' corners are copied: the
+ *     triangles as packets of four (uvt__bvh_tri4, structure of arrays),
+ *     the quads one by one (uvt__bvh_quad), so a leaf's faces are adjacent
+ *     in memory and nearby leaves are near each other.
  *
- * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries), the
- * four child boxes of a node tested at once (SSE2, or the portable loop
- * that decides the same), the entered children visited nearest first, the
- * others pushed with their entry distance and skipped on pop when that is
- * beyond the best hit (plus the slack of bvh.c). The watertight test's
- * per-ray constants are computed once per ray (watertight.h), the slab test
- * is conservative (bvh.c) so a box holding a winner is never missed, and
- * the tie rule of render.h (smaller t, then smaller global number) picks
- * the winner, so the result equals brute force bit for bit, whatever the
- * visiting order.
+ * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries of 8
+ * bytes), the four child boxes of a node tested at once in float in both
+ * builds (SSE2, or the portable loop that decides the same; the double
+ * build rounds the ray's origin to float up or down per plane so the test
+ * stays conservative, bvh.c: box4), the entered children visited nearest
+ * first, the others pushed with their entry distance and skipped on pop
+ * when that is beyond the best hit (plus the slack of bvh.c); occlusion
+ * queries push them unsorted and stop at the first hit. A leaf's triangle
+ * packets are tested four triangles at a time with the operations of the
+ * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
+ * per-ray constants are computed once per ray, the slab test is
+ * conservative so a box holding a winner is never missed, and the tie rule
+ * of render.h (smaller t, then smaller global number) picks the winner, so
+ * the result equals brute force bit for bit, whatever the visiting order.
  *
- * Worked example: one node and one traversal step. A node (112 bytes):
+ * Worked example: one node, one traversal step, one leaf packet. A node
+ * (112 bytes):
  *     bytes   0..15  b[0] low x of children 0..3    {0, 2, 0, +inf}
  *            16..31  b[1] low y                     {0, 0, 2, +inf}
  *            32..47  b[2] low z                     {0, 0, 0, +inf}
  *            48..63  b[3] high x                    {1, 3, 1, -inf}
  *            64..79  b[4] high y                    {1, 1, 3, -inf}
  *            80..95  b[5] high z                    {1, 1, 1, -inf}
- *            96..111 child[0..3]  {5, 0x90000028, 9, 0xFFFFFFFF}
+ *            96..111 child[0..3]  {5, 0x88000028, 9, 0xFFFFFFFF}
  * i.e. child 0 is node 5 with box [0,1]x[0,1]x[0,1]; child 1 the leaf of
- * faces 40, 41, 42 (0x80000000 | (3 - 1) << 27 | 40) in [2,3]x[0,1]x[0,1];
- * child 2 node 9 in [0,1]x[2,3]x[0,1]; slot 3 unused. The ray o = (-1, 0.5,
- * 0.5), d = (1, 0, 0) has 1/d = (1, +inf, +inf), so the near planes are the
- * low rows b[0..2] and the far ones b[3..5]. Per lane:
+ * the triangle packets 40 and 41 (0x80000000 | (2 - 1) << 27 | 40) in
+ * [2,3]x[0,1]x[0,1]; child 2 node 9 in [0,1]x[2,3]x[0,1]; slot 3 unused.
+ * The ray o = (-1, 0.5, 0.5), d = (1, 0, 0) has 1/d = (1, +inf, +inf), so
+ * the near planes are the low rows b[0..2] and the far ones b[3..5]. Per
+ * lane:
  *     x: near (b[0] - -1) * 1 = {1, 3, 1, +inf}, far {2, 4, 2, -inf}
  *     y: near (b[1] - 0.5) * inf = {-inf, -inf, +inf, +inf},
  *        far (b[4] - 0.5) * inf = {+inf, +inf, +inf, -inf}
@@ -53,16 +61,29 @@
  * {2, 4, 2, -inf}: children 0 and 1 are entered (mask 0b0011), child 2 is
  * missed (y: the ray's 0.5 is below its slab [2, 3]), slot 3 never enters.
  * Nearest first: node 5 is visited next and the leaf is pushed with entry
- * distance 3 (less 4 ulps). If node 5's faces give a hit at t = 1.5, the
- * leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ * distance 3 (less 4 float ulps). If node 5's faces give a hit at t = 1.5,
+ * the leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ * (In the double build an origin x of 0.1 is used as 0.100000001490116
+ * against the near planes and 0.0999999940395355 against the far ones: the
+ * floats just above and below, as d_x > 0.)
  *
- * Memory (uvt_bvh_stats.bytes counts all of it): per face off[] and
- * global[] (8 bytes) and its corners (triangle 9, quad 12 uvt_reals: 36 /
- * 48 bytes in float, 72 / 96 in double); per wide node 112 bytes, about one
- * per 7 triangles with leaves of up to 8 (Spot: 859 nodes for 5856
- * triangles, 16 bytes per face). Spot's triangles: 60.4 bytes per face in
- * float, 96.4 in double; its quads (tested as bilinear patches, so the SAH
- * keeps their leaves small): 112 and 160.
+ * A leaf packet (uvt__bvh_tri4, float: 160 bytes; double: 304): row r =
+ * 3 v + k at bytes 16 r .. 16 r + 15 (32 r in double) holds coordinate k
+ * of corner v of lanes 0..3, then global[0..3] at bytes 144..159 (288..303).
+ * Packet 41 above with the triangles 17, 18, 19 of the mesh holds lanes
+ * {17, 18, 19, 17}: the fourth lane repeats lane 0. One packet test gives
+ * a hit mask, say 0b1011 with t = {2.5, 2.75, -, 2.5} (lane 3 is lane 0
+ * again); the lanes are taken in order under the tie rule: t = 2.5 for 17,
+ * 2.75 does not beat it, lane 3's 2.5 with number 17 does not either.
+ *
+ * Memory (uvt_bvh_stats.bytes counts all of it): per wide node 112 bytes,
+ * about one per 9 triangles with UVT__BVH_TRAVERSE_COST 3 (Spot: 644 nodes
+ * for 5856 triangles, 12 bytes per face); per triangle packet 160 / 304
+ * bytes, 40 / 76 per triangle when full (Spot's are 82 % full: 1796
+ * packets); per quad 52 / 104 bytes and per leaf holding quads a 12-byte
+ * record. Spot's triangles: 61.4 bytes per face in float, 105.6 in double;
+ * the generated 1e5-triangle mesh 61.2 and 105.2; Spot's quads (tested as
+ * bilinear patches, so the SAH keeps their leaves small): 118.8 and 170.8.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -71,10 +92,12 @@
 
 #include "uvtrace/render.h"
 
-/* The box-test path, chosen at build time: SSE2 (part of every x86-64, so
- * no -march flag) unless UVT_SIMD_PORTABLE is defined (`make
- * SIMD=portable`) or the target has no SSE2; then plain C99. Both decide
- * every box identically (bvh.c, box4), so they give the same hits. */
+/* The path of the box and triangle-packet tests, chosen at build time:
+ * SSE2 (part of every x86-64, so no -march flag and no run-time check;
+ * double packets take two __m128d) unless UVT_SIMD_PORTABLE is defined
+ * (`make SIMD=portable`) or the target has no SSE2; then plain C99. Both
+ * decide every box identically (bvh.c, box4) and compute the same bits in
+ * every packet lane (bvh_simd.h), so they give the same hits. */
 #if !defined(UVT_SIMD_PORTABLE) && (defined(__SSE2__) || defined(_M_X64))
 #define UVT__BVH_SSE 1
 #include <emmintrin.h>
@@ -88,14 +111,15 @@
 #define UVT__BVH_MAX_LEAF 8
 #endif
 /* The SAH's cost of a traversal step, relative to a triangle test.
- * Measured with the 4-wide tree (callgrind, tests/bench/ray_batch.c, Spot,
- * float build, 12288 rays): cost 1 with leaves of at most 4 needs the
- * fewest instructions (15.2 M) but 74 bytes per face; 2 with leaves of at
- * most 8, 14.6 M and 64.2 bytes; 2.25, 15.3 M and 60.4 bytes; 3, 18.0 M and
- * 56 bytes. 2.25 keeps the float build under 64 bytes per triangle. The
- * constants can be overridden with -D for such experiments. */
+ * Measured with the 4-wide tree and leaf packets of four triangles
+ * (callgrind, tests/bench/ray_batch.c, Spot, float build, 12288 rays):
+ * cost 2.25 needs 15.7 M instructions and 66.7 bytes per face (the
+ * packets of small leaves are partly empty), 3 16.0 M and 61.4 bytes,
+ * 4 16.4 M and 57.9 bytes. 3 keeps the float build under 64 bytes per
+ * triangle. The constants can be overridden with -D for such
+ * experiments. */
 #ifndef UVT__BVH_TRAVERSE_COST
-#define UVT__BVH_TRAVERSE_COST 2.25
+#define UVT__BVH_TRAVERSE_COST 3
 #endif
 /* The cost of a bilinear-patch test in triangle tests, for the SAH. With
  * 1 (every face alike) Spot's quads need 28.7 M instructions for the batch
@@ -129,8 +153,11 @@ typedef struct uvt__bvh_node {
  * holds one plane of all four children, so an SSE register loads it whole.
  * child[j] is the child's word:
  *   bit 31 clear: an inner child, the index of its node in nodes[];
- *   bit 31 set:   a leaf of faces[first .. first + count - 1], with
- *                 first = bits 0..26 and count - 1 = bits 27..30;
+ *   bit 31 set, bit 30 clear: a leaf of triangles only, the packets
+ *                 tri4[first .. first + count - 1], first = bits 0..26,
+ *                 count - 1 = bits 27..29;
+ *   bits 31 and 30 set: any other leaf (quads, or triangles and quads, or
+ *                 no face a ray can hit), described by leaves[bits 0..29];
  * an unused slot has the box low = +inf, high = -inf, which no ray enters,
  * and the word UVT__BVH4_EMPTY (never read). */
 typedef struct uvt__bvh4_node {
@@ -139,11 +166,37 @@ typedef struct uvt__bvh4_node {
 } uvt__bvh4_node;
 
 #define UVT__BVH4_LEAF 0x80000000u
+#define UVT__BVH4_MIXED 0x40000000u
 #define UVT__BVH4_EMPTY 0xFFFFFFFFu
 #define UVT__BVH4_COUNT_SHIFT 27
-#define UVT__BVH4_COUNT_MASK 15u
+#define UVT__BVH4_COUNT_MASK 7u
 #define UVT__BVH4_FIRST_MASK 0x07FFFFFFu
+#define UVT__BVH4_MIXED_MASK 0x3FFFFFFFu
 #define UVT__BVH4_MAX_PRIMS ((size_t)1 << 27) /* faces addressable by a leaf word */
+
+/* Four triangles of one leaf, structure of arrays: p[3 v + k][l] is
+ * coordinate k (x, y, z) of corner v of lane l's triangle, global[l] its
+ * global number (render.h). A leaf of n triangles fills ceil(n / 4)
+ * packets; the unused lanes of its last packet repeat that packet's lane
+ * 0 (the same triangle and number: an equal candidate, which the tie rule
+ * drops). 160 bytes in float, 304 in double. */
+typedef struct uvt__bvh_tri4 {
+    uvt_real p[9][4];
+    uint32_t global[4];
+} uvt__bvh_tri4;
+
+/* A quad face (tested as a bilinear patch): corners p0..p3 as x y z. */
+typedef struct uvt__bvh_quad {
+    uvt_real p[12];
+    uint32_t global;
+} uvt__bvh_quad;
+
+/* A leaf that is not triangles only: n_tri4 packets from tri4[tri4_first],
+ * then n_quads quads from quads[quad_first]. */
+typedef struct uvt__bvh_leaf {
+    uint32_t tri4_first, quad_first;
+    uint16_t n_tri4, n_quads;
+} uvt__bvh_leaf;
 
 /* One BVH primitive: face `face` of mesh `mesh`, global number `global`
  * (spheres first, see render.h). */
@@ -154,18 +207,16 @@ typedef struct uvt__bvh_prim {
 typedef struct uvt__bvh {
     uvt__bvh4_node *nodes; /* nodes[0] is the root */
     size_t n_nodes, n_leaves;
-    /* The faces in leaf order (face i = the i-th of the leaves, left to
-     * right): their corners copied to verts[off[i] .. off[i + 1] - 1] as
-     * x y z of p0, p1, p2 (and p3): 9 uvt_reals for a triangle, 12 for a
-     * quad, 0 for a face no ray can hit (a corner that is not finite, or a
-     * triangle uvt_triangle_hit() rejects whatever the ray: the same test on
-     * the same vertices, made once here), so the size tells the kind. A
-     * leaf's corners are adjacent, read with no mesh -> face -> position
-     * indirection (three dependent loads, each a likely cache miss on a
-     * large mesh). Their global numbers: global[i], read only on a hit. */
-    uint32_t *off;   /* n_prims + 1 entries */
-    uint32_t *global;
-    uvt_real *verts;
+    /* The faces, copied leaf by leaf in the order the collapse meets the
+     * leaves (so a leaf's faces are adjacent, read with no mesh -> face ->
+     * position indirection: three dependent loads, each a likely cache
+     * miss on a large mesh). A face no ray can hit (a corner that is not
+     * finite, or a triangle uvt_triangle_hit() rejects whatever the ray:
+     * the same test on the same vertices, made once here) is left out. */
+    uvt__bvh_tri4 *tri4;
+    uvt__bvh_quad *quads;
+    uvt__bvh_leaf *leaves;
+    size_t n_tri4, n_quads, n_mixed;
     size_t *first_global; /* the renderer's, copied: mesh and face of a global number */
     size_t n_meshes;
     size_t n_prims;
