@@ -51,7 +51,7 @@ static int info_main(int argc, char **argv)
     if (argc > 0) {
         if (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0) {
             fputs("usage: uvtrace info\n\nPrints the version, the precision of uvt_real and "
-                  "the image backend,\nand which code the BVH's box tests run (sse2 or portable).\n", stdout);
+                  "the image backend,\nand which code the BVH's box and triangle-packet tests run (sse2 or portable).\n", stdout);
             return CLI_EXIT_OK;
         }
         return cli_usage("info", "unexpected argument '%s'", argv[0]);
@@ -60,7 +60,7 @@ static int info_main(int argc, char **argv)
     printf("precision:  uvt_real = %s (%d bytes, epsilon %.3g)\n",
            uvt_real_size() == 4 ? "float" : "double", uvt_real_size(), (double)UVT_REAL_EPSILON);
     printf("images:     %s\n", cli_backend_name());
-    printf("bvh:        4-wide, box tests %s\n", uvt_bvh_simd());
+    printf("bvh:        4-wide, box and packet tests %s\n", uvt_bvh_simd());
     if (uvt_real_size() != (int)sizeof(uvt_real))
         printf("warning:    this program was compiled for a %d-byte uvt_real\n",
                (int)sizeof(uvt_real));

@@ -197,7 +197,9 @@ typedef struct uvt_bvh_stats {
 typedef struct uvt_renderer uvt_renderer;
 
 /* Checks the scene and builds the BVH over all faces of all meshes (binned
- * surface area heuristic, Wald 2007). On success *out is a new renderer
+ * surface area heuristic, Wald 2007). Subtrees of 4096 faces or more are
+ * built on threads of their own (one per online core); the tree is the same,
+ * byte for byte, whatever the number of threads. On success *out is a new renderer
  * (free with uvt_renderer_free); on failure *out is NULL and:
  *   UVT_ERR_ARG    scene or out NULL; a face with n not 3 or 4; a position,
  *                  uv or normal index out of range (vt[0] = -1 or vn[0] = -1
@@ -240,10 +242,11 @@ uvt_status uvt_renderer_update_textures(uvt_renderer *r);
 /* Fills *stats; a NULL renderer gives all zeros. */
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats);
 
-/* Which code the BVH's box tests run: "sse2" (four boxes per instruction,
- * the default on x86-64) or "portable" (plain C99: `make SIMD=portable`, or
- * a target without SSE2). Both give the same hits, bit for bit. A static
- * string. */
+/* Which code the BVH's box tests and triangle-packet tests run: "sse2"
+ * (four boxes, or four triangles, per instruction; the default on x86-64)
+ * or "portable" (plain C99: `make SIMD=portable`, or a target without
+ * SSE2). Both give the same hits, bit for bit (`make check-simd` compares
+ * them). A static string. */
 const char *uvt_bvh_simd(void);
 
 enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };

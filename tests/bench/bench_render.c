@@ -317,7 +317,7 @@ int main(int argc, char **argv)
                         "build_s,bvh_bytes,bvh_nodes,bvh_depth\n");
     printf("\nWhole renders, uvt_real = %s: Mrays/s (median [min max] of %d), ns/ray = per thread\n", UVT_REAL_NAME,
            bench_reps());
-    printf("BVH: 4-wide, box tests %s\n", uvt_bvh_simd());
+    printf("BVH: 4-wide, box and packet tests %s\n", uvt_bvh_simd());
     for (q = 0; q < 2; q++) {
         uvt_mesh m;
         uvt_diag dg;

@@ -775,7 +775,71 @@ def section_filtered_lookups():
     w("")
 
 
+def md_table(name):
+    """The first Markdown table of a bench program's output in DIR/name, as
+    dicts keyed by the header row; [] when the file is missing."""
+    try:
+        with open(os.path.join(out_dir, name)) as fh:
+            lines = [l.rstrip("\n") for l in fh]
+    except OSError:
+        return [], []
+    rows, head = [], None
+    for l in lines:
+        if not l.startswith("|"):
+            if head: break
+            continue
+        cells = [c.strip() for c in l.strip().strip("|").split("|")]
+        if head is None:
+            head = cells
+        elif not set(cells[0]) <= set("-:"):
+            rows.append(dict(zip(head, cells)))
+    return lines, rows
+
+
+def ratio_of(cell):
+    """The last number of a cell such as "0.5353 / 0.4641 = 1.15" or
+    "**1.83** (min/min 1.92)": the ratio, or None."""
+    nums = re.findall(r"[0-9]+(?:\.[0-9]+)?", cell.replace("**", " ").split("(")[0])
+    return float(nums[-1]) if nums else None
+
+
+def section_build_threads():
+    w("## BVH build and thread scaling (issue 15)")
+    w("")
+    w("Printed by `bench_build` (tests/bench/bench_build.cpp) and `bench_threads` (tests/bench/bench_threads.c) "
+      "in this run and quoted here; their own comments define every column. Targets of issue 15: the BVH "
+      "build in at most 2x Embree's time, and 2 threads at least 1.8x one thread.")
+    w("")
+    for real in ("double", "float"):
+        for name, title in (("build_%s.md" % real, "BVH build, %s" % real),
+                            ("threads_%s.md" % real, "Whole renders on 1 and 2 threads, %s" % real)):
+            lines, _ = md_table(name)
+            if not lines:
+                continue
+            w("### " + title)
+            w("")
+            w("\n".join(lines))
+            w("")
+    w("### Targets")
+    w("")
+    for real in ("double", "float"):
+        _, rows = md_table("build_%s.md" % real)
+        for r in rows:
+            cpu = ratio_of(r.get("CPU s renderer / embree 1 thr", ""))
+            if cpu is not None:
+                w("- BVH build, %s, %s: CPU time of the renderer's build / Embree's, one thread = %.2f "
+                  "(target <= 2: %s)." % (real, r.get("mesh", "?"), cpu, "met" if cpu <= 2 else "NOT met"))
+        _, rows = md_table("threads_%s.md" % real)
+        for r in rows:
+            sp = ratio_of(r.get("speed-up", ""))
+            if sp is not None:
+                w("- Render, %s, %s: 2 threads / 1 thread = %.2f (target >= 1.8: %s)." %
+                  (real, os.path.basename(r.get("scene", "?")), sp, "met" if sp >= 1.8 else "NOT met"))
+    w("")
+
+
 section_filtered_lookups()
+section_build_threads()
 with open(md_path, "w") as fh:
     fh.write("\n".join(md) + "\n")
 print("report: wrote %s, %s/speed_vs_error.svg, %s/image_rmse_vs_time.svg" % (md_path, chart_dir, chart_dir))

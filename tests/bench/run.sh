@@ -59,6 +59,16 @@ else
 fi
 # Filtered lookups against OpenImageIO (issue 9): double only, part of the peers step.
 "$OUT/double/bench_mip" $Q --dir "$OUT" || rc=1
+# BVH build beside Embree's, and the renderer on 1 and 2 threads (issue 15):
+# both print Markdown tables, which the report quotes.
+echo "== BVH build and thread scaling (tests/bench/bench_build.cpp, bench_threads.c)"
+REPS=5
+[ "$QUICK" = 1 ] && REPS=1
+for real in double float; do
+  "$OUT/$real/bench_build" --spot "$SPOT" --reps $REPS > "$OUT/build_$real.md" || rc=1
+  "$OUT/$real/bench_threads" --reps $((REPS > 3 ? 3 : REPS)) examples/scenes/demo.scene tests/bench/spot.scene \
+      > "$OUT/threads_$real.md" || rc=1
+done
 echo "seconds=$(( $(date +%s) - START ))" >> "$OUT/machine.txt"
 echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 step $N $N "report"
