@@ -94,69 +94,78 @@ typedef struct collapse_ctx {
     int max_depth;
 } collapse_ctx;
 
-/* The corners of prim's face, written to out[] (x y z per corner); returns
- * the number of corners, or 0 for a face that no ray can hit (a corner that
- * is not finite, or a triangle uvt_triangle_hit rejects whatever the ray:
- * the same test on the same vertices). */
-static int face_corners(const uvt_scene *scene, const uvt__bvh_prim *prim, uvt_real out[12])
+/* Can uvt_triangle_hit() hit the triangle (a, b, c) for some ray? It
+ * rejects a triangle with a corner that is not finite or whose normal
+ * uvt__triangle_normal() cannot form. That normal is the cross product
+ * N = (b - a) x (c - a) scaled to unit length; computed here with the same
+ * operations, so with the same bits. When m = max |N_k| lies in
+ * [2^-100, 2^100], N is finite (so are the corners: a corner that is not
+ * finite makes an edge, and then every component of N it enters, inf or
+ * NaN), 1 / m is finite, the scaled squared length lies in [1, 3] (up to
+ * rounding), and the length m sqrt(.) is finite and > 0, so the unit normal
+ * exists: accepted without the square root and the divisions. Every other
+ * triangle (degenerate, tiny, huge or not finite; rare) takes the full
+ * test. */
+static bool tri_hittable(uvt_vec3 a, uvt_vec3 b, uvt_vec3 c)
 {
-    const uvt_mesh *mesh = &scene->meshes[prim->mesh];
-    const uvt_face *face = &mesh->faces[prim->face];
-    uvt_vec3 p[4];
-    int v;
-    for (v = 0; v < face->n; v++) {
-        p[v] = mesh->positions[face->v[v]];
-        if (!uvt_v3_is_finite(p[v])) return 0;
-    }
-    if (face->n == 3) {
-        uvt_vec3 nrm;
-        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) return 0;
-    }
-    for (v = 0; v < face->n; v++) {
-        out[3 * v] = p[v].x;
-        out[3 * v + 1] = p[v].y;
-        out[3 * v + 2] = p[v].z;
-    }
-    return face->n;
+    uvt_vec3 N = uvt_v3_cross(uvt_v3_sub(b, a), uvt_v3_sub(c, a)), nrm;
+    uvt_real m = uvt_abs(N.x);
+    if (uvt_abs(N.y) > m) m = uvt_abs(N.y);
+    if (uvt_abs(N.z) > m) m = uvt_abs(N.z);
+    if (m >= (uvt_real)0x1p-100 && m <= (uvt_real)0x1p100) return true;
+    return uvt_v3_is_finite(a) && uvt_v3_is_finite(b) && uvt_v3_is_finite(c) &&
+           uvt__triangle_normal(a, b, c, &nrm);
 }
 
 /* Appends the faces of the binary leaf bi (triangles as packets of four,
- * then quads) and returns its child word (bvh.h). */
+ * then quads) and returns its child word (bvh.h). A face no ray can hit
+ * (bvh.h) is left out: a quad with a corner that is not finite, a triangle
+ * tri_hittable() rejects. */
 static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
 {
     uvt__bvh *bvh = cx->bvh;
     const uvt__bvh_prim *pr = cx->prims + cx->bin[bi].offset;
     uint32_t count = cx->bin[bi].count, i;
     size_t tri_first = bvh->n_tri4, quad_first = bvh->n_quads;
-    int lane = 4;
+    uvt__bvh_tri4 *pk = bvh->tri4 + tri_first; /* the packet being filled */
+    int lane = 0, r;
     for (i = 0; i < count; i++) {
-        uvt_real c[12];
-        int n = face_corners(cx->scene, &pr[i], c), r;
-        if (n == 4) {
-            uvt__bvh_quad *q = &bvh->quads[bvh->n_quads++];
-            memcpy(q->p, c, sizeof q->p);
+        const uvt_mesh *mesh = &cx->scene->meshes[pr[i].mesh];
+        const uvt_face *face = &mesh->faces[pr[i].face];
+        const uvt_vec3 *pos = mesh->positions;
+        uvt_vec3 a = pos[face->v[0]], b = pos[face->v[1]], c = pos[face->v[2]];
+        if (face->n == 4) {
+            uvt_vec3 d = pos[face->v[3]];
+            uvt__bvh_quad *q;
+            if (!uvt_v3_is_finite(a) || !uvt_v3_is_finite(b) || !uvt_v3_is_finite(c) ||
+                !uvt_v3_is_finite(d))
+                continue;
+            q = &bvh->quads[bvh->n_quads++];
+            q->p[0] = a.x, q->p[1] = a.y, q->p[2] = a.z;
+            q->p[3] = b.x, q->p[4] = b.y, q->p[5] = b.z;
+            q->p[6] = c.x, q->p[7] = c.y, q->p[8] = c.z;
+            q->p[9] = d.x, q->p[10] = d.y, q->p[11] = d.z;
             q->global = pr[i].global;
-        } else if (n == 3) {
-            uvt__bvh_tri4 *pk;
-            if (lane == 4) {
-                bvh->n_tri4++;
+        } else if (tri_hittable(a, b, c)) {
+            pk->p[0][lane] = a.x, pk->p[1][lane] = a.y, pk->p[2][lane] = a.z;
+            pk->p[3][lane] = b.x, pk->p[4][lane] = b.y, pk->p[5][lane] = b.z;
+            pk->p[6][lane] = c.x, pk->p[7][lane] = c.y, pk->p[8][lane] = c.z;
+            pk->global[lane] = pr[i].global;
+            if (++lane == 4) {
+                pk++;
                 lane = 0;
             }
-            pk = &bvh->tri4[bvh->n_tri4 - 1];
-            for (r = 0; r < 9; r++) pk->p[r][lane] = c[r];
-            pk->global[lane] = pr[i].global;
-            lane++;
         }
     }
-    if (lane > 0 && lane < 4) {
+    if (lane > 0) {
         /* Pad with lane 0 (bvh.h). */
-        uvt__bvh_tri4 *pk = &bvh->tri4[bvh->n_tri4 - 1];
-        int r;
         for (; lane < 4; lane++) {
             for (r = 0; r < 9; r++) pk->p[r][lane] = pk->p[r][0];
             pk->global[lane] = pk->global[0];
         }
+        pk++;
     }
+    bvh->n_tri4 = (size_t)(pk - bvh->tri4);
     if (bvh->n_quads == quad_first && bvh->n_tri4 > tri_first)
         return UVT__BVH4_LEAF | (uint32_t)(bvh->n_tri4 - tri_first - 1) << UVT__BVH4_COUNT_SHIFT |
                (uint32_t)tri_first;
