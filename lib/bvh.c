@@ -198,45 +198,51 @@ static uint32_t child_word(collapse_ctx *cx, size_t bi, int depth)
 static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
 {
     const uvt__bvh_node *bin = cx->bin;
-    uvt__bvh4_node *out = cx->bvh->nodes;
+    uvt__bvh4_node *out = cx->bvh->nodes + cx->bvh->n_nodes;
     size_t kids[4], idx = cx->bvh->n_nodes++;
+    double area[4]; /* half_area_f of an inner kid, -1 for a leaf */
     int nk, i, k;
     if (depth > cx->max_depth) cx->max_depth = depth;
     if (bin[bi].count > 0) {
         kids[0] = bi;
         nk = 1;
+        area[0] = -1;
     } else {
         kids[0] = bi + 1;
         kids[1] = bin[bi].offset;
         nk = 2;
+        for (i = 0; i < 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
     }
     while (nk < 4) {
         int best = -1;
         double best_area = -1;
-        for (i = 0; i < nk; i++) {
-            double a;
-            if (bin[kids[i]].count > 0) continue;
-            a = half_area_f(bin[kids[i]].box);
-            if (a > best_area) {
-                best_area = a;
+        for (i = 0; i < nk; i++)
+            if (area[i] > best_area) {
+                best_area = area[i];
                 best = i;
             }
-        }
         if (best < 0) break;
-        for (i = nk; i > best + 1; i--) kids[i] = kids[i - 1];
+        for (i = nk; i > best + 1; i--) {
+            kids[i] = kids[i - 1];
+            area[i] = area[i - 1];
+        }
         kids[best + 1] = bin[kids[best]].offset;
         kids[best] = kids[best] + 1;
+        for (i = best; i < best + 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
         nk++;
     }
-    for (i = 0; i < 4; i++) {
-        uint32_t word = UVT__BVH4_EMPTY;
-        if (i < nk) word = child_word(cx, kids[i], depth + 1);
+    for (i = 0; i < nk; i++) {
+        const float *box = bin[kids[i]].box;
+        out->child[i] = child_word(cx, kids[i], depth + 1);
+        for (k = 0; k < 6; k++) out->b[k][i] = box[k];
+    }
+    for (; i < 4; i++) {
+        /* An empty slot: low +inf, high -inf, a box no ray enters. */
         for (k = 0; k < 3; k++) {
-            /* An empty slot: low +inf, high -inf, a box no ray enters. */
-            out[idx].b[k][i] = i < nk ? bin[kids[i]].box[k] : INFINITY;
-            out[idx].b[3 + k][i] = i < nk ? bin[kids[i]].box[3 + k] : -INFINITY;
+            out->b[k][i] = INFINITY;
+            out->b[3 + k][i] = -INFINITY;
         }
-        out[idx].child[i] = word;
+        out->child[i] = UVT__BVH4_EMPTY;
     }
     return (uint32_t)idx;
 }

@@ -12,7 +12,12 @@
  *    pass per axis, as the library built before it used float items), on
  *    Spot (triangles and quads) and on generated meshes;
  *  - degenerate input: no faces, one face, faces that all coincide, a corner
- *    at infinity or NaN, meshes with no faces between others.
+ *    at infinity or NaN, meshes with no faces between others;
+ *  - the collapse's face copy (uvt__bvh_build, lib/bvh.c) keeps exactly the
+ *    triangles whose normal uvt__triangle_normal can form and the quads
+ *    with finite corners, each once with its corners, at the edges of the
+ *    square-root-free acceptance (normals of size near 2^-100 and 2^100,
+ *    subnormal, overflowing, zero), in triangle and mixed leaves.
  * Speed is measured in tests/bench/bench_build.cpp, not here. */
 #include <math.h>
 #include <stdint.h>
@@ -26,6 +31,7 @@
 #include "uvtrace/scene.h"
 
 #include "../lib/bvh.h"
+#include "../lib/watertight.h"
 
 static uint64_t rng_state = 0x6a09e667f3bcc908u;
 
@@ -535,9 +541,121 @@ static void test_degenerate(void)
     for (i = 0; i < 3; i++) uvt_mesh_free(&m[i]);
 }
 
+/* The faces the wide BVH keeps (lib/bvh.c, leaf_word). Triangles
+ * (0, 0, 0), (x, 0, 0), (y u, y, 0) rotated about z by a random angle (so
+ * the normal stays on z, |N| = |x y| up to rounding, and the edges are not
+ * axis-aligned) at heights 0.001 k, with x y = 2^e (or 0.75 2^e) for
+ * exponents e straddling 2^-100 and 2^100, subnormal or overflowing in
+ * float, or zero area; quads among them with a corner at infinity or NaN
+ * (set after the scene check, as uvt__bvh_build accepts any corner). Each
+ * face must be kept exactly when the reference rule says so (a triangle:
+ * finite corners and uvt__triangle_normal true; a quad: finite corners),
+ * once, with its own corners in its packet lane or quad record. */
+static void test_leaf_faces(void)
+{
+    static const double ex[] = {-100, -100.5, -99.5, 100, 100.5, 99.5, -126, -140, -150, 127, 128, 129, 0, 20};
+    const size_t n = 600;
+    uvt_mesh m;
+    uvt_scene s;
+    uvt__bvh bvh;
+    size_t fg[1] = {0}, f, i, kept = 0, wrong = 0, expect = 0;
+    unsigned char *seen;
+    int l;
+    memset(&m, 0, sizeof m);
+    m.material = -1;
+    m.positions = (uvt_vec3 *)malloc(4 * n * sizeof *m.positions);
+    m.faces = (uvt_face *)calloc(n, sizeof *m.faces);
+    seen = (unsigned char *)calloc(n, 1);
+    if (!m.positions || !m.faces || !seen) abort();
+    for (f = 0; f < n; f++) {
+        uvt_face *fc = &m.faces[f];
+        double e = ex[f % (sizeof ex / sizeof ex[0])], x = ldexp(1, (int)floor(e / 2)),
+               y = ldexp(1, (int)ceil(e / 2)) * (e == floor(e) ? 1 + (rnd() < 0.5 ? 0 : 1e-6) : 0.75),
+               a = 6.283185307179586 * rnd(), c = cos(a), sn = sin(a), u = rnd() - 0.5,
+               px[4], py[4];
+        int k;
+        if (f % 7 == 3) y = 0; /* zero area */
+        px[0] = 0, py[0] = 0, px[1] = x, py[1] = 0, px[2] = y * u, py[2] = y, px[3] = -x, py[3] = y;
+        fc->n = f % 5 == 4 ? 4 : 3;
+        for (k = 0; k < 4; k++) fc->vt[k] = fc->vn[k] = -1;
+        for (k = 0; k < fc->n; k++) {
+            double X = c * px[k] - sn * py[k], Y = sn * px[k] + c * py[k];
+            m.positions[4 * f + (size_t)k] = uvt_v3((uvt_real)X, (uvt_real)Y, (uvt_real)(0.001 * (double)(f % 13)));
+            fc->v[k] = (int32_t)(4 * f + (size_t)k);
+        }
+    }
+    m.n_positions = 4 * n;
+    m.n_faces = n;
+    for (f = 9; f < n; f += 40) m.positions[4 * f + 1].x = (uvt_real)INFINITY;
+    for (f = 24; f < n; f += 40) m.positions[4 * f + 2].y = (uvt_real)NAN;
+    s = scene_of(&m, 1);
+    CHECK_INT(uvt__bvh_build(&bvh, &s, fg), UVT_OK);
+    for (i = 0; i < bvh.n_tri4; i++)
+        for (l = 0; l < 4; l++) {
+            const uvt__bvh_tri4 *pk = &bvh.tri4[i];
+            uint32_t g = pk->global[l];
+            int v;
+            if (g >= n || m.faces[g].n != 3) {
+                wrong++;
+                continue;
+            }
+            if (l == 0 || g != pk->global[0]) {
+                if (seen[g]++) wrong++;
+                kept++;
+            }
+            for (v = 0; v < 3; v++) {
+                uvt_vec3 p = m.positions[m.faces[g].v[v]];
+                if (!(pk->p[3 * v][l] == p.x && pk->p[3 * v + 1][l] == p.y && pk->p[3 * v + 2][l] == p.z))
+                    wrong++;
+            }
+        }
+    for (i = 0; i < bvh.n_quads; i++) {
+        const uvt__bvh_quad *q = &bvh.quads[i];
+        int v;
+        if (q->global >= n || m.faces[q->global].n != 4) {
+            wrong++;
+            continue;
+        }
+        if (seen[q->global]++) wrong++;
+        kept++;
+        for (v = 0; v < 4; v++) {
+            uvt_vec3 p = m.positions[m.faces[q->global].v[v]];
+            if (!(q->p[3 * v] == p.x && q->p[3 * v + 1] == p.y && q->p[3 * v + 2] == p.z)) wrong++;
+        }
+    }
+    for (f = 0; f < n; f++) {
+        const uvt_face *fc = &m.faces[f];
+        const uvt_vec3 *p = m.positions;
+        bool fin = true, keep;
+        uvt_vec3 nrm;
+        int k;
+        for (k = 0; k < fc->n; k++) fin = fin && uvt_v3_is_finite(p[fc->v[k]]);
+        keep = fin && (fc->n == 4 || uvt__triangle_normal(p[fc->v[0]], p[fc->v[1]], p[fc->v[2]], &nrm));
+        if (keep) expect++;
+        if (keep != (seen[f] != 0)) {
+            if (wrong < 5)
+                printf("  leaf faces: face %lu (n = %d, exponent %g) %s, expected %s\n", (unsigned long)f,
+                       fc->n, ex[f % (sizeof ex / sizeof ex[0])], seen[f] ? "kept" : "left out",
+                       keep ? "kept" : "left out");
+            wrong++;
+        }
+    }
+    CHECK_INT(wrong, 0);
+    CHECK_INT(kept, expect);
+    CHECK(expect > n / 2 && expect < n - 50); /* both outcomes occur */
+    CHECK(bvh.n_mixed > 0);
+    printf("leaf faces: %lu of %lu kept, %lu packets, %lu quads, %lu mixed leaves\n", (unsigned long)kept,
+           (unsigned long)n, (unsigned long)bvh.n_tri4, (unsigned long)bvh.n_quads, (unsigned long)bvh.n_mixed);
+    uvt__bvh_free(&bvh);
+    uvt__bvh_free(NULL);
+    free(seen);
+    uvt_mesh_free(&m);
+}
+
 int main(void)
 {
     test_degenerate();
+    test_leaf_faces();
     test_spot();
     test_generated();
     return check_done();
