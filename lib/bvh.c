@@ -247,17 +247,25 @@ static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
     return (uint32_t)idx;
 }
 
-/* realloc to n elements of size sz (at least one), keeping the old block
- * when shrinking fails. */
-static void *shrink(void *p, size_t n, size_t sz)
+/* realloc from max to n elements of size sz (at least one), keeping the
+ * old block when shrinking fails or when it is full. A full block is the
+ * common case with the bounds below, and leaving it alone matters beyond
+ * the call: a block shrunk after it was mapped (a large one) is freed at
+ * its smaller size, and the next build's block of the larger size is
+ * mapped afresh, every page faulted in again (about 2 us a page measured
+ * on the 10^5-triangle mesh: 1184 pages); freed at the size it was asked
+ * for, the allocator hands it out again. */
+static void *shrink(void *p, size_t n, size_t max, size_t sz)
 {
-    void *q = realloc(p, (n ? n : 1) * sz);
+    void *q;
+    if (n == max) return p;
+    q = realloc(p, (n ? n : 1) * sz);
     return q ? q : p;
 }
 
 uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *first_global)
 {
-    size_t n = 0, m, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max;
+    size_t n = 0, m, i, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max, n_tri4_max = 0;
     uvt__bvh_binary bin;
     collapse_ctx cx;
     uvt_status st;
@@ -286,6 +294,12 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
         uvt__bvh_binary_free(&bin);
         return UVT_ERR_LIMIT;
     }
+    /* A leaf of c faces fills at most ceil(c / 4) packets (exactly that
+     * when they are triangles, none left out), and makes at most one leaf
+     * record. Not above the per-face bounds checked before. */
+    for (i = 0; i < bin.n_nodes; i++) n_tri4_max += (bin.nodes[i].count + 3) / 4;
+    b_tri4 = n_tri4_max * sizeof *bvh->tri4;
+    b_leaves = bin.n_leaves * sizeof *bvh->leaves;
     bvh->nodes = (uvt__bvh4_node *)malloc(b_wide);
     bvh->tri4 = (uvt__bvh_tri4 *)malloc(b_tri4);
     bvh->quads = (uvt__bvh_quad *)malloc(b_quads);
@@ -305,10 +319,10 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     cx.bvh = bvh;
     cx.max_depth = 0;
     collapse(&cx, 0, 0);
-    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, sizeof *bvh->nodes);
-    bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, sizeof *bvh->tri4);
-    bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, sizeof *bvh->quads);
-    bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, sizeof *bvh->leaves);
+    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, n_wide_max, sizeof *bvh->nodes);
+    bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, n_tri4_max, sizeof *bvh->tri4);
+    bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, n, sizeof *bvh->quads);
+    bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, bin.n_leaves, sizeof *bvh->leaves);
     bvh->max_depth = cx.max_depth;
     bvh->n_leaves = bin.n_leaves;
     bvh->n_prims = n;
