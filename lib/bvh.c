@@ -94,69 +94,78 @@ typedef struct collapse_ctx {
     int max_depth;
 } collapse_ctx;
 
-/* The corners of prim's face, written to out[] (x y z per corner); returns
- * the number of corners, or 0 for a face that no ray can hit (a corner that
- * is not finite, or a triangle uvt_triangle_hit rejects whatever the ray:
- * the same test on the same vertices). */
-static int face_corners(const uvt_scene *scene, const uvt__bvh_prim *prim, uvt_real out[12])
+/* Can uvt_triangle_hit() hit the triangle (a, b, c) for some ray? It
+ * rejects a triangle with a corner that is not finite or whose normal
+ * uvt__triangle_normal() cannot form. That normal is the cross product
+ * N = (b - a) x (c - a) scaled to unit length; computed here with the same
+ * operations, so with the same bits. When m = max |N_k| lies in
+ * [2^-100, 2^100], N is finite (so are the corners: a corner that is not
+ * finite makes an edge, and then every component of N it enters, inf or
+ * NaN), 1 / m is finite, the scaled squared length lies in [1, 3] (up to
+ * rounding), and the length m sqrt(.) is finite and > 0, so the unit normal
+ * exists: accepted without the square root and the divisions. Every other
+ * triangle (degenerate, tiny, huge or not finite; rare) takes the full
+ * test. */
+static bool tri_hittable(uvt_vec3 a, uvt_vec3 b, uvt_vec3 c)
 {
-    const uvt_mesh *mesh = &scene->meshes[prim->mesh];
-    const uvt_face *face = &mesh->faces[prim->face];
-    uvt_vec3 p[4];
-    int v;
-    for (v = 0; v < face->n; v++) {
-        p[v] = mesh->positions[face->v[v]];
-        if (!uvt_v3_is_finite(p[v])) return 0;
-    }
-    if (face->n == 3) {
-        uvt_vec3 nrm;
-        if (!uvt__triangle_normal(p[0], p[1], p[2], &nrm)) return 0;
-    }
-    for (v = 0; v < face->n; v++) {
-        out[3 * v] = p[v].x;
-        out[3 * v + 1] = p[v].y;
-        out[3 * v + 2] = p[v].z;
-    }
-    return face->n;
+    uvt_vec3 N = uvt_v3_cross(uvt_v3_sub(b, a), uvt_v3_sub(c, a)), nrm;
+    uvt_real m = uvt_abs(N.x);
+    if (uvt_abs(N.y) > m) m = uvt_abs(N.y);
+    if (uvt_abs(N.z) > m) m = uvt_abs(N.z);
+    if (m >= (uvt_real)0x1p-100 && m <= (uvt_real)0x1p100) return true;
+    return uvt_v3_is_finite(a) && uvt_v3_is_finite(b) && uvt_v3_is_finite(c) &&
+           uvt__triangle_normal(a, b, c, &nrm);
 }
 
 /* Appends the faces of the binary leaf bi (triangles as packets of four,
- * then quads) and returns its child word (bvh.h). */
+ * then quads) and returns its child word (bvh.h). A face no ray can hit
+ * (bvh.h) is left out: a quad with a corner that is not finite, a triangle
+ * tri_hittable() rejects. */
 static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
 {
     uvt__bvh *bvh = cx->bvh;
     const uvt__bvh_prim *pr = cx->prims + cx->bin[bi].offset;
     uint32_t count = cx->bin[bi].count, i;
     size_t tri_first = bvh->n_tri4, quad_first = bvh->n_quads;
-    int lane = 4;
+    uvt__bvh_tri4 *pk = bvh->tri4 + tri_first; /* the packet being filled */
+    int lane = 0, r;
     for (i = 0; i < count; i++) {
-        uvt_real c[12];
-        int n = face_corners(cx->scene, &pr[i], c), r;
-        if (n == 4) {
-            uvt__bvh_quad *q = &bvh->quads[bvh->n_quads++];
-            memcpy(q->p, c, sizeof q->p);
+        const uvt_mesh *mesh = &cx->scene->meshes[pr[i].mesh];
+        const uvt_face *face = &mesh->faces[pr[i].face];
+        const uvt_vec3 *pos = mesh->positions;
+        uvt_vec3 a = pos[face->v[0]], b = pos[face->v[1]], c = pos[face->v[2]];
+        if (face->n == 4) {
+            uvt_vec3 d = pos[face->v[3]];
+            uvt__bvh_quad *q;
+            if (!uvt_v3_is_finite(a) || !uvt_v3_is_finite(b) || !uvt_v3_is_finite(c) ||
+                !uvt_v3_is_finite(d))
+                continue;
+            q = &bvh->quads[bvh->n_quads++];
+            q->p[0] = a.x, q->p[1] = a.y, q->p[2] = a.z;
+            q->p[3] = b.x, q->p[4] = b.y, q->p[5] = b.z;
+            q->p[6] = c.x, q->p[7] = c.y, q->p[8] = c.z;
+            q->p[9] = d.x, q->p[10] = d.y, q->p[11] = d.z;
             q->global = pr[i].global;
-        } else if (n == 3) {
-            uvt__bvh_tri4 *pk;
-            if (lane == 4) {
-                bvh->n_tri4++;
+        } else if (tri_hittable(a, b, c)) {
+            pk->p[0][lane] = a.x, pk->p[1][lane] = a.y, pk->p[2][lane] = a.z;
+            pk->p[3][lane] = b.x, pk->p[4][lane] = b.y, pk->p[5][lane] = b.z;
+            pk->p[6][lane] = c.x, pk->p[7][lane] = c.y, pk->p[8][lane] = c.z;
+            pk->global[lane] = pr[i].global;
+            if (++lane == 4) {
+                pk++;
                 lane = 0;
             }
-            pk = &bvh->tri4[bvh->n_tri4 - 1];
-            for (r = 0; r < 9; r++) pk->p[r][lane] = c[r];
-            pk->global[lane] = pr[i].global;
-            lane++;
         }
     }
-    if (lane > 0 && lane < 4) {
+    if (lane > 0) {
         /* Pad with lane 0 (bvh.h). */
-        uvt__bvh_tri4 *pk = &bvh->tri4[bvh->n_tri4 - 1];
-        int r;
         for (; lane < 4; lane++) {
             for (r = 0; r < 9; r++) pk->p[r][lane] = pk->p[r][0];
             pk->global[lane] = pk->global[0];
         }
+        pk++;
     }
+    bvh->n_tri4 = (size_t)(pk - bvh->tri4);
     if (bvh->n_quads == quad_first && bvh->n_tri4 > tri_first)
         return UVT__BVH4_LEAF | (uint32_t)(bvh->n_tri4 - tri_first - 1) << UVT__BVH4_COUNT_SHIFT |
                (uint32_t)tri_first;
@@ -189,60 +198,74 @@ static uint32_t child_word(collapse_ctx *cx, size_t bi, int depth)
 static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
 {
     const uvt__bvh_node *bin = cx->bin;
-    uvt__bvh4_node *out = cx->bvh->nodes;
+    uvt__bvh4_node *out = cx->bvh->nodes + cx->bvh->n_nodes;
     size_t kids[4], idx = cx->bvh->n_nodes++;
+    double area[4]; /* half_area_f of an inner kid, -1 for a leaf */
     int nk, i, k;
     if (depth > cx->max_depth) cx->max_depth = depth;
     if (bin[bi].count > 0) {
         kids[0] = bi;
         nk = 1;
+        area[0] = -1;
     } else {
         kids[0] = bi + 1;
         kids[1] = bin[bi].offset;
         nk = 2;
+        for (i = 0; i < 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
     }
     while (nk < 4) {
         int best = -1;
         double best_area = -1;
-        for (i = 0; i < nk; i++) {
-            double a;
-            if (bin[kids[i]].count > 0) continue;
-            a = half_area_f(bin[kids[i]].box);
-            if (a > best_area) {
-                best_area = a;
+        for (i = 0; i < nk; i++)
+            if (area[i] > best_area) {
+                best_area = area[i];
                 best = i;
             }
-        }
         if (best < 0) break;
-        for (i = nk; i > best + 1; i--) kids[i] = kids[i - 1];
+        for (i = nk; i > best + 1; i--) {
+            kids[i] = kids[i - 1];
+            area[i] = area[i - 1];
+        }
         kids[best + 1] = bin[kids[best]].offset;
         kids[best] = kids[best] + 1;
+        for (i = best; i < best + 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
         nk++;
     }
-    for (i = 0; i < 4; i++) {
-        uint32_t word = UVT__BVH4_EMPTY;
-        if (i < nk) word = child_word(cx, kids[i], depth + 1);
+    for (i = 0; i < nk; i++) {
+        const float *box = bin[kids[i]].box;
+        out->child[i] = child_word(cx, kids[i], depth + 1);
+        for (k = 0; k < 6; k++) out->b[k][i] = box[k];
+    }
+    for (; i < 4; i++) {
+        /* An empty slot: low +inf, high -inf, a box no ray enters. */
         for (k = 0; k < 3; k++) {
-            /* An empty slot: low +inf, high -inf, a box no ray enters. */
-            out[idx].b[k][i] = i < nk ? bin[kids[i]].box[k] : INFINITY;
-            out[idx].b[3 + k][i] = i < nk ? bin[kids[i]].box[3 + k] : -INFINITY;
+            out->b[k][i] = INFINITY;
+            out->b[3 + k][i] = -INFINITY;
         }
-        out[idx].child[i] = word;
+        out->child[i] = UVT__BVH4_EMPTY;
     }
     return (uint32_t)idx;
 }
 
-/* realloc to n elements of size sz (at least one), keeping the old block
- * when shrinking fails. */
-static void *shrink(void *p, size_t n, size_t sz)
+/* realloc from max to n elements of size sz (at least one), keeping the
+ * old block when shrinking fails or when it is full. A full block is the
+ * common case with the bounds below, and leaving it alone matters beyond
+ * the call: a block shrunk after it was mapped (a large one) is freed at
+ * its smaller size, and the next build's block of the larger size is
+ * mapped afresh, every page faulted in again (about 2 us a page measured
+ * on the 10^5-triangle mesh: 1184 pages); freed at the size it was asked
+ * for, the allocator hands it out again. */
+static void *shrink(void *p, size_t n, size_t max, size_t sz)
 {
-    void *q = realloc(p, (n ? n : 1) * sz);
+    void *q;
+    if (n == max) return p;
+    q = realloc(p, (n ? n : 1) * sz);
     return q ? q : p;
 }
 
 uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *first_global)
 {
-    size_t n = 0, m, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max;
+    size_t n = 0, m, i, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max, n_tri4_max = 0;
     uvt__bvh_binary bin;
     collapse_ctx cx;
     uvt_status st;
@@ -271,6 +294,12 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
         uvt__bvh_binary_free(&bin);
         return UVT_ERR_LIMIT;
     }
+    /* A leaf of c faces fills at most ceil(c / 4) packets (exactly that
+     * when they are triangles, none left out), and makes at most one leaf
+     * record. Not above the per-face bounds checked before. */
+    for (i = 0; i < bin.n_nodes; i++) n_tri4_max += (bin.nodes[i].count + 3) / 4;
+    b_tri4 = n_tri4_max * sizeof *bvh->tri4;
+    b_leaves = bin.n_leaves * sizeof *bvh->leaves;
     bvh->nodes = (uvt__bvh4_node *)malloc(b_wide);
     bvh->tri4 = (uvt__bvh_tri4 *)malloc(b_tri4);
     bvh->quads = (uvt__bvh_quad *)malloc(b_quads);
@@ -290,10 +319,10 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     cx.bvh = bvh;
     cx.max_depth = 0;
     collapse(&cx, 0, 0);
-    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, sizeof *bvh->nodes);
-    bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, sizeof *bvh->tri4);
-    bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, sizeof *bvh->quads);
-    bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, sizeof *bvh->leaves);
+    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, n_wide_max, sizeof *bvh->nodes);
+    bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, n_tri4_max, sizeof *bvh->tri4);
+    bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, n, sizeof *bvh->quads);
+    bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, bin.n_leaves, sizeof *bvh->leaves);
     bvh->max_depth = cx.max_depth;
     bvh->n_leaves = bin.n_leaves;
     bvh->n_prims = n;
