@@ -1,6 +1,6 @@
 /* test_footprint.c - ray differentials (scene.h) and (u, v) footprints
  * (footprint.h). The camera's differentials are checked against central
- * differences of a binary128 evaluation of render.h's camera formula; the
+ * differences of a binary128 evaluation of camera.h's camera formula; the
  * footprints at hits against central differences of REAL hits: the
  * neighbouring rays are traced through the renderer, and their (u, v)
  * differenced (unwrapped across the sphere's seam, where the naive
@@ -76,7 +76,7 @@ static v3l lcross(v3l a, v3l b)
 }
 static v3l lnorm(v3l a) { return lscale(a, 1 / sqrtq(ldot(a, a))); }
 
-/* render.h's camera formula in binary128 (a camera without fallbacks). */
+/* camera.h's camera formula in binary128 (a camera without fallbacks). */
 static v3l ref_dir(const uvt_camera *c, ld px, ld py)
 {
     v3l w = lnorm(lsub(LV(c->look_at), LV(c->eye)));

@@ -53,7 +53,7 @@ static v3l lcross(v3l a, v3l b)
 }
 static v3l lnorm(v3l a) { return lscale(a, 1 / sqrtl(ldot(a, a))); }
 
-/* The pinhole camera exactly as render.h documents it. */
+/* The pinhole camera exactly as camera.h documents it. */
 static v3l ref_dir(const uvt_camera *c, ld px, ld py)
 {
     v3l w = lnorm(lsub(LV(c->look_at), LV(c->eye)));
