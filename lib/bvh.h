@@ -26,9 +26,9 @@
  * bytes), the four child boxes of a node tested at once in float in both
  * builds (SSE2, or the portable loop that decides the same; the double
  * build rounds the ray's origin to float up or down per plane so the test
- * stays conservative, bvh.c: box4), the entered children visited nearest
+ * stays conservative, bvh_traverse.c: box4), the entered children visited nearest
  * first, the others pushed with their entry distance and skipped on pop
- * when that is beyond the best hit (plus the slack of bvh.c); occlusion
+ * when that is beyond the best hit (plus the slack of bvh_traverse.c); occlusion
  * queries push them unsorted and stop at the first hit. A leaf's triangle
  * packets are tested four triangles at a time with the operations of the
  * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
@@ -96,7 +96,7 @@
  * SSE2 (part of every x86-64, so no -march flag and no run-time check;
  * double packets take two __m128d) unless UVT_SIMD_PORTABLE is defined
  * (`make SIMD=portable`) or the target has no SSE2; then plain C99. Both
- * decide every box identically (bvh.c, box4) and compute the same bits in
+ * decide every box identically (bvh_traverse.c, box4) and compute the same bits in
  * every packet lane (bvh_simd.h), so they give the same hits. */
 #if !defined(UVT_SIMD_PORTABLE) && (defined(__SSE2__) || defined(_M_X64))
 #define UVT__BVH_SSE 1

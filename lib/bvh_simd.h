@@ -1,5 +1,5 @@
 /* bvh_simd.h - the watertight triangle test on a packet of four triangles
- * (internal, not installed; used by bvh.c).
+ * (internal, not installed; used by bvh_traverse.c).
  *
  * A leaf's triangles are stored as packets of four (uvt__bvh_tri4, bvh.h):
  * row 3 v + k holds coordinate k of corner v of the four triangles, so

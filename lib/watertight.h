@@ -2,7 +2,7 @@
  * ("Watertight Ray/Triangle Intersection", JCGT 2(1), 2013) split into its
  * per-ray and per-triangle halves (internal, not installed).
  *
- * uvt_triangle_hit() (triangle.c) and the BVH (bvh.c) both call these two
+ * uvt_triangle_hit() (triangle.c) and the BVH (bvh_traverse.c) both call these two
  * functions, so the BVH performs exactly the floating-point operations of
  * the public function, in the same order, and its results are the same bits
  * (tests/test_bvh.c compares them against brute-force calls).

@@ -969,7 +969,7 @@ static void test_packets(void)
         }
 }
 
-/* The box test runs in float in both builds (bvh.c, box4): in the double
+/* The box test runs in float in both builds (bvh_traverse.c, box4): in the double
  * build the origin is rounded to float, up against a near plane and down
  * against a far one. Axis-aligned triangles make flat boxes (near = far
  * on one axis, so a rounding the wrong way would lose the box), with

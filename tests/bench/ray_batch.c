@@ -14,7 +14,9 @@
  * bench_surface_rays). Meshes: tri, quad (Spot from SPOTDIR), gen (a generated
  * 1e5-triangle mesh).
  *
- * Usage: ray_batch SPOTDIR tri|quad|gen RES
+ * Usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent]
+ * (the last: which batches are traced; all by default, the shadow batch
+ * needs the primary one for its origins, so it traces both).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -32,11 +34,20 @@ int main(int argc, char **argv)
     uvt_real rad;
     size_t n, i;
     long hits = 0, shadowed = 0, ihits = 0;
-    int res;
+    int res, do_primary = 1, do_shadow = 1, do_inco = 1;
     char path[1024];
-    if (argc != 4) {
-        fprintf(stderr, "usage: ray_batch SPOTDIR tri|quad|gen RES\n");
+    if (argc != 4 && argc != 5) {
+        fprintf(stderr, "usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent]\n");
         return 2;
+    }
+    if (argc == 5 && strcmp(argv[4], "all")) {
+        do_primary = !strcmp(argv[4], "primary") || !strcmp(argv[4], "shadow");
+        do_shadow = !strcmp(argv[4], "shadow");
+        do_inco = !strcmp(argv[4], "incoherent");
+        if (!do_primary && !do_inco) {
+            fprintf(stderr, "ray_batch: the batch must be all, primary, shadow or incoherent\n");
+            return 2;
+        }
     }
     res = atoi(argv[3]);
     if (res < 1 || res > 4096) {
@@ -69,7 +80,7 @@ int main(int argc, char **argv)
                argv[2], st.primitives, st.nodes, st.leaves, st.max_depth,
                (double)st.bytes / (double)st.primitives, 1e3 * st.build_seconds);
     }
-    for (i = 0; i < n; i++) {
+    for (i = 0; do_primary && i < n; i++) {
         uvt_intersection h;
         uvt_vec3 o = rays[i].origin;
         if (uvt_renderer_intersect(r, rays[i], 0, UVT_REAL_MAX, &h)) {
@@ -78,12 +89,13 @@ int main(int argc, char **argv)
             if (uvt_v3_dot(nn, uvt_v3_sub(light, h.hit.point)) < 0) nn = uvt_v3_neg(nn);
             o = uvt_v3_add(h.hit.point, uvt_v3_scale(nn, UVT_R(1e-4) * rad));
         }
-        shadowed += uvt_renderer_occluded(r, uvt_ray_make(o, uvt_v3_sub(light, o)), 0, 1);
+        if (do_shadow) shadowed += uvt_renderer_occluded(r, uvt_ray_make(o, uvt_v3_sub(light, o)), 0, 1);
     }
-    for (i = 0; i < n; i++) ihits += uvt_renderer_intersect(r, inco[i], UVT_R(1e-4) * rad, UVT_REAL_MAX, NULL);
+    for (i = 0; do_inco && i < n; i++) ihits += uvt_renderer_intersect(r, inco[i], UVT_R(1e-4) * rad, UVT_REAL_MAX, NULL);
     printf("ray_batch %s, uvt_real = %s, box and packet tests %s: %zu primary (%ld hits), %zu shadow (%ld occluded), "
            "%zu incoherent (%ld hits); intersect calls %zu, occluded calls %zu\n",
-           argv[2], UVT_REAL_NAME, uvt_bvh_simd(), n, hits, n, shadowed, n, ihits, 2 * n, n);
+           argv[2], UVT_REAL_NAME, uvt_bvh_simd(), do_primary ? n : 0, hits, do_shadow ? n : 0, shadowed,
+           do_inco ? n : 0, ihits, (size_t)(do_primary + do_inco) * n, do_shadow ? n : 0);
     uvt_renderer_free(r);
     uvt_scene_free(&scene);
     free(rays);
