@@ -378,6 +378,27 @@ static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32
     return better;
 }
 
+/* The n quads q[0 .. n - 1] against the ray (bilinear patches), each hit
+ * kept when it beats the winner under the same rule. */
+static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                       best_state *b)
+{
+    bool better = false;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        uvt_hit h;
+        if (!quad_face_hit(&q[i], ray, tmin, tmax, &h)) continue;
+        if (!(h.t < b->t || (h.t == b->t && q[i].global < b->global))) continue;
+        b->t = h.t;
+        b->global = q[i].global;
+        b->quad = &q[i];
+        b->pk = NULL;
+        b->qhit = h;
+        better = true;
+    }
+    return better;
+}
+
 bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_prim *prim)
@@ -427,20 +448,8 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
                                    (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, &b);
             } else {
                 const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
-                uint32_t i;
                 better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, &b);
-                for (i = 0; i < lf->n_quads; i++) {
-                    const uvt__bvh_quad *q = &bvh->quads[lf->quad_first + i];
-                    uvt_hit h;
-                    if (!quad_face_hit(q, ray, tmin, tmax, &h)) continue;
-                    if (!(h.t < b.t || (h.t == b.t && q->global < b.global))) continue;
-                    b.t = h.t;
-                    b.global = q->global;
-                    b.quad = q;
-                    b.pk = NULL;
-                    b.qhit = h;
-                    better = true;
-                }
+                if (leaf_quads(bvh->quads + lf->quad_first, lf->n_quads, ray, tmin, tmax, &b)) better = true;
             }
             if (better) t1f = float_up(b.t + pre.slack);
         }
@@ -497,6 +506,15 @@ static inline bool any_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_
     return false;
 }
 
+/* Any of the n quads q[0 .. n - 1] hit. */
+static bool any_quad(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real tmin, uvt_real tmax)
+{
+    uint32_t i;
+    for (i = 0; i < n; i++)
+        if (quad_face_hit(&q[i], ray, tmin, tmax, NULL)) return true;
+    return false;
+}
+
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax)
 {
@@ -535,10 +553,8 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
                 return true;
         } else {
             const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
-            uint32_t i;
             if (any_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4)) return true;
-            for (i = 0; i < lf->n_quads; i++)
-                if (quad_face_hit(&bvh->quads[lf->quad_first + i], ray, tmin, tmax, NULL)) return true;
+            if (any_quad(bvh->quads + lf->quad_first, lf->n_quads, ray, tmin, tmax)) return true;
         }
         if (sp == 0) return false;
         word = stack[--sp];
