@@ -22,13 +22,13 @@
  *     the quads one by one (uvt__bvh_quad), so a leaf's faces are adjacent
  *     in memory and nearby leaves are near each other.
  *
- * Traversal: iterative with a fixed stack (UVT__BVH4_STACK entries of 8
+ * Traversal (bvh_traverse.c): iterative with a fixed stack (UVT__BVH4_STACK entries of 8
  * bytes), the four child boxes of a node tested at once in float in both
  * builds (SSE2, or the portable loop that decides the same; the double
  * build rounds the ray's origin to float up or down per plane so the test
  * stays conservative, bvh_traverse.c: box4), the entered children visited nearest
  * first, the others pushed with their entry distance and skipped on pop
- * when that is beyond the best hit (plus the slack of bvh_traverse.c); occlusion
+ * when that is beyond the best hit (plus the slack and the margin of bvh_traverse.c); occlusion
  * queries push them unsorted and stop at the first hit. A leaf's triangle
  * packets are tested four triangles at a time with the operations of the
  * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
@@ -58,11 +58,13 @@
  *     z: near {-inf, -inf, -inf, +inf}, far {+inf, +inf, +inf, -inf}
  * With the ray's interval [0, inf) (widened by the slack) the entry is the
  * largest near value, {1, 3, +inf, +inf}, the exit the smallest far value,
- * {2, 4, 2, -inf}: children 0 and 1 are entered (mask 0b0011), child 2 is
+ * {2, 4, 2, -inf}, and a child is entered when entry <= exit + E (E, a
+ * per-ray margin of a few float ulps of the scene's size, bvh_traverse.c):
+ * children 0 and 1 are entered (mask 0b0011), child 2 is
  * missed (y: the ray's 0.5 is below its slab [2, 3]), slot 3 never enters.
  * Nearest first: node 5 is visited next and the leaf is pushed with entry
- * distance 3 (less 4 float ulps). If node 5's faces give a hit at t = 1.5,
- * the leaf is popped and dropped (3 > 1.5 + slack) without testing a face.
+ * distance 3. If node 5's faces give a hit at t = 1.5, the leaf is popped
+ * and dropped (3 > 1.5 + slack + E) without testing a face.
  * (In the double build an origin x of 0.1 is used as 0.100000001490116
  * against the near planes and 0.0999999940395355 against the far ones: the
  * floats just above and below, as d_x > 0.)

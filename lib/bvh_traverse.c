@@ -16,10 +16,12 @@
  *      Algorithm", JGT 2005, with the sign taken from 1/d); it runs in
  *      float in both builds, with the origin rounded toward the side that
  *      shortens the entry and lengthens the exit distance (double build),
- *      and widens both by 4 FLT_EPSILON relative, more than the 2 gamma_3
- *      bound of the three roundings in (b - o) * (1/d) (pbrt-v4,
- *      Bounds3::IntersectP), plus a tiny absolute term for subnormal
- *      distances (box4 gives the argument); and it widens the interval by an absolute
+ *      and enters a box when its entry is at most its exit plus a per-ray
+ *      margin E = 10 u (G + |t0|) + FLT_MIN, G = (|o|_max + scale) / |d|_max
+ *      the farthest any box point can be, which exceeds the three roundings
+ *      in (b - o) * (1/d) at both ends (pbrt-v4, Bounds3::IntersectP, bounds
+ *      them by gamma_3; box4 gives the argument); and it widens the
+ *      interval by an absolute
  *      slack of 1024 UVT_REAL_EPSILON (|o|_max + scale) / |d|_max for the
  *      faces' own rounding error in t. For the watertight triangle test
  *      t = sum e_i z_i / sum e_i is a convex combination of the vertices'
@@ -64,29 +66,40 @@ const char *uvt_bvh_simd(void)
 #define UVT__BOX_FLOAT_RAY 1
 #endif
 
-/* The box test's widening: relative 4 FLT_EPSILON, and an absolute 2^-100
- * (times that) for distances near float's underflow (see box4). */
-#define UVT__BOX_REL (4 * FLT_EPSILON)
-#define UVT__BOX_ABS 0x1p-100f
+/* The box test's margin (box4): 5 FLT_EPSILON = 10 u of the ray's distance
+ * bound X, plus FLT_MIN for distances in float's subnormal range. */
+#define UVT__BOX_REL (5 * FLT_EPSILON)
 
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
+#if UVT__BVH_SSE
+    /* on, inv (and of in the double build) broadcast to four lanes. */
+    __m128 on4[3], inv4[3];
+#if UVT__BOX_FLOAT_RAY
+    __m128 of4[3];
+#endif
+#endif
     /* The box test's ray, in float: on[k] the origin used against the near
-     * planes, of[k] against the far ones, inv[k] = 1 / d_k (see box4). */
+     * planes, of[k] against the far ones (the same in the float build),
+     * inv[k] = 1 / d_k (see box4). */
     float on[3], of[3], inv[3];
-    /* nr[k], fr[k]: the rows of a node's b[][] holding the near and the far
-     * slab planes of axis k (k for the low planes, 3 + k for the high ones;
-     * the high one is near when inv[k] < 0), so no per-box select is needed
-     * (pbrt's dirIsNeg, Pharr, Jakob, Humphreys, 4th ed., section 6.1.2). */
+    /* nr[k], fr[k]: the byte offsets in a node of the rows of b[][] holding
+     * the near and the far slab planes of axis k (row k for the low planes,
+     * 3 + k for the high ones; the high one is near when inv[k] < 0), so no
+     * per-box select is needed (pbrt's dirIsNeg, Pharr, Jakob, Humphreys,
+     * 4th ed., section 6.1.2) and no index is scaled per box. */
     size_t nr[3], fr[3];
+    float margin; /* the box test's E (box4) */
     uvt_real slack;
+    /* The triangle tests' per-ray half is set up at the first leaf (many
+     * rays end before one): wt_ready, and what it is made from. */
+    bool wt_ready;
+    uvt_ray ray;
+    uvt_real tmin, tmax;
 #if UVT__BOX_FLOAT_RAY
     /* False when the ray does not fit the float test's range (box4_real). */
     bool fast;
     uvt_real o[3], invr[3];
-#endif
-#if UVT__BVH_SSE
-    __m128 on4[3], of4[3], inv4[3];
 #endif
     uvt__wt_ray4 wt; /* the triangle tests' per-ray half (watertight.h, bvh_simd.h) */
 } ray_pre;
@@ -123,10 +136,13 @@ static inline float float_up(double x)
  * direction. */
 static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_real tmax, ray_pre *pre)
 {
-    uvt_real omax, dmax, o[3], d[3], inv[3];
+    const size_t row = sizeof bvh->nodes[0].b[0];
+    uvt_real omax, dmax, g, o[3], d[3], inv[3];
     int k;
-    if (!uvt__wt_prepare(ray, &pre->wt.wt)) return false;
-    uvt__wt_ray4_set(&pre->wt, tmin, tmax);
+    pre->wt_ready = false;
+    pre->ray = ray;
+    pre->tmin = tmin;
+    pre->tmax = tmax;
     o[0] = ray.origin.x, o[1] = ray.origin.y, o[2] = ray.origin.z;
     d[0] = ray.dir.x, d[1] = ray.dir.y, d[2] = ray.dir.z;
 #if UVT__BOX_FLOAT_RAY
@@ -138,8 +154,8 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         /* A zero component gives +-inf; the sign of inv (not of d, which
          * may be -0) picks the near slab plane. */
         inv[k] = 1 / d[k];
-        pre->nr[k] = (size_t)(inv[k] < 0 ? 3 + k : k);
-        pre->fr[k] = (size_t)(inv[k] < 0 ? k : 3 + k);
+        pre->nr[k] = (size_t)(inv[k] < 0 ? 3 + k : k) * row;
+        pre->fr[k] = (size_t)(inv[k] < 0 ? k : 3 + k) * row;
 #if UVT__BOX_FLOAT_RAY
         pre->o[k] = o[k];
         pre->invr[k] = inv[k];
@@ -151,21 +167,28 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         pre->on[k] = inv[k] < 0 ? float_down(o[k]) : float_up(o[k]);
         pre->of[k] = inv[k] < 0 ? float_up(o[k]) : float_down(o[k]);
         pre->inv[k] = (float)inv[k];
+#if UVT__BVH_SSE
+        pre->of4[k] = _mm_set1_ps(pre->of[k]);
+#endif
 #else
         pre->on[k] = pre->of[k] = o[k];
         pre->inv[k] = inv[k];
 #endif
 #if UVT__BVH_SSE
         pre->on4[k] = _mm_set1_ps(pre->on[k]);
-        pre->of4[k] = _mm_set1_ps(pre->of[k]);
         pre->inv4[k] = _mm_set1_ps(pre->inv[k]);
 #endif
     }
     omax = uvt_abs(o[0]);
     if (uvt_abs(o[1]) > omax) omax = uvt_abs(o[1]);
     if (uvt_abs(o[2]) > omax) omax = uvt_abs(o[2]);
-    dmax = uvt_abs(d[pre->wt.wt.kz]); /* kz: the largest |d| component */
-    pre->slack = 1024 * UVT_REAL_EPSILON * ((omax + bvh->scale) / dmax);
+    dmax = uvt_abs(d[0]);
+    if (uvt_abs(d[1]) > dmax) dmax = uvt_abs(d[1]);
+    if (uvt_abs(d[2]) > dmax) dmax = uvt_abs(d[2]);
+    if (dmax == 0) return false; /* the watertight test's kz component */
+    /* G: no point of a box is farther than G along the ray (box4). */
+    g = (omax + bvh->scale) / dmax;
+    pre->slack = 1024 * UVT_REAL_EPSILON * g;
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
     /* Underflow. The bound above is relative: it fails where the
      * watertight test's products underflow (edge values ~ s^2, T ~ s^3 / |d|
@@ -177,107 +200,207 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         uvt_real sc = omax + bvh->scale, tiny = UVT__REAL_MIN_NORMAL * (1024 / UVT_REAL_EPSILON);
         if (!(sc * sc > tiny) || !(sc * sc * (sc / dmax) > tiny)) pre->slack = UVT_REAL_MAX;
     }
+    {
+        /* E = 10 u X + FLT_MIN with X = G + |t0| (box4), rounded up. In
+         * the float build x carries three roundings, x >= X (1 - 3 u), so
+         * E >= 10 u X (1 - 3 u) still exceeds the 7 u X box4 needs. An X
+         * beyond float's range gives E = inf: every box the ray's line
+         * meets is entered. */
+        uvt_real t0 = tmin - pre->slack, x = g + uvt_abs(t0);
+        pre->margin = x < (uvt_real)FLT_MAX ? float_up((double)UVT__BOX_REL * (double)x) + FLT_MIN : INFINITY;
+    }
     return true;
+}
+
+/* The triangle tests' per-ray half (watertight.h, bvh_simd.h), made at the
+ * first leaf a query reaches. The direction is not zero (ray_prepare), so
+ * uvt__wt_prepare succeeds. */
+static inline void tri_prepare(ray_pre *pre)
+{
+    if (pre->wt_ready) return;
+    (void)uvt__wt_prepare(pre->ray, &pre->wt.wt);
+    uvt__wt_ray4_set(&pre->wt, pre->tmin, pre->tmax);
+    pre->wt_ready = true;
 }
 
 /* Conservative slab test of a node's four child boxes against [t0, t1],
  * in float in both builds: bit j of the result is set when child j is
- * entered, and tn[j] is then its (widened) entry distance. Per child:
+ * entered, and tn[j] is then its entry distance. Per child:
  *     n_k = (near plane_k - on_k) * inv_k,  f_k = (far plane_k - of_k) * inv_k,
- *     tn = max(n_x, n_y, n_z, t0),  tf = min(f_x, f_y, f_z, t1),
- *     entered  <=>  tn - (|tn| + 2^-100) 4 eps_f <= tf + (|tf| + 2^-100) 4 eps_f,
- * with the max written `n > tn ? n : tn` (and the min likewise), which keeps
- * tn for a NaN n (0 * inf: a ray in a slab's plane): the NaN slab gives no
- * bound.
+ *     tn = max(max(n_x, n_y), max(n_z, t0)),
+ *     tf = min(min(f_x, f_y), min(f_z, t1)),
+ *     entered  <=>  tn <= tf + E,
+ * with max(a, b) = `a > b ? a : b` and min(a, b) = `a < b ? a : b`, which
+ * give b when a is NaN (0 * inf: a ray in a slab's plane), so a NaN slab
+ * gives no bound (and may drop its partner's: a smaller tn, a larger tf,
+ * which only enters more). E is the per-ray margin of ray_prepare,
+ * E = 10 u X + FLT_MIN (u = FLT_EPSILON / 2), X = G + |t0|, where
+ * G = (|o|_max + scale) / |d|_max bounds the distance |t| of every point of
+ * every box (such a point p has |p - o|_max <= scale + |o|_max, since the
+ * boxes are rounded outward from vertices no larger than scale: add 2 u,
+ * covered below).
  *
  * Why it never skips a box the ray enters. Take d_k > 0 (d_k < 0 is the
  * mirror image, 0 below). The near plane's exact distance is
  * (lo - o) / d_k. In the float build on = o. In the double build o is
  * rounded up to float (on >= o), so lo - on <= lo - o: the exact
- * (lo - on) / d_k is at most the true distance; the far origin is rounded
- * down (of <= o), so (hi - of) / d_k is at least the true far distance.
- * The float arithmetic then adds three roundings (1 / d_k to float,
- * the subtraction, the product), a relative error of at most
- * 3 u + O(u^2) with u = eps_f / 2, and the widening by 4 eps_f = 8 u,
- * itself rounded twice, moves tn below and tf above their exact values
- * (the gamma_3 argument of pbrt-v4, Bounds3::IntersectP). A distance that
- * rounds into float's subnormal range has an absolute error up to 2^-149
- * instead, which the 2^-100 4 eps_f = 2^-121 term covers. With d_k = 0
+ * n*_k = (lo - on) / d_k is at most the true distance; the far origin is
+ * rounded down (of <= o), so f*_k = (hi - of) / d_k is at least the true
+ * far distance, and the interval [Tn, Tf] of the starred values contains
+ * the true one. The float arithmetic adds three roundings (1 / d_k to
+ * float, the subtraction, the product): n_k = n*_k (1 + e), |e| <= 3 u +
+ * O(u^2) (pbrt-v4, Bounds3::IntersectP, argues the same gamma_3). If the
+ * box is entered, Tn <= Tf, Tn >= t0, and Tf is at most the exit
+ * distance, a point of the box, so Tf <= G; every |Tn|, |Tf| is at most X.
+ * Each n*_k <= Tn, so n_k <= Tn + 3 u |Tn| (if n*_k >= -X its size is at
+ * most X; a more negative one stays below -X (1 - 3 u) <= Tn + 3 u X), and
+ * likewise every f_k >= Tf - 3 u X: the computed tn <= tf + 6 u X, and the
+ * rounded sum tf + E loses at most u (X + E) more, within 10 u X. A
+ * distance that rounds into float's subnormal range has an absolute error
+ * up to 2^-149 instead, which FLT_MIN covers. With d_k = 0
  * (inv = +-inf) a ray inside the slab gets -inf / +inf or NaN (no bound),
- * one outside it +inf as entry: missed, as it should be. t0 is rounded
- * down to float, t1 up, so [t0, t1] contains the uvt_real interval.
+ * one outside it +inf as entry or -inf as exit: missed, as it should be.
+ * t0 is rounded down to float, t1 up, so [t0, t1] contains the uvt_real
+ * interval. The same bound keeps the stack exact: a box whose entry tn is
+ * beyond t1 + E (t1 the best hit so far plus the slack) holds no winner.
  * Overflow: the double build uses this test only when |o_k|, the scene's
  * scale (so every plane) and every non-zero |d_k| lie within 2^-60 ..
  * 2^60 (ray_prepare): |plane - o| <= 2^61 (1 + u), |inv_k| <= 2^60, so no
  * distance overflows. Other rays take box4_real, the same test in double.
+ * An E of at most 10 u X replaces the widening of both ends by 4 eps_f
+ * relative that this test had before: two operations per node instead of
+ * eight, on the path from a node to the next.
  *
  * SSE's maxps / minps compute exactly `a > b ? a : b` / `a < b ? a : b`
- * (the second operand when either is NaN), subps / mulps round as the
- * scalar operations do, so the SSE and the portable path decide every lane
- * identically. */
+ * (the second operand when either is NaN), subps / mulps / addps round as
+ * the scalar operations do, so the SSE and the portable path decide every
+ * lane identically. */
 #if UVT__BVH_SSE
-static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float t0, float t1,
-                            float tn_out[4])
-{
-    const __m128 sign = _mm_set1_ps(-0.0f), w = _mm_set1_ps(UVT__BOX_REL), a = _mm_set1_ps(UVT__BOX_ABS);
-    __m128 tn = _mm_set1_ps(t0), tf = _mm_set1_ps(t1);
-    /* Written out per axis: GCC kept a loop over k and re-read the row
-     * indices each time. */
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[0]]), pre->on4[0]), pre->inv4[0]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[0]]), pre->of4[0]), pre->inv4[0]), tf);
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[1]]), pre->on4[1]), pre->inv4[1]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[1]]), pre->of4[1]), pre->inv4[1]), tf);
-    tn = _mm_max_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->nr[2]]), pre->on4[2]), pre->inv4[2]), tn);
-    tf = _mm_min_ps(_mm_mul_ps(_mm_sub_ps(_mm_loadu_ps(nd->b[pre->fr[2]]), pre->of4[2]), pre->inv4[2]), tf);
-    tn = _mm_sub_ps(tn, _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, tn), a), w));
-    tf = _mm_add_ps(tf, _mm_mul_ps(_mm_add_ps(_mm_andnot_ps(sign, tf), a), w));
-    _mm_storeu_ps(tn_out, tn);
-    return (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, tf));
-}
+#if UVT__BOX_FLOAT_RAY
+#define UVT__BOX_OF4(pre, k) ((pre)->of4[k])
+#else
+#define UVT__BOX_OF4(pre, k) ((pre)->on4[k])
 #endif
-
-/* The slab test one lane at a time in type T: the portable box4 (float)
- * and box4_real (double) below. |x| is written x < 0 ? -x : x, which gives
- * what andps with ~sign gives for every value the sum then uses. */
-#define UVT__BOX4_LOOP(T, ON, OF, INV, ABSW, REL)                                                  \
-    unsigned mask = 0;                                                                             \
-    int j, k;                                                                                      \
-    for (j = 0; j < 4; j++) {                                                                      \
-        T tn = t0, tf = t1;                                                                        \
-        for (k = 0; k < 3; k++) {                                                                  \
-            T a = ((T)nd->b[pre->nr[k]][j] - (ON)[k]) * (INV)[k];                                  \
-            T c = ((T)nd->b[pre->fr[k]][j] - (OF)[k]) * (INV)[k];                                  \
-            tn = a > tn ? a : tn;                                                                  \
-            tf = c < tf ? c : tf;                                                                  \
-        }                                                                                          \
-        tn = tn - ((tn < 0 ? -tn : tn) + (ABSW)) * (REL);                                          \
-        tf = tf + ((tf < 0 ? -tf : tf) + (ABSW)) * (REL);                                          \
-        tn_out[j] = float_down(tn);                                                                \
-        if (tn <= tf) mask |= 1u << j;                                                             \
-    }                                                                                              \
-    return mask
-
-#if !UVT__BVH_SSE
-static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float t0, float t1,
+/* A row of four planes at byte offset off of the node. */
+#define UVT__BOX_ROW(nd, off) _mm_loadu_ps((const float *)(const void *)((const char *)(nd)->b + (off)))
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, __m128 t0, __m128 t1, __m128 e,
+                            __m128 *tn_out)
+{
+    const __m128 nx = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->nr[0]), pre->on4[0]), pre->inv4[0]);
+    const __m128 ny = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->nr[1]), pre->on4[1]), pre->inv4[1]);
+    const __m128 nz = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->nr[2]), pre->on4[2]), pre->inv4[2]);
+    const __m128 fx = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->fr[0]), UVT__BOX_OF4(pre, 0)), pre->inv4[0]);
+    const __m128 fy = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->fr[1]), UVT__BOX_OF4(pre, 1)), pre->inv4[1]);
+    const __m128 fz = _mm_mul_ps(_mm_sub_ps(UVT__BOX_ROW(nd, pre->fr[2]), UVT__BOX_OF4(pre, 2)), pre->inv4[2]);
+    const __m128 tn = _mm_max_ps(_mm_max_ps(nx, ny), _mm_max_ps(nz, t0));
+    const __m128 tf = _mm_min_ps(_mm_min_ps(fx, fy), _mm_min_ps(fz, t1));
+    *tn_out = tn;
+    return (unsigned)_mm_movemask_ps(_mm_cmple_ps(tn, _mm_add_ps(tf, e)));
+}
+#else
+/* The same decisions one lane at a time. */
+static inline float box_max(float a, float b) { return a > b ? a : b; }
+static inline float box_min(float a, float b) { return a < b ? a : b; }
+static inline float box_plane(const uvt__bvh4_node *nd, size_t off, int j)
+{
+    return ((const float *)(const void *)((const char *)nd->b + off))[j];
+}
+static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float t0, float t1, float e,
                             float tn_out[4])
 {
-    UVT__BOX4_LOOP(float, pre->on, pre->of, pre->inv, UVT__BOX_ABS, UVT__BOX_REL);
+    unsigned mask = 0;
+    int j;
+    for (j = 0; j < 4; j++) {
+        float nx = (box_plane(nd, pre->nr[0], j) - pre->on[0]) * pre->inv[0];
+        float ny = (box_plane(nd, pre->nr[1], j) - pre->on[1]) * pre->inv[1];
+        float nz = (box_plane(nd, pre->nr[2], j) - pre->on[2]) * pre->inv[2];
+        float fx = (box_plane(nd, pre->fr[0], j) - pre->of[0]) * pre->inv[0];
+        float fy = (box_plane(nd, pre->fr[1], j) - pre->of[1]) * pre->inv[1];
+        float fz = (box_plane(nd, pre->fr[2], j) - pre->of[2]) * pre->inv[2];
+        float tn = box_max(box_max(nx, ny), box_max(nz, t0));
+        float tf = box_min(box_min(fx, fy), box_min(fz, t1));
+        tn_out[j] = tn;
+        if (tn <= tf + e) mask |= 1u << j;
+    }
+    return mask;
 }
 #endif
 
 #if UVT__BOX_FLOAT_RAY
 /* The double build's test for a ray outside the float test's range: the
- * same slab test in double on the float planes (widened exactly), with
- * the widening 4 DBL_EPSILON (|t| + 2^-1000) (the same argument, all three
- * roundings in double, 2^-1074 the absolute error below DBL_MIN). The entry
- * distances are rounded down to float for the stack. Rare (a direction
- * component below 2^-60, a scene beyond 2^60), so plain C. */
+ * slab test in double on the float planes (exact in double), each end
+ * widened by 4 DBL_EPSILON (|t| + 2^-1000) (the argument of box4 with all
+ * three roundings in double and a relative widening, 2^-1074 the absolute
+ * error below DBL_MIN). The entry distances are rounded down to float for
+ * the stack. Rare (a direction component below 2^-60, a scene beyond
+ * 2^60), so plain C. */
 static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
                           float tn_out[4])
 {
-    UVT__BOX4_LOOP(double, pre->o, pre->o, pre->invr, 0x1p-1000, 4 * DBL_EPSILON);
+    unsigned mask = 0;
+    int j, k;
+    for (j = 0; j < 4; j++) {
+        double tn = t0, tf = t1;
+        for (k = 0; k < 3; k++) {
+            const float *lo = (const float *)(const void *)((const char *)nd->b + pre->nr[k]);
+            const float *hi = (const float *)(const void *)((const char *)nd->b + pre->fr[k]);
+            double a = ((double)lo[j] - pre->o[k]) * pre->invr[k];
+            double c = ((double)hi[j] - pre->o[k]) * pre->invr[k];
+            tn = a > tn ? a : tn;
+            tf = c < tf ? c : tf;
+        }
+        tn = tn - ((tn < 0 ? -tn : tn) + 0x1p-1000) * (4 * DBL_EPSILON);
+        tf = tf + ((tf < 0 ? -tf : tf) + 0x1p-1000) * (4 * DBL_EPSILON);
+        tn_out[j] = float_down(tn);
+        if (tn <= tf) mask |= 1u << j;
+    }
+    return mask;
 }
 #endif
+
+/* The ends of the box test's interval and its margin, as box4 takes them
+ * (broadcast to four lanes in the SSE path), and t1 + E for the stack. */
+#if UVT__BVH_SSE
+typedef __m128 box_lanes;
+static inline box_lanes box_bcast(float x) { return _mm_set1_ps(x); }
+#else
+typedef float box_lanes;
+static inline box_lanes box_bcast(float x) { return x; }
+#endif
+typedef struct box_interval {
+    box_lanes t0, t1, e;
+    float t1e;
+} box_interval;
+
+static inline void box_interval_set(box_interval *iv, float t0, float t1, float e)
+{
+    iv->t0 = box_bcast(t0);
+    iv->t1 = box_bcast(t1);
+    iv->e = box_bcast(e);
+    iv->t1e = t1 + e;
+}
+
+/* The node's entered children (box4, or box4_real for a ray outside the
+ * float test's range; t0 and t1 are then the uvt_real ends). */
+static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, const box_interval *iv,
+                                 uvt_real t0, uvt_real t1, float tn[4])
+{
+#if UVT__BOX_FLOAT_RAY
+    if (!pre->fast) return box4_real(nd, pre, t0, t1, tn);
+#else
+    (void)t0, (void)t1;
+#endif
+#if UVT__BVH_SSE
+    {
+        __m128 v;
+        unsigned mask = box4(nd, pre, iv->t0, iv->t1, iv->e, &v);
+        _mm_storeu_ps(tn, v);
+        return mask;
+    }
+#else
+    return box4(nd, pre, iv->t0, iv->t1, iv->e, tn);
+#endif
+}
 
 /* The bilinear-patch test of a quad face (the public function: its
  * per-candidate work is dominated by the quadratic, not by per-ray set-up). */
@@ -292,49 +415,23 @@ static bool quad_face_hit(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, u
 
 typedef struct stack_entry {
     uint32_t word; /* a child word (bvh.h) */
-    float tnear;   /* its widened entry distance (box4) */
+    float tnear;   /* its entry distance (box4) */
 } stack_entry;
 
-/* The set lanes of each 4-bit mask, in lane order, and their number. */
-static const unsigned char lane_n[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-static const unsigned char lane_of[16][4] = {
-    {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0},
-    {1, 2, 0, 0}, {0, 1, 2, 0}, {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0},
-    {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+/* The lowest set lane of each non-zero 4-bit mask. */
+static const unsigned char low_lane[16] = {0, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
 
-/* The entered children of a node, nearest first: ord[0 .. count - 1] are
- * the lanes of mask sorted by tn (equal tn: lower lane first; the order
- * only affects speed, never the result). */
-static inline int order_lanes(unsigned mask, const float tn[4], int ord[4])
+/* Puts the n entries s[0 .. n - 1] in order of decreasing entry distance,
+ * so the nearest is on top (n = 3 or 4; the order only affects speed,
+ * never the result). */
+static inline void sort_far_to_near(stack_entry *s, int n)
 {
-    int n = lane_n[mask], i, j;
-    const unsigned char *l = lane_of[mask];
-    if (n == 1) {
-        ord[0] = l[0];
-    } else if (n == 2) {
-        int swap = tn[l[1]] < tn[l[0]];
-        ord[0] = l[swap];
-        ord[1] = l[1 - swap];
-    } else {
-        for (j = 0; j < n; j++) {
-            for (i = j; i > 0 && tn[ord[i - 1]] > tn[l[j]]; i--) ord[i] = ord[i - 1];
-            ord[i] = l[j];
-        }
+    int i, j;
+    for (i = 1; i < n; i++) {
+        stack_entry x = s[i];
+        for (j = i; j > 0 && s[j - 1].tnear < x.tnear; j--) s[j] = s[j - 1];
+        s[j] = x;
     }
-    return n;
-}
-
-/* The node's entered children (box4, or box4_real for a ray outside the
- * float test's range). */
-static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                                 float t0f, float t1f, float tn[4])
-{
-#if UVT__BOX_FLOAT_RAY
-    if (!pre->fast) return box4_real(nd, pre, t0, t1, tn);
-#else
-    (void)t0, (void)t1;
-#endif
-    return box4(nd, pre, t0f, t1f, tn);
 }
 
 /* The closest-hit state of a query: the winner so far under the tie rule. */
@@ -350,15 +447,16 @@ typedef struct best_state {
 
 /* The triangles of n packets against the ray, each lane's candidate kept
  * when it beats the winner (smaller t, then smaller global number). */
-static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, best_state *b)
+static inline bool leaf_tri4(ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n, best_state *b)
 {
     bool better = false;
     uint32_t i;
+    tri_prepare(pre);
     for (i = 0; i < n; i++) {
         uvt__wt_cand4 c;
         unsigned m = uvt__wt_test4(&pre->wt, &pk[i], &c);
         while (m) {
-            int l = lane_of[m][0];
+            int l = low_lane[m];
             uint32_t g = pk[i].global[l];
             m &= m - 1;
             if (!(c.t[l] < b->t || (c.t[l] == b->t && g < b->global))) continue;
@@ -408,15 +506,14 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
     int sp = 0;
     uint32_t word = 0; /* word 0: the root node */
     uvt_real lo_t;
-    float t0f, t1f;
+    box_interval iv;
     best_state b;
 
     (void)scene; /* the faces are copied into the BVH (bvh.h) */
     if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
-    t0f = float_down(lo_t);
-    t1f = float_up(best_t + pre.slack);
+    box_interval_set(&iv, float_down(lo_t), float_up(best_t + pre.slack), pre.margin);
     b.t = best_t;
     b.global = best_global;
     b.pk = NULL;
@@ -429,17 +526,45 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh4_node *nd = &bvh->nodes[word];
             float tn[4];
-            unsigned mask = node_test(nd, &pre, lo_t, b.t + pre.slack, t0f, t1f, tn);
+            unsigned mask = node_test(nd, &pre, &iv, lo_t, b.t + pre.slack, tn), a, c;
             if (mask) {
-                int ord[4] = {0, 0, 0, 0}, n = order_lanes(mask, tn, ord), j;
-                /* Farther children wait on the stack, farthest deepest. */
-                for (j = n - 1; j >= 1; j--) {
-                    stack[sp].word = nd->child[ord[j]];
-                    stack[sp].tnear = tn[ord[j]];
-                    sp++;
+                a = low_lane[mask];
+                mask &= mask - 1;
+                if (!mask) {
+                    word = nd->child[a];
+                    continue;
                 }
-                word = nd->child[ord[0]];
-                continue;
+                c = low_lane[mask];
+                mask &= mask - 1;
+                if (!mask) {
+                    /* Two: the nearer next (equal: the lower lane), the
+                     * other waits. */
+                    if (tn[c] < tn[a]) {
+                        unsigned s = a;
+                        a = c;
+                        c = s;
+                    }
+                    stack[sp].tnear = tn[c];
+                    stack[sp++].word = nd->child[c];
+                    word = nd->child[a];
+                    continue;
+                }
+                /* Three or four: all pushed, the nearest brought to the
+                 * top and taken. */
+                {
+                    int first = sp;
+                    stack[sp].word = nd->child[a];
+                    stack[sp++].tnear = tn[a];
+                    stack[sp].word = nd->child[c];
+                    stack[sp++].tnear = tn[c];
+                    for (; mask; mask &= mask - 1) {
+                        stack[sp].word = nd->child[low_lane[mask]];
+                        stack[sp++].tnear = tn[low_lane[mask]];
+                    }
+                    sort_far_to_near(stack + first, sp - first);
+                    word = stack[--sp].word;
+                    continue;
+                }
             }
         } else {
             bool better;
@@ -451,13 +576,17 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
                 better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, &b);
                 if (leaf_quads(bvh->quads + lf->quad_first, lf->n_quads, ray, tmin, tmax, &b)) better = true;
             }
-            if (better) t1f = float_up(b.t + pre.slack);
+            if (better) {
+                float t1f = float_up(b.t + pre.slack);
+                iv.t1 = box_bcast(t1f);
+                iv.t1e = t1f + pre.margin;
+            }
         }
         /* Pop the next child that can still hold a winner. */
         for (;;) {
             if (sp == 0) goto done;
             sp--;
-            if (stack[sp].tnear <= t1f) break;
+            if (stack[sp].tnear <= iv.t1e) break;
         }
         word = stack[sp].word;
     }
@@ -496,9 +625,10 @@ done:
 }
 
 /* Any triangle of n packets hit. */
-static inline bool any_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n)
+static inline bool any_tri4(ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n)
 {
     uint32_t i;
+    tri_prepare(pre);
     for (i = 0; i < n; i++) {
         uvt__wt_cand4 c;
         if (uvt__wt_test4(&pre->wt, &pk[i], &c)) return true;
@@ -523,27 +653,24 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
     int sp = 0;
     uint32_t word = 0;
     uvt_real lo_t, hi_t;
-    float t0f, t1f;
+    box_interval iv;
 
     (void)scene;
     if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;
-    t0f = float_down(lo_t);
-    t1f = float_up(hi_t);
+    box_interval_set(&iv, float_down(lo_t), float_up(hi_t), pre.margin);
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh4_node *nd = &bvh->nodes[word];
             float tn[4];
-            unsigned mask = node_test(nd, &pre, lo_t, hi_t, t0f, t1f, tn);
+            unsigned mask = node_test(nd, &pre, &iv, lo_t, hi_t, tn);
             if (mask) {
-                /* Any order finds an occluder: children in lane order, no
-                 * sorting. */
-                const unsigned char *l = lane_of[mask];
-                int n = lane_n[mask], j;
-                for (j = n - 1; j >= 1; j--) stack[sp++] = nd->child[l[j]];
-                word = nd->child[l[0]];
+                /* Any order finds an occluder: the lowest lane next, the
+                 * others pushed unsorted. */
+                word = nd->child[low_lane[mask]];
+                for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = nd->child[low_lane[mask]];
                 continue;
             }
         } else if (!(word & UVT__BVH4_MIXED)) {

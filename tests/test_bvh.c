@@ -601,6 +601,55 @@ static void test_ties(void)
     mesh_release(&grid);
 }
 
+/* The stack keeps a child whose float entry distance is within the box
+ * test's margin of the best hit (bvh_traverse.c, box4). A flat grid of
+ * float vertices at z = 0, rays from random (double) origins aimed at
+ * points on its lines, so that the winner often lies on a box side shared
+ * by two leaves: the face of the second leaf ties with the first one's
+ * (or beats it by a rounding of t), and its leaf's entry, computed in
+ * float from another slab, can exceed the best t by a float rounding, far
+ * more than the slack of 1024 double ulps. Dropping that leaf picks the
+ * wrong face. */
+static void test_stack_margin(void)
+{
+    uvt_scene s;
+    uvt_mesh grid;
+    mesh_buf b;
+    uvt_renderer *r = NULL;
+    int i, j, n = 32;
+    tally ta;
+
+    empty_scene(&s);
+    mb_init(&b, (size_t)(n + 1) * (size_t)(n + 1), (size_t)2 * (size_t)n * (size_t)n);
+    for (j = 0; j <= n; j++)
+        for (i = 0; i <= n; i++) mb_vertex(&b, uvt_v3((uvt_real)i / 8, (uvt_real)j / 8, 0));
+    for (j = 0; j < n; j++)
+        for (i = n - 1; i >= 0; i--) {
+            int a = j * (n + 1) + i;
+            mb_face(&b, 3, a, a + 1, a + n + 2, 0);
+            mb_face(&b, 3, a + n + 2, a + n + 1, a, 0);
+        }
+    grid = mb_mesh(&b);
+    s.meshes = &grid;
+    s.n_meshes = 1;
+    CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+    memset(&ta, 0, sizeof ta);
+    for (i = 0; i < 20000; i++) {
+        int k = (int)(rng_next() % (uint64_t)(n + 1));
+        uvt_real a = (uvt_real)rnd_in(0, (double)n / 8);
+        uvt_vec3 target = i % 2 ? uvt_v3((uvt_real)k / 8, a, 0) : uvt_v3(a, (uvt_real)k / 8, 0), o;
+        if (i % 5 == 0) target = uvt_v3((uvt_real)k / 8, (uvt_real)(rng_next() % (uint64_t)(n + 1)) / 8, 0);
+        o = uvt_v3((uvt_real)rnd_in(-2, 8), (uvt_real)rnd_in(-2, 8), (uvt_real)rnd_in(0.1, 4));
+        /* t near a random value, not 1: just below a power of two the
+         * float spacing is half the relative size. */
+        check_ray(r, &s, uvt_ray_make(o, uvt_v3_scale(uvt_v3_sub(target, o), (uvt_real)(1 / rnd_in(0.7, 3)))), 0,
+                  UVT_REAL_MAX, &ta);
+    }
+    report("rays at leaf boundaries (stack)", &ta);
+    uvt_renderer_free(r);
+    mesh_release(&grid);
+}
+
 /* Identical copies of one triangle (identical centroids: the SAH cannot
  * split, the object median takes over) and faces collapsed to one point. */
 static void test_degenerate(void)
@@ -1137,6 +1186,7 @@ int main(void)
     test_validation();
     test_degenerate();
     test_ties();
+    test_stack_margin();
     test_generated();
     test_spot();
     test_wide();
