@@ -17,7 +17,7 @@
  *      float in both builds, with the origin rounded toward the side that
  *      shortens the entry and lengthens the exit distance (double build),
  *      and enters a box when its entry is at most its exit plus a per-ray
- *      margin E = 10 u (G + |t0|) + FLT_MIN, G = (|o|_max + scale) / |d|_max
+ *      margin E = 12 u (G + |t0|) + FLT_MIN, G = (|o|_max + scale) / |d|_max
  *      the farthest any box point can be, which exceeds the three roundings
  *      in (b - o) * (1/d) at both ends (pbrt-v4, Bounds3::IntersectP, bounds
  *      them by gamma_3; box4 gives the argument); and it widens the
@@ -66,9 +66,9 @@ const char *uvt_bvh_simd(void)
 #define UVT__BOX_FLOAT_RAY 1
 #endif
 
-/* The box test's margin (box4): 5 FLT_EPSILON = 10 u of the ray's distance
+/* The box test's margin (box4): 6 FLT_EPSILON = 12 u of the ray's distance
  * bound X, plus FLT_MIN for distances in float's subnormal range. */
-#define UVT__BOX_REL (5 * FLT_EPSILON)
+#define UVT__BOX_REL (6 * FLT_EPSILON)
 
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
@@ -145,6 +145,29 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
     pre->tmax = tmax;
     o[0] = ray.origin.x, o[1] = ray.origin.y, o[2] = ray.origin.z;
     d[0] = ray.dir.x, d[1] = ray.dir.y, d[2] = ray.dir.z;
+#if UVT__BVH_SSE && !UVT__BOX_FLOAT_RAY
+    {
+        /* The loop below in four lanes (the float build with SSE, where
+         * only the broadcast rows and the offsets are read): divps rounds
+         * each 1 / d_k as divss does, and the sign of each inv lane picks
+         * the rows. */
+        const __m128 o4 = _mm_setr_ps(o[0], o[1], o[2], 0), one = _mm_set1_ps(1);
+        const __m128 i4 = _mm_div_ps(one, _mm_setr_ps(d[0], d[1], d[2], 1));
+        const unsigned neg = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(i4, _mm_setzero_ps()));
+        pre->on4[0] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(0, 0, 0, 0));
+        pre->on4[1] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(1, 1, 1, 1));
+        pre->on4[2] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(2, 2, 2, 2));
+        pre->inv4[0] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(0, 0, 0, 0));
+        pre->inv4[1] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(1, 1, 1, 1));
+        pre->inv4[2] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(2, 2, 2, 2));
+        for (k = 0; k < 3; k++) {
+            size_t hi = (size_t)(neg >> k & 1u) * 3;
+            pre->nr[k] = ((size_t)k + hi) * row;
+            pre->fr[k] = ((size_t)k + 3 - hi) * row;
+        }
+        (void)inv;
+    }
+#else
 #if UVT__BOX_FLOAT_RAY
     /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
      * non-zero one) within [2^-60, 2^60]. */
@@ -179,6 +202,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         pre->inv4[k] = _mm_set1_ps(pre->inv[k]);
 #endif
     }
+#endif
     omax = uvt_abs(o[0]);
     if (uvt_abs(o[1]) > omax) omax = uvt_abs(o[1]);
     if (uvt_abs(o[2]) > omax) omax = uvt_abs(o[2]);
@@ -201,13 +225,13 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         if (!(sc * sc > tiny) || !(sc * sc * (sc / dmax) > tiny)) pre->slack = UVT_REAL_MAX;
     }
     {
-        /* E = 10 u X + FLT_MIN with X = G + |t0| (box4), rounded up. In
-         * the float build x carries three roundings, x >= X (1 - 3 u), so
-         * E >= 10 u X (1 - 3 u) still exceeds the 7 u X box4 needs. An X
-         * beyond float's range gives E = inf: every box the ray's line
-         * meets is entered. */
+        /* E = 12 u X + FLT_MIN with X = G + |t0| (box4). x carries at most
+         * three roundings (x >= X (1 - 3 u)), the product and the rounding
+         * to float two more: E >= 12 u X (1 - 5 u), more than the 7 u X
+         * box4 needs. An X beyond float's range gives E = inf: every box
+         * the ray's line meets is entered. */
         uvt_real t0 = tmin - pre->slack, x = g + uvt_abs(t0);
-        pre->margin = x < (uvt_real)FLT_MAX ? float_up((double)UVT__BOX_REL * (double)x) + FLT_MIN : INFINITY;
+        pre->margin = x < (uvt_real)FLT_MAX ? (float)((uvt_real)UVT__BOX_REL * x) + FLT_MIN : INFINITY;
     }
     return true;
 }
@@ -234,7 +258,7 @@ static inline void tri_prepare(ray_pre *pre)
  * give b when a is NaN (0 * inf: a ray in a slab's plane), so a NaN slab
  * gives no bound (and may drop its partner's: a smaller tn, a larger tf,
  * which only enters more). E is the per-ray margin of ray_prepare,
- * E = 10 u X + FLT_MIN (u = FLT_EPSILON / 2), X = G + |t0|, where
+ * E = 12 u X + FLT_MIN (u = FLT_EPSILON / 2), X = G + |t0|, where
  * G = (|o|_max + scale) / |d|_max bounds the distance |t| of every point of
  * every box (such a point p has |p - o|_max <= scale + |o|_max, since the
  * boxes are rounded outward from vertices no larger than scale: add 2 u,
@@ -255,7 +279,7 @@ static inline void tri_prepare(ray_pre *pre)
  * Each n*_k <= Tn, so n_k <= Tn + 3 u |Tn| (if n*_k >= -X its size is at
  * most X; a more negative one stays below -X (1 - 3 u) <= Tn + 3 u X), and
  * likewise every f_k >= Tf - 3 u X: the computed tn <= tf + 6 u X, and the
- * rounded sum tf + E loses at most u (X + E) more, within 10 u X. A
+ * rounded sum tf + E loses at most u (X + E) more, within 7 u X. A
  * distance that rounds into float's subnormal range has an absolute error
  * up to 2^-149 instead, which FLT_MIN covers. With d_k = 0
  * (inv = +-inf) a ray inside the slab gets -inf / +inf or NaN (no bound),
@@ -267,7 +291,7 @@ static inline void tri_prepare(ray_pre *pre)
  * scale (so every plane) and every non-zero |d_k| lie within 2^-60 ..
  * 2^60 (ray_prepare): |plane - o| <= 2^61 (1 + u), |inv_k| <= 2^60, so no
  * distance overflows. Other rays take box4_real, the same test in double.
- * An E of at most 10 u X replaces the widening of both ends by 4 eps_f
+ * An E of 12 u X replaces the widening of both ends by 4 eps_f
  * relative that this test had before: two operations per node instead of
  * eight, on the path from a node to the next.
  *
@@ -518,9 +542,7 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
     b.global = best_global;
     b.pk = NULL;
     b.quad = NULL;
-    b.lane = 0;
-    memset(&b.c, 0, sizeof b.c);
-    memset(&b.qhit, 0, sizeof b.qhit);
+    b.lane = 0; /* b.c and b.qhit are written with b.pk and b.quad */
 
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {

@@ -315,6 +315,15 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_inte
                        : mesh->material;
 }
 
+/* A finite ray with a non-zero direction (x * 0 is 0 for a finite x, NaN
+ * for an infinite or NaN one; one test instead of six). */
+static inline bool ray_valid(uvt_ray ray)
+{
+    uvt_real z = ((ray.origin.x * 0 + ray.origin.y * 0) + (ray.origin.z * 0 + ray.dir.x * 0)) +
+                 (ray.dir.y * 0 + ray.dir.z * 0);
+    return z == 0 && !uvt_v3_is_zero(ray.dir);
+}
+
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                             uvt_intersection *out)
 {
@@ -325,11 +334,9 @@ bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, u
     size_t i;
     uvt__bvh_prim prim;
 
-    if (!r || !(tmin < tmax)) return false;
-    if (!uvt_v3_is_finite(ray.dir) || !uvt_v3_is_finite(ray.origin) || uvt_v3_is_zero(ray.dir))
-        return false;
+    if (!r || !(tmin < tmax) || !ray_valid(ray)) return false;
     scene = r->scene;
-    memset(&best, 0, sizeof best);
+    if (scene->n_spheres) memset(&best, 0, sizeof best);
     /* Spheres, brute force; on equal t the earlier sphere stays. */
     for (i = 0; i < scene->n_spheres; i++) {
         if (uvt_sphere_hit(scene->spheres[i].sphere, ray, tmin, tmax, &h) && h.t < best_t) {
@@ -370,9 +377,7 @@ bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, u
 bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax)
 {
     size_t i;
-    if (!r || !(tmin < tmax)) return false;
-    if (!uvt_v3_is_finite(ray.dir) || !uvt_v3_is_finite(ray.origin) || uvt_v3_is_zero(ray.dir))
-        return false;
+    if (!r || !(tmin < tmax) || !ray_valid(ray)) return false;
     for (i = 0; i < r->scene->n_spheres; i++)
         if (uvt_sphere_hit(r->scene->spheres[i].sphere, ray, tmin, tmax, NULL)) return true;
     return uvt__bvh_occluded(&r->bvh, r->scene, ray, tmin, tmax);
