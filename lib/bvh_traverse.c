@@ -172,6 +172,9 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
     /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
      * non-zero one) within [2^-60, 2^60]. */
     pre->fast = bvh->scale <= 0x1p60;
+    for (k = 0; k < 3; k++)
+        if (!(uvt_abs(o[k]) <= 0x1p60) || (d[k] != 0 && !(uvt_abs(d[k]) >= 0x1p-60 && uvt_abs(d[k]) <= 0x1p60)))
+            pre->fast = false;
 #endif
     for (k = 0; k < 3; k++) {
         /* A zero component gives +-inf; the sign of inv (not of d, which
@@ -182,14 +185,22 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
 #if UVT__BOX_FLOAT_RAY
         pre->o[k] = o[k];
         pre->invr[k] = inv[k];
-        if (!(uvt_abs(o[k]) <= 0x1p60) ||
-            (d[k] != 0 && !(uvt_abs(d[k]) >= 0x1p-60 && uvt_abs(d[k]) <= 0x1p60)))
-            pre->fast = false;
-        /* Against a near plane the origin moves along d (rounded up for
-         * d > 0), against a far plane against d: see box4. */
-        pre->on[k] = inv[k] < 0 ? float_down(o[k]) : float_up(o[k]);
-        pre->of[k] = inv[k] < 0 ? float_up(o[k]) : float_down(o[k]);
-        pre->inv[k] = (float)inv[k];
+        if (pre->fast) {
+            /* Against a near plane the origin moves along d (up for
+             * d > 0), against a far plane against d: see box4. A float at
+             * or above o: o + w rounded to nearest, w = |o| 2^-23 + 2^-149
+             * (two float ulps of o, or the smallest subnormal), exceeds
+             * o by more than the rounding to float can take back; likewise
+             * o - w rounds to a float at or below o. No branch, unlike
+             * rounding to nearest and stepping (float_up). */
+            const uvt_real w = uvt_abs(o[k]) * 0x1p-23 + 0x1p-149;
+            const float up = (float)(o[k] + w), down = (float)(o[k] - w);
+            pre->on[k] = inv[k] < 0 ? down : up;
+            pre->of[k] = inv[k] < 0 ? up : down;
+            pre->inv[k] = (float)inv[k];
+        } else {
+            pre->on[k] = pre->of[k] = pre->inv[k] = 0; /* box4_real reads o and invr */
+        }
 #if UVT__BVH_SSE
         pre->of4[k] = _mm_set1_ps(pre->of[k]);
 #endif
