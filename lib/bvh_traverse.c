@@ -171,10 +171,15 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
 #if UVT__BOX_FLOAT_RAY
     /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
      * non-zero one) within [2^-60, 2^60]. */
-    pre->fast = bvh->scale <= 0x1p60;
-    for (k = 0; k < 3; k++)
-        if (!(uvt_abs(o[k]) <= 0x1p60) || (d[k] != 0 && !(uvt_abs(d[k]) >= 0x1p-60 && uvt_abs(d[k]) <= 0x1p60)))
-            pre->fast = false;
+    {
+        const double a0 = uvt_abs(d[0]), a1 = uvt_abs(d[1]), a2 = uvt_abs(d[2]);
+        const double om = uvt_abs(o[0]) > uvt_abs(o[1]) ? uvt_abs(o[0]) : uvt_abs(o[1]);
+        const double dm = a0 > a1 ? a0 : a1;
+        /* Bitwise & and |: one branch, not nine. */
+        pre->fast = ((bvh->scale <= 0x1p60) & (om <= 0x1p60) & (uvt_abs(o[2]) <= 0x1p60) & (dm <= 0x1p60) &
+                     (a2 <= 0x1p60) & ((a0 >= 0x1p-60) | (a0 == 0)) & ((a1 >= 0x1p-60) | (a1 == 0)) &
+                     ((a2 >= 0x1p-60) | (a2 == 0))) != 0;
+    }
 #endif
     for (k = 0; k < 3; k++) {
         /* A zero component gives +-inf; the sign of inv (not of d, which
