@@ -132,6 +132,12 @@ static inline float float_up(double x)
     return (double)f < x ? float_step(f, 1) : f;
 }
 
+/* The rows of the near and the far planes (ray_pre.nr, fr) for each sign
+ * pattern of 1 / d: bit k set when inv_k < 0. */
+static const unsigned char near_far_rows[8][6] = {
+    {0, 1, 2, 3, 4, 5}, {3, 1, 2, 0, 4, 5}, {0, 4, 2, 3, 1, 5}, {3, 4, 2, 0, 1, 5},
+    {0, 1, 5, 3, 4, 2}, {3, 1, 5, 0, 4, 2}, {0, 4, 5, 3, 1, 2}, {3, 4, 5, 0, 1, 2}};
+
 /* The caller (render.c) has checked that the ray is finite with a non-zero
  * direction. */
 static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_real tmax, ray_pre *pre)
@@ -145,9 +151,22 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
     pre->tmax = tmax;
     o[0] = ray.origin.x, o[1] = ray.origin.y, o[2] = ray.origin.z;
     d[0] = ray.dir.x, d[1] = ray.dir.y, d[2] = ray.dir.z;
+#if UVT__BOX_FLOAT_RAY && !UVT__BVH_SSE
+    /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
+     * non-zero one) within [2^-60, 2^60]. */
+    {
+        const double a0 = uvt_abs(d[0]), a1 = uvt_abs(d[1]), a2 = uvt_abs(d[2]);
+        const double om = uvt_abs(o[0]) > uvt_abs(o[1]) ? uvt_abs(o[0]) : uvt_abs(o[1]);
+        const double dm = a0 > a1 ? a0 : a1;
+        /* Bitwise & and |: one branch, not nine. */
+        pre->fast = ((bvh->scale <= 0x1p60) & (om <= 0x1p60) & (uvt_abs(o[2]) <= 0x1p60) & (dm <= 0x1p60) &
+                     (a2 <= 0x1p60) & ((a0 >= 0x1p-60) | (a0 == 0)) & ((a1 >= 0x1p-60) | (a1 == 0)) &
+                     ((a2 >= 0x1p-60) | (a2 == 0))) != 0;
+    }
+#endif
 #if UVT__BVH_SSE && !UVT__BOX_FLOAT_RAY
     {
-        /* The loop below in four lanes (the float build with SSE, where
+        /* The portable loop below in four lanes (the float build with SSE, where
          * only the broadcast rows and the offsets are read): divps rounds
          * each 1 / d_k as divss does, and the sign of each inv lane picks
          * the rows. */
@@ -161,26 +180,61 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         pre->inv4[1] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(1, 1, 1, 1));
         pre->inv4[2] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(2, 2, 2, 2));
         for (k = 0; k < 3; k++) {
-            size_t hi = (size_t)(neg >> k & 1u) * 3;
-            pre->nr[k] = ((size_t)k + hi) * row;
-            pre->fr[k] = ((size_t)k + 3 - hi) * row;
+            pre->nr[k] = near_far_rows[neg][k] * row;
+            pre->fr[k] = near_far_rows[neg][3 + k] * row;
+        }
+        (void)inv;
+    }
+#elif UVT__BVH_SSE
+    {
+        /* The portable loop below with SSE2 in the double build: x and y in one
+         * register, z in another. divpd rounds each 1 / d_k as divsd does
+         * and cvtpd2ps rounds to nearest as the cast does (a lane beyond
+         * float's range becomes inf, where the cast would be undefined;
+         * such values are read only by a ray that is not fast, and then
+         * not at all). The sign bit of each float inv, kept when it
+         * underflows to -0, is the sign of the double inv and picks the
+         * rows (movmskps) and the origins (a mask made from it). */
+        const __m128d oxy = _mm_setr_pd(o[0], o[1]), oz = _mm_set_sd(o[2]), one = _mm_set1_pd(1);
+        const __m128d ixy = _mm_div_pd(one, _mm_setr_pd(d[0], d[1])), iz = _mm_div_sd(one, _mm_set_sd(d[2]));
+        const __m128d sign = _mm_set1_pd(-0.0), k23 = _mm_set1_pd(0x1p-23), sub = _mm_set1_pd(0x1p-149);
+        const __m128d wxy = _mm_add_pd(_mm_mul_pd(_mm_andnot_pd(sign, oxy), k23), sub);
+        const __m128d wz = _mm_add_pd(_mm_mul_pd(_mm_andnot_pd(sign, oz), k23), sub);
+        const __m128 up = _mm_movelh_ps(_mm_cvtpd_ps(_mm_add_pd(oxy, wxy)), _mm_cvtpd_ps(_mm_add_pd(oz, wz)));
+        const __m128 down = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(oxy, wxy)), _mm_cvtpd_ps(_mm_sub_pd(oz, wz)));
+        const __m128 i4 = _mm_movelh_ps(_mm_cvtpd_ps(ixy), _mm_cvtpd_ps(iz));
+        const __m128 negm = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(i4), 31));
+        const __m128 on = _mm_or_ps(_mm_and_ps(negm, down), _mm_andnot_ps(negm, up));
+        const __m128 of = _mm_or_ps(_mm_and_ps(negm, up), _mm_andnot_ps(negm, down));
+        const unsigned neg = (unsigned)_mm_movemask_ps(i4) & 7u;
+        /* The float test's range (box4): |o_k|, the scene's scale and |d_k|
+         * (a non-zero one) within [2^-60, 2^60]. */
+        const __m128d big = _mm_set1_pd(0x1p60), small = _mm_set1_pd(0x1p-60), zero = _mm_setzero_pd();
+        const __m128d axy = _mm_andnot_pd(sign, _mm_setr_pd(d[0], d[1])), az = _mm_andnot_pd(sign, _mm_set_sd(d[2]));
+        const __m128d outxy = _mm_or_pd(_mm_cmpgt_pd(_mm_max_pd(axy, _mm_andnot_pd(sign, oxy)), big),
+                                        _mm_and_pd(_mm_cmplt_pd(axy, small), _mm_cmpgt_pd(axy, zero)));
+        const __m128d outz = _mm_or_pd(_mm_cmpgt_sd(_mm_max_sd(az, _mm_andnot_pd(sign, oz)), big),
+                                       _mm_and_pd(_mm_cmplt_sd(az, small), _mm_cmpgt_sd(az, zero)));
+        pre->fast = bvh->scale <= 0x1p60 && !(_mm_movemask_pd(outxy) | (_mm_movemask_pd(outz) & 1));
+        pre->on4[0] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(0, 0, 0, 0));
+        pre->on4[1] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(1, 1, 1, 1));
+        pre->on4[2] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(2, 2, 2, 2));
+        pre->of4[0] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(0, 0, 0, 0));
+        pre->of4[1] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(1, 1, 1, 1));
+        pre->of4[2] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(2, 2, 2, 2));
+        pre->inv4[0] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(0, 0, 0, 0));
+        pre->inv4[1] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(1, 1, 1, 1));
+        pre->inv4[2] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(2, 2, 2, 2));
+        _mm_storeu_pd(pre->invr, ixy);
+        _mm_store_sd(pre->invr + 2, iz);
+        for (k = 0; k < 3; k++) {
+            pre->nr[k] = near_far_rows[neg][k] * row;
+            pre->fr[k] = near_far_rows[neg][3 + k] * row;
+            pre->o[k] = o[k];
         }
         (void)inv;
     }
 #else
-#if UVT__BOX_FLOAT_RAY
-    /* The float test's range (box4): |o_k|, the scene's scale and |d_k| (a
-     * non-zero one) within [2^-60, 2^60]. */
-    {
-        const double a0 = uvt_abs(d[0]), a1 = uvt_abs(d[1]), a2 = uvt_abs(d[2]);
-        const double om = uvt_abs(o[0]) > uvt_abs(o[1]) ? uvt_abs(o[0]) : uvt_abs(o[1]);
-        const double dm = a0 > a1 ? a0 : a1;
-        /* Bitwise & and |: one branch, not nine. */
-        pre->fast = ((bvh->scale <= 0x1p60) & (om <= 0x1p60) & (uvt_abs(o[2]) <= 0x1p60) & (dm <= 0x1p60) &
-                     (a2 <= 0x1p60) & ((a0 >= 0x1p-60) | (a0 == 0)) & ((a1 >= 0x1p-60) | (a1 == 0)) &
-                     ((a2 >= 0x1p-60) | (a2 == 0))) != 0;
-    }
-#endif
     for (k = 0; k < 3; k++) {
         /* A zero component gives +-inf; the sign of inv (not of d, which
          * may be -0) picks the near slab plane. */
@@ -206,16 +260,9 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         } else {
             pre->on[k] = pre->of[k] = pre->inv[k] = 0; /* box4_real reads o and invr */
         }
-#if UVT__BVH_SSE
-        pre->of4[k] = _mm_set1_ps(pre->of[k]);
-#endif
 #else
         pre->on[k] = pre->of[k] = o[k];
         pre->inv[k] = inv[k];
-#endif
-#if UVT__BVH_SSE
-        pre->on4[k] = _mm_set1_ps(pre->on[k]);
-        pre->inv4[k] = _mm_set1_ps(pre->inv[k]);
 #endif
     }
 #endif
