@@ -315,13 +315,10 @@ static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_inte
                        : mesh->material;
 }
 
-/* A finite ray with a non-zero direction (x * 0 is 0 for a finite x, NaN
- * for an infinite or NaN one; one test instead of six). */
+/* A finite ray with a non-zero direction. */
 static inline bool ray_valid(uvt_ray ray)
 {
-    uvt_real z = ((ray.origin.x * 0 + ray.origin.y * 0) + (ray.origin.z * 0 + ray.dir.x * 0)) +
-                 (ray.dir.y * 0 + ray.dir.z * 0);
-    return z == 0 && !uvt_v3_is_zero(ray.dir);
+    return uvt_v3_is_finite(ray.origin) && uvt_v3_is_finite(ray.dir) && !uvt_v3_is_zero(ray.dir);
 }
 
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,

@@ -122,15 +122,17 @@ static inline bool uvt_v3_is_zero(uvt_vec3 a) { return a.x == 0 && a.y == 0 && a
  * library's one finiteness test: every "finite" check uses it. */
 static inline bool uvt_real_is_finite(uvt_real x) { return x - x == 0; }
 
-/* Every component finite: <1 2 3> -> true, <1 NaN 3> -> false. */
+/* Every component finite: <1 2 3> -> true, <1 NaN 3> -> false. One test
+ * for all: each x - x is 0 or NaN, and a sum holding a NaN is NaN (no
+ * branch per component; the same answer). */
 static inline bool uvt_v2_is_finite(uvt_vec2 a)
 {
-    return uvt_real_is_finite(a.x) && uvt_real_is_finite(a.y);
+    return uvt_real_is_finite((a.x - a.x) + (a.y - a.y));
 }
 
 static inline bool uvt_v3_is_finite(uvt_vec3 a)
 {
-    return uvt_real_is_finite(a.x) && uvt_real_is_finite(a.y) && uvt_real_is_finite(a.z);
+    return uvt_real_is_finite((a.x - a.x) + (a.y - a.y) + (a.z - a.z));
 }
 
 /* a + t (b - a), exact at the ends and for a == b. */
