@@ -54,7 +54,7 @@ else
   B := $(BUILD)/$(REAL)
 endif
 
-# SIMD=portable: the BVH's box and packet tests in plain C99, not SSE2 (lib/bvh.h),
+# SIMD=portable: the BVH's box and packet tests in plain C99, not SSE2/AVX2 (lib/bvh.h),
 # built in their own folder (build/double-portable, ...).
 SIMD ?= auto
 ifeq ($(SIMD),portable)
@@ -63,6 +63,15 @@ ifeq ($(SIMD),portable)
 else ifneq ($(SIMD),auto)
   $(error SIMD must be auto or portable, not '$(SIMD)')
 endif
+# SIMD=auto on x86-64: lib/bvh_traverse_avx2.c is built with -mavx2 (that
+# object only; no -mfma) and UVT_BVH_AVX2 tells lib/bvh_dispatch.c to run it
+# on CPUs with AVX2 (tests/test_bvh.c then expects that path to run).
+# Elsewhere that file compiles to nothing.
+ifeq ($(SIMD),auto)
+  AVX2_FLAGS := $(shell $(CC) -dM -E -x c /dev/null 2>/dev/null | grep '__x86_64__' >/dev/null && \
+                  $(CC) -mavx2 -E -x c /dev/null >/dev/null 2>&1 && echo -mavx2)
+endif
+AVX2_DEF := $(if $(AVX2_FLAGS),-DUVT_BVH_AVX2=1)
 
 # WITH_OIIO=1 reads and writes PNG, JPEG, EXR, ... through OpenImageIO.
 # Default: on when pkg-config finds it.
@@ -80,7 +89,7 @@ ifeq ($(WERROR),1)
   CXXWARN += -Werror
 endif
 
-REQ_CFLAGS := $(WARN) -ffp-contract=off -fPIC -pthread $(REAL_DEF) $(SAN_FLAGS)
+REQ_CFLAGS := $(WARN) -ffp-contract=off -fPIC -pthread $(REAL_DEF) $(AVX2_DEF) $(SAN_FLAGS)
 REQ_CXXFLAGS := $(CXXWARN) -ffp-contract=off -fPIC -pthread $(REAL_DEF) $(SAN_FLAGS)
 LIB_CPPFLAGS := -Iinclude -Ilib -D_POSIX_C_SOURCE=200809L
 PUB_CPPFLAGS := -Iinclude -D_POSIX_C_SOURCE=200809L
@@ -143,7 +152,7 @@ examples: $(EXAMPLE_BIN)
 # A change of configuration (precision, OpenImageIO found after `make deps`,
 # flags) rebuilds everything: every object depends on this stamp, which is
 # rewritten only when the configuration differs from the last build's.
-CONFIG := REAL=$(REAL) SAN=$(SAN) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) CXXFLAGS=$(CXXFLAGS) WERROR=$(WERROR)
+CONFIG := REAL=$(REAL) SAN=$(SAN) AVX2=$(AVX2_FLAGS) OIIO=$(WITH_OIIO) GLFW=$(WITH_GLFW) CC=$(CC) CXX=$(CXX) CFLAGS=$(CFLAGS) CXXFLAGS=$(CXXFLAGS) WERROR=$(WERROR)
 STAMP := $(B)/config.stamp
 ifneq ($(shell cat $(STAMP) 2>/dev/null),$(CONFIG))
   $(shell mkdir -p $(B) && echo '$(CONFIG)' > $(STAMP))
@@ -154,6 +163,10 @@ endif
 # exported from libuvtrace.so; the uvt__ internals are not.
 $(B)/obj/%.o: lib/%.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
 	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) -fvisibility=hidden -c $< -o $@
+
+# The second copy of the BVH traversal (lib/bvh.h: the SIMD paths).
+$(B)/obj/bvh_traverse_avx2.o: lib/bvh_traverse_avx2.c lib/bvh_traverse.c $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
+	$(CC) $(CPPFLAGS) $(LIB_CPPFLAGS) $(CFLAGS) $(REQ_CFLAGS) $(AVX2_FLAGS) -fvisibility=hidden -c $< -o $@
 
 $(B)/obj/imageio_oiio.o: lib/imageio_oiio.cpp $(HEADERS) $(wildcard lib/*.h) $(STAMP) | $(B)/obj
 	$(CXX) $(CPPFLAGS) $(LIB_CPPFLAGS) $(OIIO_CFLAGS) $(CXXFLAGS) $(REQ_CXXFLAGS) -fvisibility=hidden -c $< -o $@
@@ -339,14 +352,18 @@ check-make:
 
 # The source tree's layout: one header per step of the pipeline, no
 # duplicated rules, citations that resolve (tests/layout/*.check).
-# The BVH's SSE2 and portable paths must give the same bits (lib/bvh.h):
-# test_bvh's digest of hit records, compared between the two builds.
+# The BVH's SIMD paths must give the same bits (lib/bvh.h): test_bvh prints
+# a digest of hit records for each path it runs (avx2 and sse2 in the default
+# build, the first where the CPU has AVX2; portable in the SIMD=portable
+# build). Every digest must be the same, over at least two paths.
 check-simd:
 	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=auto $(BUILD)/$(REAL)/tests/test_bvh
 	@$(MAKE) --no-print-directory REAL=$(REAL) SAN=0 SIMD=portable $(BUILD)/$(REAL)-portable/tests/test_bvh
-	@a=$$($(BUILD)/$(REAL)/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
-	 b=$$($(BUILD)/$(REAL)-portable/tests/test_bvh | sed -n 's/^hits digest ([a-z]*, [a-z0-9]*): //p'); \
-	 echo "== BVH hits, uvt_real = $(REAL): sse2 $$a, portable $$b"; test -n "$$a" && test "$$a" = "$$b"
+	@d=$$( { $(BUILD)/$(REAL)/tests/test_bvh && $(BUILD)/$(REAL)-portable/tests/test_bvh; } | \
+	       sed -n 's/^hits digest ([a-z]*, \([a-z0-9]*\)): \([0-9a-f]*\) .*/\1 \2/p') || { echo "check-simd: test_bvh failed"; exit 1; }; \
+	 echo "== BVH hits, uvt_real = $(REAL):" $$d; \
+	 test "$$(printf '%s\n' "$$d" | grep -c .)" -ge 2 && \
+	 test "$$(printf '%s\n' "$$d" | awk '{ print $$2 }' | sort -u | grep -c .)" -eq 1
 
 check-layout:
 	@echo "== the layout: headers per pipeline step, citations, names"
@@ -365,7 +382,7 @@ help:
 	@echo "make examples     build the short programs of examples/ into build/double/examples"
 	@echo "make run          render examples/scenes/demo.scene to demo.png (demo.ppm without OpenImageIO)"
 	@echo "make REAL=float   build everything in single precision (build/float, libuvtrace-float)"
-	@echo "make SIMD=portable  the BVH's box and packet tests in plain C99, not SSE2 (build/double-portable)"
+	@echo "make SIMD=portable  the BVH's box and packet tests in plain C99, not SSE2 or AVX2 (build/double-portable)"
 	@echo "make test         run every test, in double and float precision; ends with the total"
 	@echo "make test SAN=1   the same under AddressSanitizer + UBSan"
 	@echo "make test-one     the unit tests of one precision (REAL=double or float)"
@@ -377,7 +394,7 @@ help:
 	@echo "make test-examples  run the programs of examples/, check texture_sample's numbers"
 	@echo "make check-layout the source layout: a header per pipeline step, citations resolve, names"
 	@echo "make tables       rewrite lib/srgb8_table.h and lib/ewa_table.h from binary128"
-	@echo "make check-simd   the BVH's SSE2 and portable paths give the same hit bits (test_bvh digests)"
+	@echo "make check-simd   the BVH's AVX2, SSE2 and portable paths give the same hit bits (test_bvh digests)"
 	@echo "make test-valgrind  the command-line tests with uvtrace under valgrind"
 	@echo "make test-tsan    the renderer under ThreadSanitizer"
 	@echo "make fuzz         libFuzzer on every parser, FUZZ_SECONDS each (default 60; 0 replays the corpus)"

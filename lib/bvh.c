@@ -241,6 +241,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     uvt_status st;
 
     memset(bvh, 0, sizeof *bvh);
+    bvh->simd = uvt__bvh_simd_choose(); /* the queries' path (bvh_dispatch.c) */
     for (m = 0; m < scene->n_meshes; m++) {
         if (scene->meshes[m].n_faces > (size_t)UINT32_MAX - n) return UVT_ERR_LIMIT;
         n += scene->meshes[m].n_faces;

@@ -94,19 +94,32 @@
 
 #include "uvtrace/render.h"
 
-/* The path of the box and triangle-packet tests, chosen at build time:
- * SSE2 (part of every x86-64, so no -march flag and no run-time check;
- * double packets take two __m128d) unless UVT_SIMD_PORTABLE is defined
- * (`make SIMD=portable`) or the target has no SSE2; then plain C99. Both
- * decide every box identically (bvh_traverse.c, box4) and compute the same bits in
- * every packet lane (bvh_simd.h), so they give the same hits. */
+/* The path of the box and triangle-packet tests. At build time: SSE2
+ * (part of every x86-64, so no -march flag; double packets take two
+ * __m128d) unless UVT_SIMD_PORTABLE is defined (`make SIMD=portable`) or
+ * the target has no SSE2; then plain C99. At run time, on x86-64 builds
+ * where the compiler takes -mavx2 (the Makefile then defines
+ * UVT_BVH_AVX2): bvh_traverse.c compiled a second time with -mavx2
+ * (bvh_traverse_avx2.c), the same code VEX-encoded, with one __m256d per
+ * packet row in double (bvh_simd.h), taken when the CPU and the OS
+ * support AVX2 (bvh_dispatch.c). All three decide every box identically
+ * (bvh_traverse.c, box4) and compute the same bits in every packet lane
+ * (bvh_simd.h), so they give the same hits; `make check-simd` compares
+ * them. */
 #if !defined(UVT_SIMD_PORTABLE) && (defined(__SSE2__) || defined(_M_X64))
 #define UVT__BVH_SSE 1
 #include <emmintrin.h>
 #include <xmmintrin.h>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 #else
 #define UVT__BVH_SSE 0
 #endif
+
+/* The run-time choice, made when a renderer is built (uvt__bvh.simd):
+ * 0 the build's baseline (sse2, or portable), 1 the AVX2 copy. */
+enum { UVT__BVH_SIMD_BASE = 0, UVT__BVH_SIMD_AVX2 = 1 };
 
 #define UVT__BVH_BINS 16
 #ifndef UVT__BVH_MAX_LEAF
@@ -226,6 +239,7 @@ typedef struct uvt__bvh {
     int binary_depth; /* of the binary tree it was collapsed from */
     size_t bytes;     /* nodes, prims and faces */
     uvt_real scale; /* max |coordinate| of every vertex (0 for no faces) */
+    int simd;       /* UVT__BVH_SIMD_*: the queries' path (bvh_dispatch.c) */
 } uvt__bvh;
 
 /* Step 1 of the build (bvh_build.c): the binary SAH tree over all n faces
@@ -273,8 +287,26 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax);
 
-/* "sse2" or "portable": the path the box tests take (see above). Declared
- * in render.h. */
+/* The copies of the two queries, one per path (bvh_traverse.c names
+ * them); the unsuffixed ones above forward to one of them. */
+#define UVT__BVH_QUERIES(suffix)                                                                   \
+    bool uvt__bvh_intersect##suffix(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,     \
+                                    uvt_real tmin, uvt_real tmax, uvt_real best_t,                 \
+                                    uint32_t best_global, uvt_hit *hit, uvt__bvh_prim *prim);      \
+    bool uvt__bvh_occluded##suffix(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,      \
+                                   uvt_real tmin, uvt_real tmax)
+UVT__BVH_QUERIES(_sse2);
+UVT__BVH_QUERIES(_avx2);
+UVT__BVH_QUERIES(_portable);
+
+/* The path a renderer built now takes (UVT__BVH_SIMD_*): AVX2 where it
+ * was compiled in and the CPU and the OS support it, unless the
+ * environment variable UVT_SIMD names the baseline ("sse2" or
+ * "portable"); read at each call (each renderer build), never cached. */
+int uvt__bvh_simd_choose(void);
+
+/* "avx2", "sse2" or "portable": the name of uvt__bvh_simd_choose()'s
+ * path. Declared in render.h as uvt_bvh_simd(). */
 
 /* The hit test of one face (n = 3: uvt_triangle_hit, n = 4: uvt_quad_hit). */
 bool uvt__face_hit(const uvt_mesh *mesh, const uvt_face *face, uvt_ray ray, uvt_real tmin,

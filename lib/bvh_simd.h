@@ -24,8 +24,23 @@
  *     ignored, which changes nothing for the lanes kept.
  *
  * Paths (bvh.h, UVT__BVH_SSE): float, one __m128 per row; double, two
- * __m128d per row (lanes 0-1 and 2-3; SSE2 only, so no run-time check);
- * portable, the scalar test called per lane on the packet's corners.
+ * __m128d per row (lanes 0-1 and 2-3); portable, the scalar test called
+ * per lane on the packet's corners. The AVX2 copy of the traversal
+ * (bvh_traverse_avx2.c, chosen at run time by bvh_dispatch.c) compiles
+ * the same code with -mavx2: in float the same __m128 operations, now
+ * VEX-encoded (three operands, so fewer register copies); in double one
+ * __m256d per row. Either way each lane sees the same IEEE operation on
+ * the same operands in the same order (no FMA: -mavx2 does not enable
+ * it, and -ffp-contract=off forbids contraction), so the lanes' bits do
+ * not depend on the register width. Example, double, row 0 (x of corner
+ * A) of a packet = {0, 2, 0, 0.1} and ox = 0.3: SSE2 computes
+ * subpd({0, 2}, {0.3, 0.3}) = {-0.3, 1.7} and subpd({0, 0.1}, {0.3, 0.3})
+ * = {-0.3, -0.19999999999999998}; AVX computes vsubpd({0, 2, 0, 0.1},
+ * {0.3 x 4}) = {-0.3, 1.7, -0.3, -0.19999999999999998}: the same four
+ * correctly rounded differences (0.1 - 0.3 is not -0.2 in binary, and
+ * both paths round it to the same neighbour), one instruction, not two.
+ * movemask of the 256-bit compare gives the four lane bits at once, as
+ * the two 128-bit masks joined (m_a | m_b << 2) do.
  *
  * Worked example (float): o = (0.25, 0.25, -1), d = (0, 0, 1): kz = 2,
  * kx = 0, ky = 1, Sx = Sy = 0, Sz = 1. Lane 0 the triangle (0,0,0) (1,0,0)
@@ -64,6 +79,29 @@ static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return _mm_or_ps(a, b);
 static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return _mm_andnot_ps(a, b); }
 static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return _mm_xor_ps(a, b); }
 static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm_movemask_ps(a); }
+#define UVT__V4_VECTOR 1
+#elif UVT__BVH_SSE && defined(__AVX__)
+/* The AVX copy (bvh_traverse_avx2.c, built with -mavx2): one __m256d per
+ * row, the four lanes in one register. vaddpd / vsubpd / vmulpd / vdivpd
+ * on a 256-bit register round each of its four lanes exactly as addpd /
+ * subpd / mulpd / divpd round each of their two, and the compare
+ * predicates below are cmpltpd's and cmpeqpd's (LT_OS, EQ_OQ), so this
+ * row gives the bits of the two __m128d halves of the SSE2 path. */
+typedef __m256d uvt__v4;
+static inline uvt__v4 uvt__v4_load(const double *p) { return _mm256_loadu_pd(p); }
+static inline uvt__v4 uvt__v4_set1(double a) { return _mm256_set1_pd(a); }
+static inline void uvt__v4_store(double *p, uvt__v4 a) { _mm256_storeu_pd(p, a); }
+static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return _mm256_add_pd(a, b); }
+static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return _mm256_sub_pd(a, b); }
+static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return _mm256_mul_pd(a, b); }
+static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return _mm256_div_pd(a, b); }
+static inline uvt__v4 uvt__v4_lt(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_LT_OS); }
+static inline uvt__v4 uvt__v4_eq(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
+static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return _mm256_and_pd(a, b); }
+static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return _mm256_or_pd(a, b); }
+static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return _mm256_andnot_pd(a, b); }
+static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return _mm256_xor_pd(a, b); }
+static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm256_movemask_pd(a); }
 #define UVT__V4_VECTOR 1
 #elif UVT__BVH_SSE
 typedef struct uvt__v4 {

@@ -47,14 +47,20 @@
 #include "bvh_simd.h"
 #include "watertight.h"
 
-const char *uvt_bvh_simd(void)
-{
+/* This file is compiled once per SIMD path, and the two queries are named
+ * after it: uvt__bvh_intersect_sse2 (or _portable) from this file itself,
+ * uvt__bvh_intersect_avx2 from bvh_traverse_avx2.c, which defines
+ * UVT__TRAVERSE_NAME and includes this file in a translation unit built
+ * with -mavx2. bvh_dispatch.c defines the unsuffixed uvt__bvh_intersect
+ * and uvt__bvh_occluded that render.c calls. Everything else here must
+ * stay static, so the copies do not clash at link time. */
+#ifndef UVT__TRAVERSE_NAME
 #if UVT__BVH_SSE
-    return "sse2";
+#define UVT__TRAVERSE_NAME(f) f##_sse2
 #else
-    return "portable";
+#define UVT__TRAVERSE_NAME(f) f##_portable
 #endif
-}
+#endif
 
 /* ---- traversal ---------------------------------------------------------- */
 
@@ -537,7 +543,7 @@ static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real
     return better;
 }
 
-bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_prim *prim)
 {
@@ -683,7 +689,7 @@ static bool any_quad(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real t
     return false;
 }
 
-bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax)
 {
     ray_pre pre;

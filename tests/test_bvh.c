@@ -903,7 +903,7 @@ static void test_wide(void)
 #if defined(UVT_SIMD_PORTABLE)
     CHECK(strcmp(uvt_bvh_simd(), "portable") == 0);
 #elif defined(__SSE2__)
-    CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0);
+    CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0 || strcmp(uvt_bvh_simd(), "avx2") == 0);
 #endif
     printf("box tests: %s\n", uvt_bvh_simd());
     /* 2, 8, 18 and 32 triangles: leaves of up to 8, so roots with 1 to 4
@@ -1180,18 +1180,41 @@ static void test_digest(void)
     mesh_release(&m);
 }
 
+/* Every test against brute force once per SIMD path this machine runs
+ * (lib/bvh.h): a renderer takes the path UVT_SIMD names when it is built
+ * (lib/bvh_dispatch.c), so setting it before each round picks the copy of
+ * the traversal under test, and each round starts from the same random
+ * state, so every path meets the same rays. A path the build or the CPU
+ * lacks is reported as another name and skipped; the AVX2 one must run
+ * where it was compiled in (UVT_BVH_AVX2) and the CPU has AVX2. */
 int main(void)
 {
+    static const char *const paths[] = {"avx2", "sse2", "portable"};
+    const uint64_t seed = rng_state;
+    int p, rounds = 0, avx2_ran = 0;
     printf("uvt_real = %s\n", UVT_REAL_NAME);
     test_validation();
-    test_degenerate();
-    test_ties();
-    test_stack_margin();
-    test_generated();
-    test_spot();
-    test_wide();
-    test_packets();
-    test_float_boxes();
-    test_digest();
+    for (p = 0; p < 3; p++) {
+        if (setenv("UVT_SIMD", paths[p], 1) != 0 || strcmp(uvt_bvh_simd(), paths[p]) != 0) continue;
+        printf("== the %s path\n", paths[p]);
+        rng_state = seed;
+        test_degenerate();
+        test_ties();
+        test_stack_margin();
+        test_generated();
+        test_spot();
+        test_wide();
+        test_packets();
+        test_float_boxes();
+        test_digest();
+        rounds++;
+        if (p == 0) avx2_ran = 1;
+    }
+    unsetenv("UVT_SIMD");
+    CHECK(rounds >= 1);
+#if defined(UVT_BVH_AVX2) && !defined(UVT_SIMD_PORTABLE) && (defined(__GNUC__) || defined(__clang__))
+    if (__builtin_cpu_supports("avx2")) CHECK(avx2_ran);
+#endif
+    printf("SIMD paths tested: %d (avx2 %s)\n", rounds, avx2_ran ? "yes" : "no");
     return check_done();
 }

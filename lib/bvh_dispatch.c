@@ -1,0 +1,84 @@
+/* bvh_dispatch.c - which copy of the BVH queries a renderer runs (bvh.h:
+ * the SIMD paths).
+ *
+ * bvh_traverse.c is compiled once for the build's baseline (SSE2 on
+ * x86-64, or plain C99) and, where the Makefile defines UVT_BVH_AVX2, a
+ * second time with -mavx2 (bvh_traverse_avx2.c). Only those two objects
+ * hold AVX instructions, and they run only when this file has seen that
+ * the CPU has AVX2 and that the OS saves the YMM registers on a context
+ * switch: GCC's and clang's __builtin_cpu_supports("avx2") checks both
+ * (the CPUID bit, and XCR0's SSE and AVX state bits through XGETBV), from
+ * data that libgcc / compiler-rt fill in by a constructor before main.
+ *
+ * When. The path is chosen when a renderer's BVH is built (uvt__bvh_build
+ * stores it in uvt__bvh.simd) and is then fixed for that renderer: every
+ * query of every thread reads one int written before any of them could
+ * start, so there is no global state, no lock and no once-flag to race
+ * on, and two renderers may even take different paths (the tests build
+ * one per path). The cost per query is one well-predicted branch before a
+ * tail call.
+ *
+ * Forcing. The environment variable UVT_SIMD, read at each renderer
+ * build: unset, empty or "avx2" takes the best path the machine runs;
+ * any other value ("sse2", "portable") the build's baseline. So
+ * `UVT_SIMD=sse2 uvtrace info` names the other path, `make check-simd`
+ * runs the tests under each, and tests/test_bvh.c sets it (setenv) between
+ * its rounds. The library never writes the environment, so its getenv
+ * calls race with nothing of its own. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "bvh.h"
+
+/* The same condition as bvh_traverse_avx2.c's, plus a compiler with
+ * __builtin_cpu_supports. */
+#if defined(UVT_BVH_AVX2) && !defined(UVT_SIMD_PORTABLE) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__))
+#define UVT__DISPATCH_AVX2 1
+#else
+#define UVT__DISPATCH_AVX2 0
+#endif
+
+/* The baseline's copy: _sse2, or _portable where bvh.h chose plain C. */
+#if UVT__BVH_SSE
+#define UVT__BASE(f) f##_sse2
+#define UVT__BASE_NAME "sse2"
+#else
+#define UVT__BASE(f) f##_portable
+#define UVT__BASE_NAME "portable"
+#endif
+
+int uvt__bvh_simd_choose(void)
+{
+#if UVT__DISPATCH_AVX2
+    const char *env = getenv("UVT_SIMD");
+    if (env && *env && strcmp(env, "avx2") != 0) return UVT__BVH_SIMD_BASE;
+    if (__builtin_cpu_supports("avx2")) return UVT__BVH_SIMD_AVX2;
+#endif
+    return UVT__BVH_SIMD_BASE;
+}
+
+const char *uvt_bvh_simd(void)
+{
+    return uvt__bvh_simd_choose() == UVT__BVH_SIMD_AVX2 ? "avx2" : UVT__BASE_NAME;
+}
+
+bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+                        uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
+                        uvt__bvh_prim *prim)
+{
+#if UVT__DISPATCH_AVX2
+    if (bvh->simd == UVT__BVH_SIMD_AVX2)
+        return uvt__bvh_intersect_avx2(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, prim);
+#endif
+    return UVT__BASE(uvt__bvh_intersect)(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, prim);
+}
+
+bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+                       uvt_real tmax)
+{
+#if UVT__DISPATCH_AVX2
+    if (bvh->simd == UVT__BVH_SIMD_AVX2) return uvt__bvh_occluded_avx2(bvh, scene, ray, tmin, tmax);
+#endif
+    return UVT__BASE(uvt__bvh_occluded)(bvh, scene, ray, tmin, tmax);
+}
