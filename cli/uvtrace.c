@@ -51,7 +51,8 @@ static int info_main(int argc, char **argv)
     if (argc > 0) {
         if (strcmp(argv[0], "-h") == 0 || strcmp(argv[0], "--help") == 0) {
             fputs("usage: uvtrace info\n\nPrints the version, the precision of uvt_real and "
-                  "the image backend,\nand which code the BVH's box and triangle-packet tests run (sse2 or portable).\n", stdout);
+                  "the image backend,\nand which code the BVH's box and triangle-packet tests run (avx2, sse2 or portable;\n"
+                  "UVT_SIMD=sse2 in the environment takes the baseline instead of avx2).\n", stdout);
             return CLI_EXIT_OK;
         }
         return cli_usage("info", "unexpected argument '%s'", argv[0]);

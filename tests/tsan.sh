@@ -313,11 +313,22 @@ PROGRAM
 # for MT-unsafe C library calls before anything is linked.
 TSAN_FLAGS="-std=c99 -g -O1 -fsanitize=thread -fno-omit-frame-pointer -ffp-contract=off -pthread \
     -D_POSIX_C_SOURCE=200809L -Iinclude -Ilib -Itests ${REAL_DEF:-}"
+# As the Makefile does on x86-64: the BVH's AVX2 copy (-mavx2 on that file
+# only) and its run-time dispatch, so the path this machine renders with is
+# the one TSan watches.
+AVX2_FLAGS=
+if "$CC_TSAN" -dM -E -x c /dev/null 2>/dev/null | grep __x86_64__ >/dev/null &&
+   "$CC_TSAN" -mavx2 -E -x c /dev/null >/dev/null 2>&1; then
+    TSAN_FLAGS="$TSAN_FLAGS -DUVT_BVH_AVX2=1"
+    AVX2_FLAGS=-mavx2
+fi
 mkdir -p "$OUT/obj" || exit 1
 rm -f "$OUT"/obj/*.o
 for src in lib/*.c; do
+    extra=
+    [ "$src" = lib/bvh_traverse_avx2.c ] && extra=$AVX2_FLAGS
     # shellcheck disable=SC2086
-    if ! "$CC_TSAN" $TSAN_FLAGS -c "$src" -o "$OUT/obj/$(basename "$src" .c).o"; then
+    if ! "$CC_TSAN" $TSAN_FLAGS $extra -c "$src" -o "$OUT/obj/$(basename "$src" .c).o"; then
         echo "tsan: 0 passed, 1 failed (build failed; with gcc install libtsan, with clang libclang-rt-dev)"
         exit 1
     fi

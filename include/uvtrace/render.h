@@ -242,11 +242,15 @@ uvt_status uvt_renderer_update_textures(uvt_renderer *r);
 /* Fills *stats; a NULL renderer gives all zeros. */
 void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats);
 
-/* Which code the BVH's box tests and triangle-packet tests run: "sse2"
- * (four boxes, or four triangles, per instruction; the default on x86-64)
- * or "portable" (plain C99: `make SIMD=portable`, or a target without
- * SSE2). Both give the same hits, bit for bit (`make check-simd` compares
- * them). A static string. */
+/* Which code the BVH's box tests and triangle-packet tests of a renderer
+ * created now run: "avx2" (chosen at run time on x86-64 CPUs with AVX2:
+ * the same code compiled with -mavx2, four double lanes per instruction),
+ * "sse2" (four boxes, or four float triangles, per instruction; the
+ * x86-64 baseline) or "portable" (plain C99: `make SIMD=portable`, or a
+ * target without SSE2). The environment variable UVT_SIMD, read when a
+ * renderer is created, set to anything but "avx2" (say "sse2") takes the
+ * baseline. All give the same hits, bit for bit (`make check-simd`
+ * compares them). A static string. */
 const char *uvt_bvh_simd(void);
 
 enum { UVT_KIND_SPHERE = 0, UVT_KIND_TRIANGLE = 1, UVT_KIND_QUAD = 2 };

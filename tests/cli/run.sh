@@ -76,7 +76,7 @@ uvt --version
 if [ $rc -eq 0 ] && grep -q "^uvtrace [0-9]" "$tmp/out" && grep -Eq "double|float" "$tmp/out"; then ok; else bad "--version"; fi
 uvt info
 if [ $rc -eq 0 ] && grep -q "precision" "$tmp/out"; then ok; else bad "info"; fi
-if grep -q -E "^bvh: .*box and packet tests (sse2|portable)" "$tmp/out"; then ok; else bad "info: bvh box-test path"; fi
+if grep -q -E "^bvh: .*box and packet tests (avx2|sse2|portable)" "$tmp/out"; then ok; else bad "info: bvh box-test path"; fi
 uvt render --help
 missing=
 for opt in --output --spp --threads --aov --filter --size --quiet --help color uv normal depth barycentric lod trilinear ewa default; do
