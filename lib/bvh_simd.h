@@ -63,22 +63,30 @@ typedef struct uvt__wt_cand4 {
     uvt_real t[4], u[4], v[4], w[4], det[4];
 } uvt__wt_cand4;
 
+/* The forms with one register per row: uvt__v4 is W, holding four R, and
+ * the operations are the intrinsics P_op_S (P _mm or _mm256, S ps or pd,
+ * so `P##_add_##S` is _mm_add_ps or _mm256_add_pd). The comparisons are
+ * spelled differently in the two forms and are added after the macro. */
+#define UVT__V4_ONE_REGISTER(R, W, P, S)                                                           \
+    typedef W uvt__v4;                                                                             \
+    static inline uvt__v4 uvt__v4_load(const R *p) { return P##_loadu_##S(p); }                   \
+    static inline uvt__v4 uvt__v4_set1(R a) { return P##_set1_##S(a); }                           \
+    static inline void uvt__v4_store(R *p, uvt__v4 a) { P##_storeu_##S(p, a); }                   \
+    static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return P##_add_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return P##_sub_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return P##_mul_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return P##_div_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return P##_and_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return P##_or_##S(a, b); }           \
+    static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return P##_andnot_##S(a, b); }   \
+    static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return P##_xor_##S(a, b); }         \
+    static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)P##_movemask_##S(a); }
+
 #if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-typedef __m128 uvt__v4;
-static inline uvt__v4 uvt__v4_load(const float *p) { return _mm_loadu_ps(p); }
-static inline uvt__v4 uvt__v4_set1(float a) { return _mm_set1_ps(a); }
-static inline void uvt__v4_store(float *p, uvt__v4 a) { _mm_storeu_ps(p, a); }
-static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return _mm_add_ps(a, b); }
-static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return _mm_sub_ps(a, b); }
-static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return _mm_mul_ps(a, b); }
-static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return _mm_div_ps(a, b); }
+/* Float: one __m128 per row (VEX-encoded in the AVX2 copy). */
+UVT__V4_ONE_REGISTER(float, __m128, _mm, ps)
 static inline uvt__v4 uvt__v4_lt(uvt__v4 a, uvt__v4 b) { return _mm_cmplt_ps(a, b); }
 static inline uvt__v4 uvt__v4_eq(uvt__v4 a, uvt__v4 b) { return _mm_cmpeq_ps(a, b); }
-static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return _mm_and_ps(a, b); }
-static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return _mm_or_ps(a, b); }
-static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return _mm_andnot_ps(a, b); }
-static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return _mm_xor_ps(a, b); }
-static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm_movemask_ps(a); }
 #define UVT__V4_VECTOR 1
 #elif UVT__BVH_SSE && defined(__AVX__)
 /* The AVX copy (bvh_traverse_avx2.c, built with -mavx2): one __m256d per
@@ -87,21 +95,9 @@ static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm_movemask_p
  * subpd / mulpd / divpd round each of their two, and the compare
  * predicates below are cmpltpd's and cmpeqpd's (LT_OS, EQ_OQ), so this
  * row gives the bits of the two __m128d halves of the SSE2 path. */
-typedef __m256d uvt__v4;
-static inline uvt__v4 uvt__v4_load(const double *p) { return _mm256_loadu_pd(p); }
-static inline uvt__v4 uvt__v4_set1(double a) { return _mm256_set1_pd(a); }
-static inline void uvt__v4_store(double *p, uvt__v4 a) { _mm256_storeu_pd(p, a); }
-static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return _mm256_add_pd(a, b); }
-static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return _mm256_sub_pd(a, b); }
-static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return _mm256_mul_pd(a, b); }
-static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return _mm256_div_pd(a, b); }
+UVT__V4_ONE_REGISTER(double, __m256d, _mm256, pd)
 static inline uvt__v4 uvt__v4_lt(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_LT_OS); }
 static inline uvt__v4 uvt__v4_eq(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
-static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return _mm256_and_pd(a, b); }
-static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return _mm256_or_pd(a, b); }
-static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return _mm256_andnot_pd(a, b); }
-static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return _mm256_xor_pd(a, b); }
-static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm256_movemask_pd(a); }
 #define UVT__V4_VECTOR 1
 #elif UVT__BVH_SSE
 typedef struct uvt__v4 {
