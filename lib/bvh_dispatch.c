@@ -24,7 +24,20 @@
  * `UVT_SIMD=sse2 uvtrace info` names the other path, `make check-simd`
  * runs the tests under each, and tests/test_bvh.c sets it (setenv) between
  * its rounds. The library never writes the environment, so its getenv
- * calls race with nothing of its own. */
+ * calls race with nothing of its own.
+ *
+ * What it buys (callgrind, instructions per query inside
+ * uvt_renderer_intersect / uvt_renderer_occluded, tests/bench/ray_batch.c
+ * textures/spot tri 64, 4096 rays per batch; sse2 -> avx2):
+ *     double: primary 1265 -> 1086, shadow rays alone 1069 -> 836,
+ *             incoherent 3018 -> 2265 (one vsubpd / vmulpd per packet
+ *             row where SSE2 needs two, and no register copies);
+ *     float:  primary 944 -> 917, shadow alone 715 -> 659, incoherent
+ *             2190 -> 2092 (the same 128-bit operations, VEX-encoded).
+ * Counted instructions, not time; on this project's CPUs a 256-bit vsubpd
+ * issues like a 128-bit subpd, so fewer instructions should mean less
+ * time, which the benchmarks, not this comment, have to show. The
+ * dispatch itself adds 3 instructions per query. */
 #include <stdlib.h>
 #include <string.h>
 

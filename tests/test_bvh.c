@@ -1185,13 +1185,21 @@ static void test_digest(void)
  * (lib/bvh_dispatch.c), so setting it before each round picks the copy of
  * the traversal under test, and each round starts from the same random
  * state, so every path meets the same rays. A path the build or the CPU
- * lacks is reported as another name and skipped; the AVX2 one must run
- * where it was compiled in (UVT_BVH_AVX2) and the CPU has AVX2. */
+ * lacks is reported as another name and skipped; which ones must run is
+ * known here: avx2 where it was compiled in (UVT_BVH_AVX2) and the CPU
+ * has AVX2, sse2 on every other SSE2 build, portable in SIMD=portable. */
 int main(void)
 {
-    static const char *const paths[] = {"avx2", "sse2", "portable"};
+    static const char *const paths[3] = {"avx2", "sse2", "portable"};
+    int expect[3] = {0, 0, 1}, ran[3] = {0, 0, 0};
     const uint64_t seed = rng_state;
-    int p, rounds = 0, avx2_ran = 0;
+    int p;
+#if !defined(UVT_SIMD_PORTABLE) && defined(__SSE2__)
+    expect[1] = 1, expect[2] = 0;
+#if defined(UVT_BVH_AVX2) && (defined(__GNUC__) || defined(__clang__))
+    expect[0] = __builtin_cpu_supports("avx2") != 0;
+#endif
+#endif
     printf("uvt_real = %s\n", UVT_REAL_NAME);
     test_validation();
     for (p = 0; p < 3; p++) {
@@ -1207,14 +1215,12 @@ int main(void)
         test_packets();
         test_float_boxes();
         test_digest();
-        rounds++;
-        if (p == 0) avx2_ran = 1;
+        ran[p] = 1;
     }
     unsetenv("UVT_SIMD");
-    CHECK(rounds >= 1);
-#if defined(UVT_BVH_AVX2) && !defined(UVT_SIMD_PORTABLE) && (defined(__GNUC__) || defined(__clang__))
-    if (__builtin_cpu_supports("avx2")) CHECK(avx2_ran);
-#endif
-    printf("SIMD paths tested: %d (avx2 %s)\n", rounds, avx2_ran ? "yes" : "no");
+    for (p = 0; p < 3; p++) {
+        printf("%s path: %s\n", paths[p], ran[p] ? "tested" : "not on this build or CPU");
+        CHECK_INT(ran[p], expect[p]);
+    }
     return check_done();
 }
