@@ -34,10 +34,12 @@
  *             row where SSE2 needs two, and no register copies);
  *     float:  primary 944 -> 917, shadow alone 715 -> 659, incoherent
  *             2190 -> 2092 (the same 128-bit operations, VEX-encoded).
- * Counted instructions, not time; on this project's CPUs a 256-bit vsubpd
- * issues like a 128-bit subpd, so fewer instructions should mean less
- * time, which the benchmarks, not this comment, have to show. The
- * dispatch itself adds 3 instructions per query. */
+ * Counted instructions, not time. Where the floating-point units are 256
+ * bits wide (Intel since Haswell, AMD since Zen 2) a 256-bit vsubpd or
+ * vmulpd issues like a 128-bit one, so fewer instructions should mean
+ * less time (AMD's Zen 1 splits it in two); the benchmarks, not this
+ * comment, have to show it. The dispatch itself adds 3 instructions per
+ * query. */
 #include <stdlib.h>
 #include <string.h>
 
