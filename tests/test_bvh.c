@@ -1131,17 +1131,22 @@ static void test_float_boxes(void)
 /* A digest of every hit record and occlusion answer for a fixed set of
  * rays (its own generator, so it does not depend on the tests before it)
  * over a mixed mesh of triangles and quads: `make check-simd` compares the
- * line between the SSE2 and the portable build, which must give the same
- * bits. FNV-1a over the bytes of each answer. */
+ * lines of every SIMD path (avx2, sse2 from this build, portable from
+ * SIMD=portable), which must give the same bits. FNV-1a over the bytes of
+ * each answer. */
 static void test_digest(void)
 {
     uvt_scene s;
     uvt_mesh m;
     uvt_renderer *r = NULL;
-    uint64_t h = 0xcbf29ce484222325u, g = 0x9e3779b97f4a7c15u;
+    uint64_t h = 0xcbf29ce484222325u, g = 0x9e3779b97f4a7c15u, saved = rng_state;
     long i, hits = 0;
     empty_scene(&s);
+    /* The mesh's jitter comes from the shared PRNG: from a fixed state, so
+     * that tests added before this one leave the digest as it was. */
+    rng_state = 0x13198A2E03707344u;
     m = make_mixed(24);
+    rng_state = saved;
     s.meshes = &m;
     s.n_meshes = 1;
     CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
