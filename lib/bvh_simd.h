@@ -24,8 +24,23 @@
  *     ignored, which changes nothing for the lanes kept.
  *
  * Paths (bvh.h, UVT__BVH_SSE): float, one __m128 per row; double, two
- * __m128d per row (lanes 0-1 and 2-3; SSE2 only, so no run-time check);
- * portable, the scalar test called per lane on the packet's corners.
+ * __m128d per row (lanes 0-1 and 2-3); portable, the scalar test called
+ * per lane on the packet's corners. The AVX2 copy of the traversal
+ * (bvh_traverse_avx2.c, chosen at run time by bvh_dispatch.c) compiles
+ * the same code with -mavx2: in float the same __m128 operations, now
+ * VEX-encoded (three operands, so fewer register copies); in double one
+ * __m256d per row. Either way each lane sees the same IEEE operation on
+ * the same operands in the same order (no FMA: -mavx2 does not enable
+ * it, and -ffp-contract=off forbids contraction), so the lanes' bits do
+ * not depend on the register width. Example, double, row 0 (x of corner
+ * A) of a packet = {0, 2, 0, 0.1} and ox = 0.3: SSE2 computes
+ * subpd({0, 2}, {0.3, 0.3}) = {-0.3, 1.7} and subpd({0, 0.1}, {0.3, 0.3})
+ * = {-0.3, -0.19999999999999998}; AVX computes vsubpd({0, 2, 0, 0.1},
+ * {0.3 x 4}) = {-0.3, 1.7, -0.3, -0.19999999999999998}: the same four
+ * correctly rounded differences (0.1 - 0.3 is not -0.2 in binary, and
+ * both paths round it to the same neighbour), one instruction, not two.
+ * movemask of the 256-bit compare gives the four lane bits at once, as
+ * the two 128-bit masks joined (m_a | m_b << 2) do.
  *
  * Worked example (float): o = (0.25, 0.25, -1), d = (0, 0, 1): kz = 2,
  * kx = 0, ky = 1, Sx = Sy = 0, Sz = 1. Lane 0 the triangle (0,0,0) (1,0,0)
@@ -48,22 +63,41 @@ typedef struct uvt__wt_cand4 {
     uvt_real t[4], u[4], v[4], w[4], det[4];
 } uvt__wt_cand4;
 
+/* The forms with one register per row: uvt__v4 is W, holding four R, and
+ * the operations are the intrinsics P_op_S (P _mm or _mm256, S ps or pd,
+ * so `P##_add_##S` is _mm_add_ps or _mm256_add_pd). The comparisons are
+ * spelled differently in the two forms and are added after the macro. */
+#define UVT__V4_ONE_REGISTER(R, W, P, S)                                                           \
+    typedef W uvt__v4;                                                                             \
+    static inline uvt__v4 uvt__v4_load(const R *p) { return P##_loadu_##S(p); }                   \
+    static inline uvt__v4 uvt__v4_set1(R a) { return P##_set1_##S(a); }                           \
+    static inline void uvt__v4_store(R *p, uvt__v4 a) { P##_storeu_##S(p, a); }                   \
+    static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return P##_add_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return P##_sub_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return P##_mul_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return P##_div_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return P##_and_##S(a, b); }         \
+    static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return P##_or_##S(a, b); }           \
+    static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return P##_andnot_##S(a, b); }   \
+    static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return P##_xor_##S(a, b); }         \
+    static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)P##_movemask_##S(a); }
+
 #if UVT__BVH_SSE && defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-typedef __m128 uvt__v4;
-static inline uvt__v4 uvt__v4_load(const float *p) { return _mm_loadu_ps(p); }
-static inline uvt__v4 uvt__v4_set1(float a) { return _mm_set1_ps(a); }
-static inline void uvt__v4_store(float *p, uvt__v4 a) { _mm_storeu_ps(p, a); }
-static inline uvt__v4 uvt__v4_add(uvt__v4 a, uvt__v4 b) { return _mm_add_ps(a, b); }
-static inline uvt__v4 uvt__v4_sub(uvt__v4 a, uvt__v4 b) { return _mm_sub_ps(a, b); }
-static inline uvt__v4 uvt__v4_mul(uvt__v4 a, uvt__v4 b) { return _mm_mul_ps(a, b); }
-static inline uvt__v4 uvt__v4_div(uvt__v4 a, uvt__v4 b) { return _mm_div_ps(a, b); }
+/* Float: one __m128 per row (VEX-encoded in the AVX2 copy). */
+UVT__V4_ONE_REGISTER(float, __m128, _mm, ps)
 static inline uvt__v4 uvt__v4_lt(uvt__v4 a, uvt__v4 b) { return _mm_cmplt_ps(a, b); }
 static inline uvt__v4 uvt__v4_eq(uvt__v4 a, uvt__v4 b) { return _mm_cmpeq_ps(a, b); }
-static inline uvt__v4 uvt__v4_and(uvt__v4 a, uvt__v4 b) { return _mm_and_ps(a, b); }
-static inline uvt__v4 uvt__v4_or(uvt__v4 a, uvt__v4 b) { return _mm_or_ps(a, b); }
-static inline uvt__v4 uvt__v4_andnot(uvt__v4 a, uvt__v4 b) { return _mm_andnot_ps(a, b); }
-static inline uvt__v4 uvt__v4_xor(uvt__v4 a, uvt__v4 b) { return _mm_xor_ps(a, b); }
-static inline unsigned uvt__v4_mask(uvt__v4 a) { return (unsigned)_mm_movemask_ps(a); }
+#define UVT__V4_VECTOR 1
+#elif UVT__BVH_SSE && defined(__AVX__)
+/* The AVX copy (bvh_traverse_avx2.c, built with -mavx2): one __m256d per
+ * row, the four lanes in one register. vaddpd / vsubpd / vmulpd / vdivpd
+ * on a 256-bit register round each of its four lanes exactly as addpd /
+ * subpd / mulpd / divpd round each of their two, and the compare
+ * predicates below are cmpltpd's and cmpeqpd's (LT_OS, EQ_OQ), so this
+ * row gives the bits of the two __m128d halves of the SSE2 path. */
+UVT__V4_ONE_REGISTER(double, __m256d, _mm256, pd)
+static inline uvt__v4 uvt__v4_lt(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_LT_OS); }
+static inline uvt__v4 uvt__v4_eq(uvt__v4 a, uvt__v4 b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
 #define UVT__V4_VECTOR 1
 #elif UVT__BVH_SSE
 typedef struct uvt__v4 {

@@ -903,7 +903,7 @@ static void test_wide(void)
 #if defined(UVT_SIMD_PORTABLE)
     CHECK(strcmp(uvt_bvh_simd(), "portable") == 0);
 #elif defined(__SSE2__)
-    CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0);
+    CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0 || strcmp(uvt_bvh_simd(), "avx2") == 0);
 #endif
     printf("box tests: %s\n", uvt_bvh_simd());
     /* 2, 8, 18 and 32 triangles: leaves of up to 8, so roots with 1 to 4
@@ -1131,17 +1131,22 @@ static void test_float_boxes(void)
 /* A digest of every hit record and occlusion answer for a fixed set of
  * rays (its own generator, so it does not depend on the tests before it)
  * over a mixed mesh of triangles and quads: `make check-simd` compares the
- * line between the SSE2 and the portable build, which must give the same
- * bits. FNV-1a over the bytes of each answer. */
+ * lines of every SIMD path (avx2, sse2 from this build, portable from
+ * SIMD=portable), which must give the same bits. FNV-1a over the bytes of
+ * each answer. */
 static void test_digest(void)
 {
     uvt_scene s;
     uvt_mesh m;
     uvt_renderer *r = NULL;
-    uint64_t h = 0xcbf29ce484222325u, g = 0x9e3779b97f4a7c15u;
+    uint64_t h = 0xcbf29ce484222325u, g = 0x9e3779b97f4a7c15u, saved = rng_state;
     long i, hits = 0;
     empty_scene(&s);
+    /* The mesh's jitter comes from the shared PRNG: from a fixed state, so
+     * that tests added before this one leave the digest as it was. */
+    rng_state = 0x13198A2E03707344u;
     m = make_mixed(24);
+    rng_state = saved;
     s.meshes = &m;
     s.n_meshes = 1;
     CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
@@ -1180,18 +1185,47 @@ static void test_digest(void)
     mesh_release(&m);
 }
 
+/* Every test against brute force once per SIMD path this machine runs
+ * (lib/bvh.h): a renderer takes the path UVT_SIMD names when it is built
+ * (lib/bvh_dispatch.c), so setting it before each round picks the copy of
+ * the traversal under test, and each round starts from the same random
+ * state, so every path meets the same rays. A path the build or the CPU
+ * lacks is reported as another name and skipped; which ones must run is
+ * known here: avx2 where it was compiled in (UVT_BVH_AVX2) and the CPU
+ * has AVX2, sse2 on every other SSE2 build, portable in SIMD=portable. */
 int main(void)
 {
+    static const char *const paths[3] = {"avx2", "sse2", "portable"};
+    int expect[3] = {0, 0, 1}, ran[3] = {0, 0, 0};
+    const uint64_t seed = rng_state;
+    int p;
+#if !defined(UVT_SIMD_PORTABLE) && defined(__SSE2__)
+    expect[1] = 1, expect[2] = 0;
+#if defined(UVT_BVH_AVX2) && (defined(__GNUC__) || defined(__clang__))
+    expect[0] = __builtin_cpu_supports("avx2") != 0;
+#endif
+#endif
     printf("uvt_real = %s\n", UVT_REAL_NAME);
     test_validation();
-    test_degenerate();
-    test_ties();
-    test_stack_margin();
-    test_generated();
-    test_spot();
-    test_wide();
-    test_packets();
-    test_float_boxes();
-    test_digest();
+    for (p = 0; p < 3; p++) {
+        if (setenv("UVT_SIMD", paths[p], 1) != 0 || strcmp(uvt_bvh_simd(), paths[p]) != 0) continue;
+        printf("== the %s path\n", paths[p]);
+        rng_state = seed;
+        test_degenerate();
+        test_ties();
+        test_stack_margin();
+        test_generated();
+        test_spot();
+        test_wide();
+        test_packets();
+        test_float_boxes();
+        test_digest();
+        ran[p] = 1;
+    }
+    unsetenv("UVT_SIMD");
+    for (p = 0; p < 3; p++) {
+        printf("%s path: %s\n", paths[p], ran[p] ? "tested" : "not on this build or CPU");
+        CHECK_INT(ran[p], expect[p]);
+    }
     return check_done();
 }
