@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bilinear.h"
 #include "bvh.h"
 #include "internal.h"
 #include "uvtrace/quad.h"
@@ -22,6 +23,7 @@ typedef char uvt__bvh_node_is_32_bytes[sizeof(uvt__bvh_node) == 32 ? 1 : -1];
 typedef char uvt__bvh4_node_is_112_bytes[sizeof(uvt__bvh4_node) == 112 ? 1 : -1];
 typedef char uvt__bvh_tri4_is_packed[sizeof(uvt__bvh_tri4) == 36 * sizeof(uvt_real) + 16 ? 1 : -1];
 typedef char uvt__bvh_leaf_fits_word[UVT__BVH_MAX_LEAF <= 32 ? 1 : -1];
+typedef char uvt__bvh_quad_is_packed[sizeof(uvt__bvh_quad) == 12 * sizeof(uvt_real) + 8 ? 1 : -1];
 
 /* ---- faces -------------------------------------------------------------- */
 
@@ -89,8 +91,9 @@ static bool tri_hittable(uvt_vec3 a, uvt_vec3 b, uvt_vec3 c)
 
 /* Appends the faces of the binary leaf bi (triangles as packets of four,
  * then quads) and returns its child word (bvh.h). A face no ray can hit
- * (bvh.h) is left out: a quad with a corner that is not finite, a triangle
- * tri_hittable() rejects. */
+ * (bvh.h) is left out: a quad uvt__bl_prepare() rejects (a corner that is
+ * not finite, or collapsed to a line or a point), a triangle tri_hittable()
+ * rejects. */
 static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
 {
     uvt__bvh *bvh = cx->bvh;
@@ -105,17 +108,19 @@ static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
         const uvt_vec3 *pos = mesh->positions;
         uvt_vec3 a = pos[face->v[0]], b = pos[face->v[1]], c = pos[face->v[2]];
         if (face->n == 4) {
-            uvt_vec3 d = pos[face->v[3]];
-            uvt__bvh_quad *q;
-            if (!uvt_v3_is_finite(a) || !uvt_v3_is_finite(b) || !uvt_v3_is_finite(c) ||
-                !uvt_v3_is_finite(d))
-                continue;
-            q = &bvh->quads[bvh->n_quads++];
-            q->p[0] = a.x, q->p[1] = a.y, q->p[2] = a.z;
-            q->p[3] = b.x, q->p[4] = b.y, q->p[5] = b.z;
-            q->p[6] = c.x, q->p[7] = c.y, q->p[8] = c.z;
-            q->p[9] = d.x, q->p[10] = d.y, q->p[11] = d.z;
+            uvt__bvh_quad *q = &bvh->quads[bvh->n_quads];
+            uvt_quad face_q;
+            bool mirror = false;
+            face_q.p[0] = a;
+            face_q.p[1] = b;
+            face_q.p[2] = c;
+            face_q.p[3] = pos[face->v[3]];
+            /* The per-quad half of uvt_quad_hit (bilinear.h): the slot is
+             * kept only for a quad it accepts. */
+            if (!uvt__bl_prepare(face_q, q->p, &mirror)) continue;
+            q->mirror = mirror;
             q->global = pr[i].global;
+            bvh->n_quads++;
         } else if (tri_hittable(a, b, c)) {
             pk->p[0][lane] = a.x, pk->p[1][lane] = a.y, pk->p[2][lane] = a.z;
             pk->p[3][lane] = b.x, pk->p[4][lane] = b.y, pk->p[5][lane] = b.z;

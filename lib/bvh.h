@@ -90,6 +90,7 @@
 
 #include <stdint.h>
 
+#include "bilinear.h" /* uvt__bvh_quad holds its per-quad half; the traversal calls the rest */
 #include "uvtrace/render.h"
 
 /* The path of the box and triangle-packet tests, chosen at build time:
@@ -185,9 +186,14 @@ typedef struct uvt__bvh_tri4 {
     uint32_t global[4];
 } uvt__bvh_tri4;
 
-/* A quad face (tested as a bilinear patch): corners p0..p3 as x y z. */
+/* A quad face, tested as a bilinear patch: the per-quad half of the test
+ * done at build time (bilinear.h, uvt__bl_prepare), so p[] holds the
+ * corners in the order the per-ray half uses (p1 p0 p3 p2 when mirror is
+ * set) and only quads some ray can hit are stored. 56 bytes in float, 104
+ * in double (the flag fills the padding). */
 typedef struct uvt__bvh_quad {
-    uvt_real p[12];
+    uvt_vec3 p[4];
+    uint32_t mirror; /* 1: p[] are the face's corners mirrored, alpha = 1 - u */
     uint32_t global;
 } uvt__bvh_quad;
 
@@ -211,8 +217,9 @@ typedef struct uvt__bvh {
      * leaves (so a leaf's faces are adjacent, read with no mesh -> face ->
      * position indirection: three dependent loads, each a likely cache
      * miss on a large mesh). A face no ray can hit (a corner that is not
-     * finite, or a triangle uvt_triangle_hit() rejects whatever the ray:
-     * the same test on the same vertices, made once here) is left out. */
+     * finite, a triangle uvt_triangle_hit() rejects whatever the ray, or a
+     * quad uvt_quad_hit() does: the same test on the same vertices, made
+     * once here) is left out. */
     uvt__bvh_tri4 *tri4;
     uvt__bvh_quad *quads;
     uvt__bvh_leaf *leaves;

@@ -279,15 +279,17 @@ static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real
 }
 #endif
 
-/* The bilinear-patch test of a quad face (the public function: its
- * per-candidate work is dominated by the quadratic, not by per-ray set-up). */
-static bool quad_face_hit(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                          uvt_hit *hit)
+/* The bilinear-patch test of a quad face: the per-ray half of
+ * uvt_quad_hit (bilinear.h) on the corners the build prepared, so the same
+ * bits as the public function (the ray is finite, render.c checks it).
+ * hit may be NULL. */
+static inline bool quad_face_hit(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                                 uvt_hit *hit)
 {
-    uvt_quad q;
-    int v;
-    for (v = 0; v < 4; v++) q.p[v] = uvt_v3(qf->p[3 * v], qf->p[3 * v + 1], qf->p[3 * v + 2]);
-    return uvt_quad_hit(q, ray, tmin, tmax, hit);
+    uvt__bl_cand c;
+    if (!uvt__bl_test(qf->p, ray.origin, ray.dir, tmin, tmax, &c)) return false;
+    if (hit) uvt__bl_record(ray, &c, qf->mirror != 0, hit);
+    return true;
 }
 
 typedef struct stack_entry {
@@ -379,21 +381,22 @@ static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32
 }
 
 /* The n quads q[0 .. n - 1] against the ray (bilinear patches), each hit
- * kept when it beats the winner under the same rule. */
+ * kept when it beats the winner under the same rule; the record is made
+ * only for a hit that does. */
 static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                        best_state *b)
 {
     bool better = false;
     uint32_t i;
     for (i = 0; i < n; i++) {
-        uvt_hit h;
-        if (!quad_face_hit(&q[i], ray, tmin, tmax, &h)) continue;
-        if (!(h.t < b->t || (h.t == b->t && q[i].global < b->global))) continue;
-        b->t = h.t;
+        uvt__bl_cand c;
+        if (!uvt__bl_test(q[i].p, ray.origin, ray.dir, tmin, tmax, &c)) continue;
+        if (!(c.t < b->t || (c.t == b->t && q[i].global < b->global))) continue;
+        b->t = c.t;
         b->global = q[i].global;
         b->quad = &q[i];
         b->pk = NULL;
-        b->qhit = h;
+        uvt__bl_record(ray, &c, q[i].mirror != 0, &b->qhit);
         better = true;
     }
     return better;

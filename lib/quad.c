@@ -4,60 +4,14 @@
  * p -> (alpha, beta); and bilinear interpolation of per-vertex values
  * (chapter section 15.2, last paragraph).
  *
- * The derivations and the error analysis are in include/uvtrace/quad.h.
+ * The derivations and the error analysis are in include/uvtrace/quad.h; the
+ * hit test itself is in bilinear.h, split for the BVH.
  */
 #include <math.h>
 
+#include "bilinear.h"
 #include "robust.h"
 #include "uvtrace/quad.h"
-
-/* a b - c d with one rounding error instead of a catastrophic cancellation
- * when a b ~ c d (Kahan; see Jeannerod, Louvet, Muller, "Further analysis of
- * Kahan's algorithm for the accurate computation of 2x2 determinants", Math.
- * Comp. 82, 2013: relative error at most 2 ulp). The fma is an explicit call,
- * so -ffp-contract=off does not affect it. */
-static uvt_real diff_of_products(uvt_real a, uvt_real b, uvt_real c, uvt_real d)
-{
-    uvt_real cd = c * d;
-    uvt_real err = uvt_fma(-c, d, cd); /* cd - c d exactly */
-    uvt_real dop = uvt_fma(a, b, -cd);
-    return dop + err;
-}
-
-/* Roots of c x^2 + b x + a = 0 (note the order: a is the constant term)
- * without dividing by a vanishing leading coefficient:
- *     q = -(b + sign(b) sqrt(b^2 - 4 a c)) / 2,   x1 = a / q,   x2 = q / c.
- * b and sign(b) sqrt(...) have the same sign, so q suffers no cancellation;
- * x1 is the root that tends to the linear root -a/b as c -> 0, and x2 goes to
- * infinity and is dropped (only written when c != 0). Returns the number of
- * roots written to x[] (0, 1 or 2); 0 also when the discriminant is negative
- * or NaN, or when all three coefficients vanish (every x is a root). */
-static int solve_quadratic(uvt_real a, uvt_real b, uvt_real c, uvt_real x[2])
-{
-    uvt_real disc = diff_of_products(b, b, 4 * a, c);
-    uvt_real q;
-    int n = 0;
-    if (!(disc >= 0)) return 0;
-    q = -(b + (b < 0 ? -uvt_sqrt(disc) : uvt_sqrt(disc))) / 2;
-    if (q != 0) {
-        x[n++] = a / q;
-        if (c != 0) x[n++] = q / c;
-    } else if (c != 0) {
-        /* q = 0 means b = 0 and a c = 0, so a = 0: the double root 0. */
-        x[n++] = 0;
-    }
-    return n;
-}
-
-/* sin^2 of the angle between the edges a and b at a corner is at most
- * (16 eps)^2, or an edge is zero: |n|^2 <= (16 eps)^2 |a|^2 |b|^2 with
- * n = a x b (3D) or its z component (2D). */
-static bool corner_flat3(uvt_vec3 a, uvt_vec3 b)
-{
-    const uvt_real k = 16 * UVT_REAL_EPSILON;
-    uvt_vec3 n = uvt_v3_cross(a, b);
-    return uvt_v3_length2(n) <= (k * k) * uvt_v3_length2(a) * uvt_v3_length2(b);
-}
 
 static bool corner_flat2(uvt_vec2 a, uvt_vec2 b)
 {
@@ -66,100 +20,18 @@ static bool corner_flat2(uvt_vec2 a, uvt_vec2 b)
     return n * n <= (k * k) * uvt_v2_dot(a, a) * uvt_v2_dot(b, b);
 }
 
+/* The two halves of bilinear.h: what depends on the corners alone, then
+ * the ray's part. The BVH calls the same two (the first at build time). */
 bool uvt_quad_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit *hit)
 {
-    const uvt_vec3 o = ray.origin, d = ray.dir;
-    uvt_vec3 e10, e00, e11, e23, qn, a0, a1;
-    uvt_real a, b, c, roots[2];
-    uvt_real best_t = 0, best_u = 0, best_v = 0;
-    uvt_vec3 best_n = uvt_v3(0, 0, 0);
-    bool found = false, mirror;
-    int i, n;
+    uvt_vec3 p[4];
+    uvt__bl_cand c;
+    bool mirror = false;
 
-    for (i = 0; i < 4; i++)
-        if (!uvt_v3_is_finite(q.p[i])) return false;
-    if (!uvt_v3_is_finite(o) || !uvt_v3_is_finite(d)) return false;
-
-    /* The quadratic below always has a root where the ruling E(u) vanishes.
-     * At u = 0 (p3 = p0) that root is a = f(0) = 0 exactly and costs
-     * nothing; at u = 1 (p2 = p1) it is a + b + c = 0 only up to the
-     * rounding of b, and near that edge the true root and the spurious one
-     * u = 1 coalesce: the hit lost about half its digits there (float:
-     * residual 1e-5 relative). So the shorter end ruling is put at u = 0:
-     * when |p2 - p1| < |p3 - p0| the patch is traced as P'(a', b) =
-     * P(1 - a', b), corners p1 p0 p3 p2, and alpha = 1 - a', with the
-     * normal negated (dP/da' = -dP/da). */
-    mirror = uvt_v3_length2(uvt_v3_sub(q.p[2], q.p[1])) < uvt_v3_length2(uvt_v3_sub(q.p[3], q.p[0]));
-    if (mirror) {
-        uvt_vec3 tmp = q.p[0];
-        q.p[0] = q.p[1];
-        q.p[1] = tmp;
-        tmp = q.p[2];
-        q.p[2] = q.p[3];
-        q.p[3] = tmp;
-    }
-
-    /* Edges: e10 runs along alpha at beta = 0, e23 along alpha at beta = 1,
-     * e00 along beta at alpha = 0, e11 along beta at alpha = 1. */
-    e10 = uvt_v3_sub(q.p[1], q.p[0]);
-    e23 = uvt_v3_sub(q.p[2], q.p[3]);
-    e00 = uvt_v3_sub(q.p[3], q.p[0]);
-    e11 = uvt_v3_sub(q.p[2], q.p[1]);
-
-    /* dP/dalpha x dP/dbeta is the bilinear blend of the four corner normals
-     * e10 x e00, e10 x e11, e23 x e00, e23 x e11; when all four vanish the
-     * patch has collapsed to a line or a point and has no surface to hit. */
-    if (corner_flat3(e10, e00) && corner_flat3(e10, e11) && corner_flat3(e23, e00) &&
-        corner_flat3(e23, e11))
-        return false;
-
-    /* The ruling L(u) joins Pa(u) = lerp(p0, p1, u) to Pb(u) = lerp(p3, p2, u),
-     * with direction E(u) = lerp(e00, e11, u). The ray meets L(u) only when
-     * both lie in one plane:
-     *     f(u) = (Pa(u) - o) . (d x E(u)) = a + b u + c u^2 = 0,
-     * with a = f(0), a + b + c = f(1) and c = d . (e10 x (p3 - p2)). */
-    a0 = uvt_v3_sub(q.p[0], o);
-    a1 = uvt_v3_sub(q.p[1], o);
-    qn = uvt_v3_cross(e10, uvt_v3_neg(e23));
-    a = uvt_v3_dot(a0, uvt_v3_cross(d, e00));
-    c = uvt_v3_dot(qn, d);
-    b = uvt_v3_dot(a1, uvt_v3_cross(d, e11)) - a - c;
-
-    n = solve_quadratic(a, b, c, roots);
-    for (i = 0; i < n; i++) {
-        uvt_real u = roots[i], v, t, nn;
-        uvt_vec3 pa, e, m, pu, nrm;
-        if (!(u >= 0 && u <= 1)) continue;
-        /* On the ruling: o + t d = Pa + v E. Crossing with E and with d
-         * and dotting with m = d x E isolates t and v:
-         *     t = m . ((Pa - o) x E) / |m|^2,  v = m . ((Pa - o) x d) / |m|^2. */
-        pa = uvt_v3_add(a0, uvt_v3_scale(e10, u));
-        e = uvt_v3_lerp(e00, e11, u);
-        m = uvt_v3_cross(d, e);
-        nn = uvt_v3_length2(m);
-        if (!(nn > 0)) continue; /* ray parallel to the ruling */
-        v = uvt_v3_dot(m, uvt_v3_cross(pa, d)) / nn;
-        if (!(v >= 0 && v <= 1)) continue;
-        t = uvt_v3_dot(m, uvt_v3_cross(pa, e)) / nn;
-        if (!(t > tmin && t < tmax)) continue;
-        if (found && !(t < best_t)) continue;
-        /* dP/dalpha = lerp(e10, e23, v), dP/dbeta = E(u). */
-        pu = uvt_v3_lerp(e10, e23, v);
-        nrm = uvt_v3_normalize(uvt_v3_cross(pu, e));
-        if (uvt_v3_is_zero(nrm)) continue; /* a fold: no tangent plane */
-        found = true;
-        best_t = t;
-        best_u = u;
-        best_v = v;
-        best_n = nrm;
-    }
-    if (!found) return false;
-    if (hit) {
-        hit->t = best_t;
-        hit->point = uvt_ray_at(ray, best_t);
-        hit->normal = mirror ? uvt_v3_neg(best_n) : best_n;
-        hit->coords = uvt_v3(mirror ? 1 - best_u : best_u, best_v, 0);
-    }
+    if (!uvt__bl_prepare(q, p, &mirror)) return false;
+    if (!uvt_v3_is_finite(ray.origin) || !uvt_v3_is_finite(ray.dir)) return false;
+    if (!uvt__bl_test(p, ray.origin, ray.dir, tmin, tmax, &c)) return false;
+    if (hit) uvt__bl_record(ray, &c, mirror, hit);
     return true;
 }
 
@@ -270,12 +142,12 @@ bool uvt_bilinear_inverse(const uvt_vec2 corner[4], uvt_vec2 p, uvt_vec2 *ab)
      *     cross(h - alpha e1, e3 + alpha g) = 0
      *     k2 alpha^2 + k1 alpha + k0 = 0,
      *     k2 = cross(g, e1), k1 = cross(h, g) - cross(e1, e3), k0 = cross(h, e3).
-     * For a parallelogram g = 0 and k2 = 0 exactly: solve_quadratic then
+     * For a parallelogram g = 0 and k2 = 0 exactly: uvt__bl_quadratic then
      * returns the single root -k0 / k1, Cramer's rule, with no threshold. */
     k2 = uvt_v2_cross(g, e1);
     k1 = uvt_v2_cross(h, g) - uvt_v2_cross(e1, e3);
     k0 = uvt_v2_cross(h, e3);
-    n = solve_quadratic(k0, k1, k2, roots);
+    n = uvt__bl_quadratic(k0, k1, k2, roots);
     if (n == 0 && k0 == 0 && k1 == 0 && k2 == 0) {
         /* Every alpha satisfies the equation (p sits on a collapsed edge of a
          * quad that is otherwise not degenerate): take alpha = 0. */

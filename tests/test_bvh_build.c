@@ -549,8 +549,11 @@ static void test_degenerate(void)
  * float, or zero area; quads among them with a corner at infinity or NaN
  * (set after the scene check, as uvt__bvh_build accepts any corner). Each
  * face must be kept exactly when the reference rule says so (a triangle:
- * finite corners and uvt__triangle_normal true; a quad: finite corners),
- * once, with its own corners in its packet lane or quad record. */
+ * finite corners and uvt__triangle_normal true; a quad: the per-quad half
+ * of uvt_quad_hit accepts it, i.e. finite corners and not collapsed to a
+ * line or a point, as the zero-area ones here are), once, with its own
+ * corners in its packet lane or quad record (a quad's mirrored when
+ * bilinear.h mirrors it). */
 static void test_leaf_faces(void)
 {
     static const double ex[] = {-100, -100.5, -99.5, 100, 100.5, 99.5, -126, -140, -150, 127, 128, 129, 0, 20};
@@ -618,9 +621,18 @@ static void test_leaf_faces(void)
         }
         if (seen[q->global]++) wrong++;
         kept++;
-        for (v = 0; v < 4; v++) {
-            uvt_vec3 p = m.positions[m.faces[q->global].v[v]];
-            if (!(q->p[3 * v] == p.x && q->p[3 * v + 1] == p.y && q->p[3 * v + 2] == p.z)) wrong++;
+        {
+            /* Stored mirrored (corners 1 0 3 2) exactly when p2 - p1 is the
+             * shorter end ruling (bilinear.h). */
+            static const int order[2][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}};
+            const uvt_vec3 *c = m.positions;
+            const int32_t *fv = m.faces[q->global].v;
+            bool mir = uvt_v3_length2(uvt_v3_sub(c[fv[2]], c[fv[1]])) < uvt_v3_length2(uvt_v3_sub(c[fv[3]], c[fv[0]]));
+            if (q->mirror != (uint32_t)mir) wrong++;
+            for (v = 0; v < 4; v++) {
+                uvt_vec3 p = c[fv[order[mir][v]]];
+                if (!(q->p[v].x == p.x && q->p[v].y == p.y && q->p[v].z == p.z)) wrong++;
+            }
         }
     }
     for (f = 0; f < n; f++) {
@@ -630,7 +642,24 @@ static void test_leaf_faces(void)
         uvt_vec3 nrm;
         int k;
         for (k = 0; k < fc->n; k++) fin = fin && uvt_v3_is_finite(p[fc->v[k]]);
-        keep = fin && (fc->n == 4 || uvt__triangle_normal(p[fc->v[0]], p[fc->v[1]], p[fc->v[2]], &nrm));
+        if (fc->n == 4) {
+            uvt_quad q;
+            uvt_vec3 pp[4];
+            bool mir;
+            for (k = 0; k < 4; k++) q.p[k] = p[fc->v[k]];
+            keep = uvt__bl_prepare(q, pp, &mir);
+            if (!keep && fin) {
+                /* Left out as collapsed: uvt_quad_hit misses it, also
+                 * aimed at its corners and its centre. */
+                for (k = 0; k < 5; k++) {
+                    uvt_vec3 to = k < 4 ? q.p[k] : uvt_quad_point(q, (uvt_real)0.5, (uvt_real)0.5);
+                    uvt_vec3 o = uvt_v3_add(to, uvt_v3(UVT_R(0.25), UVT_R(-0.5), 1));
+                    if (uvt_quad_hit(q, uvt_ray_make(o, uvt_v3_sub(to, o)), 0, 10, NULL)) wrong++;
+                }
+            }
+        } else {
+            keep = fin && uvt__triangle_normal(p[fc->v[0]], p[fc->v[1]], p[fc->v[2]], &nrm);
+        }
         if (keep) expect++;
         if (keep != (seen[f] != 0)) {
             if (wrong < 5)

@@ -20,6 +20,8 @@
 #include "uvtrace/quad.h"
 #include "uvtrace/triangle.h"
 
+#include "../lib/bilinear.h"
+
 typedef __float128 Q;
 typedef struct q3 { Q x, y, z; } q3;
 typedef struct q2 { Q x, y; } q2;
@@ -1241,6 +1243,183 @@ static void folded_quads(void)
     CHECK_INT(uvt_quad_classify(q, NULL, NULL), UVT_QUAD_PATCH);
 }
 
+/* ---- 12. the split of bilinear.h: the same bits as before ----
+ * uvt_quad_hit is uvt__bl_prepare + uvt__bl_test + uvt__bl_record, and the
+ * BVH calls the same three on the corners uvt__bl_prepare stored. Here:
+ * (a) the worked example of bilinear.h, number by number; (b) on many
+ * hard cases (mirrored and unmirrored quads, collapsed edges, quads near
+ * the flatness threshold, rays through edges and corners and an ulp
+ * beside them, saddles, planar quads, quads far from the origin) the
+ * three halves called the BVH's way give the bytes uvt_quad_hit gives,
+ * and a digest of all those bytes equals the one the function gave before
+ * the split (measured on the unsplit quad.c of 2026-12-22, so a change of
+ * one bit anywhere fails). */
+
+static uint64_t fnv_bytes(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = (const unsigned char *)p;
+    size_t i;
+    for (i = 0; i < n; i++) h = (h ^ c[i]) * 0x100000001b3u;
+    return h;
+}
+
+static uint64_t fnv_hit(uint64_t h, bool got, const uvt_hit *hit)
+{
+    unsigned char g = got ? 1 : 0;
+    h = fnv_bytes(h, &g, 1);
+    if (!got) return h;
+    h = fnv_bytes(h, &hit->t, sizeof hit->t);
+    h = fnv_bytes(h, &hit->point, sizeof hit->point);
+    h = fnv_bytes(h, &hit->normal, sizeof hit->normal);
+    return fnv_bytes(h, &hit->coords, sizeof hit->coords);
+}
+
+/* The BVH's way: prepare once, then the per-ray half and the record. */
+static bool split_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt_hit *hit)
+{
+    uvt_vec3 p[4];
+    bool mirror = false;
+    uvt__bl_cand c;
+    if (!uvt__bl_prepare(q, p, &mirror)) return false;
+    if (!uvt__bl_test(p, ray.origin, ray.dir, tmin, tmax, &c)) return false;
+    uvt__bl_record(ray, &c, mirror, hit);
+    return true;
+}
+
+static uvt_real nudge(uvt_real x, int dir)
+{
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    return nextafterf(x, dir > 0 ? HUGE_VALF : -HUGE_VALF);
+#else
+    return nextafter(x, dir > 0 ? HUGE_VAL : -HUGE_VAL);
+#endif
+}
+
+/* Quad number i of the hard cases (kind = i % 8). st: the cases' own PRNG. */
+static uvt_quad split_quad(int i, uint64_t *st)
+{
+    uvt_quad q;
+    int k, kind = i % 8;
+#define SR(lo, hi) ((uvt_real)((lo) + ((hi) - (lo)) * ((double)(test_splitmix(st) >> 11) * (1.0 / 9007199254740992.0))))
+    for (k = 0; k < 4; k++) q.p[k] = uvt_v3(SR(-1, 1), SR(-1, 1), SR(-1, 1));
+    switch (kind) {
+    case 0: /* random saddle, mirrored or not */
+        break;
+    case 1: /* planar, p3 - p0 longer than p2 - p1: mirrored */
+        q = quad_make(uvt_v3(0, 0, 0), uvt_v3(SR(1, 2), SR(-0.2, 0.2), 0), uvt_v3(SR(1, 2), SR(0.5, 1), 0),
+                      uvt_v3(SR(-0.2, 0.2), SR(1.5, 3), 0));
+        break;
+    case 2: /* the same with p2 - p1 longer: not mirrored */
+        q = quad_make(uvt_v3(0, 0, 0), uvt_v3(SR(1, 2), SR(-0.2, 0.2), 0), uvt_v3(SR(1, 2), SR(1.5, 3), 0),
+                      uvt_v3(SR(-0.2, 0.2), SR(0.5, 1), 0));
+        break;
+    case 3: /* a collapsed edge: p2 = p1 (mirrored) or p3 = p0 */
+        if (test_splitmix(st) & 1) q.p[2] = q.p[1];
+        else q.p[3] = q.p[0];
+        break;
+    case 4: { /* near the flatness threshold: corners on a line, moved off it by k eps */
+        uvt_vec3 a = q.p[0], dir = uvt_v3_sub(q.p[1], q.p[0]);
+        static const double off[6] = {0, 1, 8, 16, 24, 256};
+        double s = off[(i / 8) % 6] * UVT_REAL_EPSILON;
+        for (k = 1; k < 4; k++) {
+            uvt_vec3 side = uvt_v3(SR(-1, 1), SR(-1, 1), SR(-1, 1));
+            q.p[k] = uvt_v3_add(uvt_v3_add(a, uvt_v3_scale(dir, SR(0.2, 1.5))), uvt_v3_scale(side, (uvt_real)s));
+        }
+        break;
+    }
+    case 5: /* integer corners: rays through edges and corners exactly */
+        for (k = 0; k < 4; k++)
+            q.p[k] = uvt_v3((uvt_real)(int)SR(-4, 5), (uvt_real)(int)SR(-4, 5), (uvt_real)(int)SR(-4, 5));
+        break;
+    case 6: /* far from the origin, small */
+        for (k = 0; k < 4; k++) q.p[k] = uvt_v3_add(uvt_v3(1000, -500, 250), uvt_v3_scale(q.p[k], (uvt_real)0.01));
+        break;
+    default: /* nearly planar: a square bent by a little */
+        q = quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 0, SR(-1e-4, 1e-4)), uvt_v3(1, 1, 0), uvt_v3(0, SR(0.9, 1.1), 0));
+        break;
+    }
+#undef SR
+    return q;
+}
+
+static void split_bits(void)
+{
+    /* (a) bilinear.h's worked example. */
+    uvt_quad q = quad_make(uvt_v3(0, 0, 0), uvt_v3(2, 0, 0), uvt_v3(2, 1, 0), uvt_v3(0, 2, 0));
+    uvt_ray ray = uvt_ray_make(uvt_v3(UVT_R(1.5), UVT_R(0.5), 1), uvt_v3(0, 0, -1));
+    uvt_vec3 p[4];
+    uvt__bl_cand c;
+    uvt_hit h, h2;
+    bool mirror = false;
+    uint64_t st = 0x5851F42D4C957F2Du, digest = 0xcbf29ce484222325u;
+    long cases = 0, hits = 0, differ = 0, mirrored = 0, left_out = 0;
+    int i, j;
+    CHECK(uvt__bl_prepare(q, p, &mirror));
+    CHECK(mirror);
+    CHECK(p[0].x == 2 && p[1].x == 0 && p[2].y == 2 && p[3].x == 2 && p[3].y == 1);
+    CHECK(uvt__bl_test(p, ray.origin, ray.dir, 0, 10, &c));
+    CHECK(c.t == 1 && c.u == UVT_R(0.25) && c.v == UVT_R(0.4) && c.n.z == -1);
+    uvt__bl_record(ray, &c, mirror, &h);
+    CHECK(h.coords.x == UVT_R(0.75) && h.coords.y == UVT_R(0.4) && h.normal.z == 1);
+    CHECK(h.point.x == UVT_R(1.5) && h.point.y == UVT_R(0.5) && h.point.z == 0);
+    CHECK(uvt_quad_hit(q, ray, 0, 10, &h2) && memcmp(&h, &h2, sizeof h) == 0);
+    /* A quad collapsed to a segment is rejected by the per-quad half. */
+    CHECK(!uvt__bl_prepare(quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 1, 1), uvt_v3(2, 2, 2), uvt_v3(3, 3, 3)), p,
+                           &mirror));
+
+    /* (b) the hard cases. */
+    for (i = 0; i < 4000; i++) {
+        bool m = false;
+        q = split_quad(i, &st);
+        if (!uvt__bl_prepare(q, p, &m)) left_out++;
+        else if (m) mirrored++;
+        for (j = 0; j < 24; j++) {
+            uvt_real a = (uvt_real)((double)(test_splitmix(&st) >> 11) * (1.0 / 9007199254740992.0));
+            uvt_real b = (uvt_real)((double)(test_splitmix(&st) >> 11) * (1.0 / 9007199254740992.0));
+            uvt_vec3 o, target;
+            uvt_real tmax = 100;
+            bool g1, g2;
+            switch (j % 6) {
+            case 1: a = (uvt_real)(j % 2); break;   /* an edge at alpha = 0 or 1 */
+            case 2: b = (uvt_real)(j / 6 % 2); break; /* an edge at beta = 0 or 1 */
+            case 3: a = (uvt_real)(j % 2), b = (uvt_real)(j / 6 % 2); break; /* a corner */
+            case 4: a = nudge((uvt_real)(j % 2), j % 4 < 2 ? 1 : -1); break;  /* an ulp beside an edge */
+            default: break;
+            }
+            target = uvt_quad_point(q, a, b);
+            o = uvt_v3_add(target, uvt_v3((uvt_real)((int)(test_splitmix(&st) % 7) - 3) * UVT_R(0.5),
+                                          (uvt_real)((int)(test_splitmix(&st) % 7) - 3) * UVT_R(0.5),
+                                          (uvt_real)((int)(test_splitmix(&st) % 5) + 1) * UVT_R(0.5)));
+            if (j % 6 == 5) {
+                /* Along an edge's line from beyond its end. */
+                uvt_vec3 e = uvt_v3_sub(q.p[(j / 6) % 4], q.p[(j / 6 + 1) % 4]);
+                o = uvt_v3_add(q.p[(j / 6) % 4], e);
+                target = q.p[(j / 6 + 1) % 4];
+            }
+            if (j == 23) tmax = uvt_v3_length(uvt_v3_sub(target, o)) * UVT_R(0.5); /* the interval cuts */
+            ray = uvt_ray_make(o, uvt_v3_sub(target, o));
+            memset(&h, 0x5a, sizeof h);
+            memset(&h2, 0x5a, sizeof h2);
+            g1 = uvt_quad_hit(q, ray, 0, tmax, &h);
+            g2 = split_hit(q, ray, 0, tmax, &h2);
+            if (g1 != g2 || memcmp(&h, &h2, sizeof h) != 0) differ++;
+            digest = fnv_hit(digest, g1, &h);
+            cases++;
+            hits += g1;
+        }
+    }
+    CHECK_INT(differ, 0);
+    CHECK(mirrored > 4000 / 5 && left_out > 20 && left_out < 4000 / 8);
+    CHECK(hits > cases / 3);
+    printf("split: %ld rays, %ld hits, %ld of 4000 quads mirrored, %ld left out, digest %016llx\n", cases, hits,
+           mirrored, left_out, (unsigned long long)digest);
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+    CHECK(digest == 0xcebe47e19ad19de6u);
+#else
+    CHECK(digest == 0x5780c6ef65c0ae0du);
+#endif
+}
+
 int main(void)
 {
     worked_numbers();
@@ -1253,5 +1432,6 @@ int main(void)
     inverse_degenerate();
     inverse_3d();
     interpolation();
+    split_bits();
     return check_done();
 }
