@@ -31,7 +31,8 @@
  * when that is beyond the best hit (plus the slack of bvh_traverse.c); occlusion
  * queries push them unsorted and stop at the first hit. A leaf's triangle
  * packets are tested four triangles at a time with the operations of the
- * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
+ * scalar watertight test (bvh_simd.h), its quads with the per-ray half of
+ * uvt_quad_hit (bilinear.h; the per-quad half was done by the build). The
  * per-ray constants are computed once per ray, the slab test is
  * conservative so a box holding a winner is never missed, and the tie rule
  * of render.h (smaller t, then smaller global number) picks the winner, so
@@ -80,10 +81,10 @@
  * about one per 9 triangles with UVT__BVH_TRAVERSE_COST 3 (Spot: 644 nodes
  * for 5856 triangles, 12 bytes per face); per triangle packet 160 / 304
  * bytes, 40 / 76 per triangle when full (Spot's are 82 % full: 1796
- * packets); per quad 52 / 104 bytes and per leaf holding quads a 12-byte
+ * packets); per quad 56 / 104 bytes and per leaf holding quads a 12-byte
  * record. Spot's triangles: 61.4 bytes per face in float, 105.6 in double;
  * the generated 1e5-triangle mesh 61.2 and 105.2; Spot's quads (tested as
- * bilinear patches, so the SAH keeps their leaves small): 118.8 and 170.8.
+ * bilinear patches, so the SAH keeps their leaves small): 122.9 and 170.9.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -122,10 +123,18 @@
 #ifndef UVT__BVH_TRAVERSE_COST
 #define UVT__BVH_TRAVERSE_COST 3
 #endif
-/* The cost of a bilinear-patch test in triangle tests, for the SAH. With
- * 1 (every face alike) Spot's quads need 28.7 M instructions for the batch
- * above, with 2 22.1 M, with 4 17.2 M (then nearly one quad per leaf: 112
- * bytes per face in float, against 76 with 1). */
+/* The cost of a bilinear-patch test in triangle tests, for the SAH.
+ * Measured again with the per-ray half of bilinear.h (the per-quad half
+ * done at build time; about 330 instructions a test in float, against 580
+ * before): callgrind, ray_batch textures/spot quad 64, instructions per
+ * ray (primary / shadow / incoherent, float; double in brackets):
+ *     1: 1619 / 1550 / 4958   (1780 / 1721 / 5053), 352 wide nodes
+ *     2: 1261 / 1161 / 3516   (1433 / 1342 / 3661), 641
+ *     3: 1134 / 1018 / 2965   (1313 / 1203 / 3133), 1092
+ *     4: 1077 /  948 / 2736   (1258 / 1135 / 2914), 1442, 122.9 bytes/face
+ *     6: 1076 /  947 / 2730   (1257 / 1134 / 2909), 1466, 124.1
+ * A quad test still costs several box tests, so the SAH still wants
+ * nearly one quad per leaf; 6 and 8 give the same within 0.2 %. */
 #ifndef UVT__BVH_QUAD_COST
 #define UVT__BVH_QUAD_COST 4
 #endif
