@@ -969,6 +969,71 @@ static void test_packets(void)
         }
 }
 
+/* Quads the BVH treats specially (bilinear.h): it stores their corners
+ * mirrored when p2 - p1 is the shorter end ruling and leaves out quads no
+ * ray can hit. A bumpy n x n grid of quads sharing edges, jittered so
+ * about half are mirrored, with cells of other kinds: a quad with p2 = p1
+ * (a triangle's shape, always mirrored) or with p3 = p0 (never), each with
+ * a triangle filling the rest of its cell; a bow tie (p2 and p3 swapped:
+ * a fold inside); and on top of every fifth cell, faces left out at build
+ * time: a quad collapsed to the segment a c, one collapsed to a point, and
+ * a sliver whose corners lie within an ulp of a c. Rays at random, aimed
+ * at points, edges and corners of the faces (an ulp beside them too) and
+ * along the axes: the BVH must give brute force's hit bit for bit. */
+static void test_hard_quads(void)
+{
+    const int n = 12;
+    uvt_scene s;
+    uvt_mesh m;
+    mesh_buf b;
+    uvt_renderer *r = NULL;
+    int i, j, kinds[5] = {0, 0, 0, 0, 0};
+    empty_scene(&s);
+    mb_init(&b, (size_t)(n + 1) * (size_t)(n + 1) + 4 * (size_t)n * (size_t)n, 6 * (size_t)n * (size_t)n);
+    for (j = 0; j <= n; j++)
+        for (i = 0; i <= n; i++) {
+            double x = -1 + 2.0 * (i + (i > 0 && i < n ? rnd_in(-0.3, 0.3) : 0)) / n;
+            double y = -1 + 2.0 * (j + (j > 0 && j < n ? rnd_in(-0.3, 0.3) : 0)) / n;
+            mb_vertex(&b, uvt_v3((uvt_real)x, (uvt_real)y, (uvt_real)(0.2 * sin(2 * x) * cos(3 * y) + rnd_in(-0.05, 0.05))));
+        }
+    for (j = 0; j < n; j++)
+        for (i = 0; i < n; i++) {
+            int a = j * (n + 1) + i, c = a + 1, d = a + n + 2, e = a + n + 1, kind = (i * 7 + j * 3) % 5;
+            kinds[kind]++;
+            if (kind == 1) { /* p2 = p1: mirrored; the triangle c d e fills the cell */
+                mb_face(&b, 4, a, c, c, e);
+                mb_face(&b, 3, c, d, e, 0);
+            } else if (kind == 2) { /* p3 = p0 */
+                mb_face(&b, 4, a, c, d, a);
+                mb_face(&b, 3, a, d, e, 0);
+            } else if (kind == 3) { /* a bow tie */
+                mb_face(&b, 4, a, c, e, d);
+            } else {
+                mb_face(&b, 4, a, c, d, e);
+            }
+            if ((i + j) % 5 == 0) {
+                /* Faces no ray can hit, over the cell's edge a c. */
+                uvt_vec3 pa = b.p[a], pc = b.p[c];
+                int k = mb_vertex(&b, uvt_v3_lerp(pa, pc, (uvt_real)0.25)), q;
+                mb_vertex(&b, uvt_v3_lerp(pa, pc, (uvt_real)0.75));
+                q = mb_vertex(&b, uvt_v3(pa.x, ulp_nudge(pa.y, 1), pa.z));
+                mb_vertex(&b, uvt_v3(pc.x, pc.y, ulp_nudge(pc.z, -1)));
+                mb_face(&b, 4, a, k, k + 1, c);         /* collapsed to the segment a c */
+                mb_face(&b, 4, c, c, c, c);             /* to a point */
+                mb_face(&b, 4, q, k, q + 1, k + 1);     /* a sliver along a c */
+            }
+        }
+    m = mb_mesh(&b);
+    s.meshes = &m;
+    s.n_meshes = 1;
+    CHECK_INT(uvt_renderer_new(&s, &r), UVT_OK);
+    print_stats("hard quads", r);
+    run_rays("hard quads", r, &s, 1.5, 3000, 4000, 900);
+    CHECK(kinds[0] > 0 && kinds[1] > 0 && kinds[2] > 0 && kinds[3] > 0);
+    uvt_renderer_free(r);
+    mesh_release(&m);
+}
+
 /* The box test runs in float in both builds (bvh_traverse.c, box4): in the double
  * build the origin is rounded to float, up against a near plane and down
  * against a far one. Axis-aligned triangles make flat boxes (near = far
@@ -1141,6 +1206,7 @@ int main(void)
     test_spot();
     test_wide();
     test_packets();
+    test_hard_quads();
     test_float_boxes();
     test_digest();
     return check_done();
