@@ -66,6 +66,17 @@
 #include "uvtrace/quad.h"
 #include "uvtrace/vec.h"
 
+/* The per-ray half is inlined where it is called, with GCC and Clang,
+ * which otherwise keep one out-of-line copy (its calls pass the ray's
+ * vectors through registers and the stack: callgrind on Spot's quads, 3 %
+ * fewer instructions per primary ray inlined, 5 % per shadow and
+ * incoherent ray). Inlining changes no operation. */
+#if defined(__GNUC__)
+#define UVT__BL_INLINE static inline __attribute__((always_inline))
+#else
+#define UVT__BL_INLINE static inline
+#endif
+
 /* a b - c d with one rounding error instead of a catastrophic cancellation
  * when a b ~ c d (Kahan; see Jeannerod, Louvet, Muller, "Further analysis of
  * Kahan's algorithm for the accurate computation of 2x2 determinants", Math.
@@ -170,8 +181,8 @@ typedef struct uvt__bl_cand {
 
 /* The per-ray half, for corners p[] from uvt__bl_prepare and a finite ray
  * (o, d): true, and *c written, for the nearest hit with tmin < t < tmax. */
-static inline bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin,
-                                uvt_real tmax, uvt__bl_cand *c)
+UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin,
+                                 uvt_real tmax, uvt__bl_cand *c)
 {
     uvt_vec3 e10, e00, e11, e23, qn, a0, a1;
     uvt_real qa, qb, qc, roots[2];

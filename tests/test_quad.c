@@ -1354,6 +1354,7 @@ static void split_bits(void)
     uint64_t st = 0x5851F42D4C957F2Du, digest = 0xcbf29ce484222325u;
     long cases = 0, hits = 0, differ = 0, mirrored = 0, left_out = 0;
     int i, j;
+    memset(&c, 0, sizeof c);
     CHECK(uvt__bl_prepare(q, p, &mirror));
     CHECK(mirror);
     CHECK(p[0].x == 2 && p[1].x == 0 && p[2].y == 2 && p[3].x == 2 && p[3].y == 1);
