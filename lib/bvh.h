@@ -127,14 +127,18 @@
  * Measured again with the per-ray half of bilinear.h (the per-quad half
  * done at build time; about 330 instructions a test in float, against 580
  * before): callgrind, ray_batch textures/spot quad 64, instructions per
- * ray (primary / shadow / incoherent, float; double in brackets):
- *     1: 1619 / 1550 / 4958   (1780 / 1721 / 5053), 352 wide nodes
- *     2: 1261 / 1161 / 3516   (1433 / 1342 / 3661), 641
- *     3: 1134 / 1018 / 2965   (1313 / 1203 / 3133), 1092
- *     4: 1077 /  948 / 2736   (1258 / 1135 / 2914), 1442, 122.9 bytes/face
- *     6: 1076 /  947 / 2730   (1257 / 1134 / 2909), 1466, 124.1
+ * ray (primary / shadow / incoherent, float; double in brackets), wide
+ * nodes, bytes per face in float:
+ *     1: 1619 / 1550 / 4958   (1780 / 1721 / 5053),  352   (not inlined)
+ *     2: 1201 / 1063 / 3243   (1402 / 1245 / 3464),  641,  86.1
+ *     3: 1097 /  952 / 2788   (1299 / 1136 / 3014), 1092, 106.8
+ *     4: 1049 /  898 / 2601   (1252 / 1083 / 2829), 1442, 122.9
+ *     6: 1049 /  898 / 2597   (1252 / 1083 / 2825), 1466, 124.1
  * A quad test still costs several box tests, so the SAH still wants
- * nearly one quad per leaf; 6 and 8 give the same within 0.2 %. */
+ * nearly one quad per leaf; 6 and 8 give the same within 0.2 %. (Four
+ * quads tested at once with SSE, same bits per lane, were tried: about
+ * 490 instructions a packet, but most lanes of a packet miss, and the
+ * best, cost 2, gave 1223 / 1048 / 3202.) */
 #ifndef UVT__BVH_QUAD_COST
 #define UVT__BVH_QUAD_COST 4
 #endif
