@@ -186,8 +186,7 @@ UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uv
 {
     uvt_vec3 e10, e00, e11, e23, qn, a0, a1;
     uvt_real qa, qb, qc, roots[2];
-    uvt_real best_t = 0, best_u = 0, best_v = 0;
-    uvt_vec3 best_n = uvt_v3(0, 0, 0);
+    uvt__bl_cand best;
     bool found = false;
     int i, n;
 
@@ -227,23 +226,19 @@ UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uv
         if (!(v >= 0 && v <= 1)) continue;
         t = uvt_v3_dot(m, uvt_v3_cross(pa, e)) / nn;
         if (!(t > tmin && t < tmax)) continue;
-        if (found && !(t < best_t)) continue;
+        if (found && !(t < best.t)) continue;
         /* dP/dalpha = lerp(e10, e23, v), dP/dbeta = E(u). */
         pu = uvt_v3_lerp(e10, e23, v);
         nrm = uvt_v3_normalize(uvt_v3_cross(pu, e));
         if (uvt_v3_is_zero(nrm)) continue; /* a fold: no tangent plane */
         found = true;
-        best_t = t;
-        best_u = u;
-        best_v = v;
-        best_n = nrm;
+        best.t = t;
+        best.u = u;
+        best.v = v;
+        best.n = nrm;
     }
-    if (!found) return false;
-    c->t = best_t;
-    c->u = best_u;
-    c->v = best_v;
-    c->n = best_n;
-    return true;
+    if (found) *c = best;
+    return found;
 }
 
 /* The hit record of a candidate, the mirror undone: t, the point o + t d,

@@ -1286,14 +1286,11 @@ static bool split_hit(uvt_quad q, uvt_ray ray, uvt_real tmin, uvt_real tmax, uvt
     return true;
 }
 
-static uvt_real nudge(uvt_real x, int dir)
-{
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-    return nextafterf(x, dir > 0 ? HUGE_VALF : -HUGE_VALF);
+#define NEXT_REAL nextafterf
 #else
-    return nextafter(x, dir > 0 ? HUGE_VAL : -HUGE_VAL);
+#define NEXT_REAL nextafter
 #endif
-}
 
 /* Quad number i of the hard cases (kind = i % 8). st: the cases' own PRNG. */
 static uvt_quad split_quad(int i, uint64_t *st)
@@ -1384,7 +1381,7 @@ static void split_bits(void)
             case 1: a = (uvt_real)(j % 2); break;   /* an edge at alpha = 0 or 1 */
             case 2: b = (uvt_real)(j / 6 % 2); break; /* an edge at beta = 0 or 1 */
             case 3: a = (uvt_real)(j % 2), b = (uvt_real)(j / 6 % 2); break; /* a corner */
-            case 4: a = nudge((uvt_real)(j % 2), j % 4 < 2 ? 1 : -1); break;  /* an ulp beside an edge */
+            case 4: a = NEXT_REAL((uvt_real)(j % 2), j % 4 < 2 ? (uvt_real)INFINITY : -(uvt_real)INFINITY); break;  /* an ulp beside an edge */
             default: break;
             }
             target = uvt_quad_point(q, a, b);
