@@ -29,9 +29,10 @@
  * that the ray is finite, and uvt_quad_hit rejects only non-finite rays
  * there), and the winner's record is made by the same uvt__bl_record. Each
  * function is static inline in this one header and compiled with the same
- * flags (no contraction, -ffp-contract=off; the fma of diff_of_products is
- * an explicit, correctly rounded call): the same operations on the same
- * inputs, rounded the same way, give the same bits.
+ * flags (no contraction, -ffp-contract=off; the fmas of
+ * uvt__bl_diff_of_products are explicit, correctly rounded calls): the
+ * same operations on the same inputs, rounded the same way, give the same
+ * bits.
  *
  * What is stored. The swapped corners (12 uvt_reals) and the mirror flag:
  * the BVH's quad grows from 52 to 56 bytes in float (104 in double, where
@@ -39,9 +40,15 @@
  * product qn are recomputed per ray: storing them would cost 36 / 72 more
  * bytes per quad for about 25 instructions of some 300.
  *
+ * Per-ray constants. The test has none beyond the ray's finiteness, which
+ * render.c checks once per ray: every other product mixes the ray with an
+ * edge or a corner (d x e00, qn . d, ...), so nothing else can be hoisted
+ * out of the loop over a leaf's quads without changing an operation.
+ *
  * Worked example (every number below is exact in binary but v = 0.4, which
- * is 0.4 rounded; tests/test_quad.c checks them). The quad p0 = (0,0,0), p1 = (2,0,0), p2 = (2,1,0),
- * p3 = (0,2,0): |p2 - p1|^2 = 1 < |p3 - p0|^2 = 4, so it is mirrored and
+ * is 0.4 rounded; tests/test_quad.c checks them). The quad p0 = (0,0,0),
+ * p1 = (2,0,0), p2 = (2,1,0), p3 = (0,2,0): |p2 - p1|^2 = 1 < |p3 - p0|^2
+ * = 4, so it is mirrored and
  * stored as p' = p1 p0 p3 p2 = (2,0,0) (0,0,0) (0,2,0) (2,1,0). Edges
  * e10 = (-2,0,0), e23 = (-2,1,0), e00 = (0,1,0), e11 = (0,2,0); the corner
  * normal e10 x e00 = (0,0,-2) is not zero, so the quad is kept. The ray
@@ -127,9 +134,9 @@ static inline bool uvt__bl_corner_flat(uvt_vec3 a, uvt_vec3 b)
 }
 
 /* The per-quad half. False when no ray can hit q: a corner that is not
- * finite, or a patch collapsed to a line or a point (below). Otherwise
- * writes the corners the test works on, p[0..3], and whether they are q's
- * mirrored (*mirror). */
+ * finite, or a patch collapsed to a line or a point (below); then p[] may
+ * be partly written and *mirror is untouched. Otherwise writes the corners
+ * the test works on, p[0..3], and whether they are q's mirrored (*mirror). */
 static inline bool uvt__bl_prepare(uvt_quad q, uvt_vec3 p[4], bool *mirror)
 {
     uvt_vec3 e10, e00, e11, e23;
