@@ -134,11 +134,13 @@
  *     3: 1097 /  952 / 2788   (1299 / 1136 / 3014), 1092, 106.8
  *     4: 1049 /  898 / 2601   (1252 / 1083 / 2829), 1442, 122.9
  *     6: 1049 /  898 / 2597   (1252 / 1083 / 2825), 1466, 124.1
- * A quad test still costs several box tests, so the SAH still wants
- * nearly one quad per leaf; 6 and 8 give the same within 0.2 %. (Four
- * quads tested at once with SSE, same bits per lane, were tried: about
- * 490 instructions a packet, but most lanes of a packet miss, and the
- * best, cost 2, gave 1223 / 1048 / 3202.) */
+ * (With leaf_quads inlined into the loop; out of line, as it is now for
+ * the triangles' sake, cost 4 gives 1047 / 896 / 2630, 1244 / 1085 /
+ * 2852 in double.) A quad test still costs several box tests, so the SAH
+ * still wants nearly one quad per leaf; 6 and 8 give the same within
+ * 0.2 %. (Four quads tested at once with SSE, same bits per lane, were
+ * tried: about 490 instructions a packet, but most lanes of a packet miss,
+ * and the best, cost 2, gave 1223 / 1048 / 3202.) */
 #ifndef UVT__BVH_QUAD_COST
 #define UVT__BVH_QUAD_COST 4
 #endif
