@@ -134,9 +134,10 @@
  *     3: 1097 /  952 / 2788   (1299 / 1136 / 3014), 1092, 106.8
  *     4: 1049 /  898 / 2601   (1252 / 1083 / 2829), 1442, 122.9
  *     6: 1049 /  898 / 2597   (1252 / 1083 / 2825), 1466, 124.1
- * (With leaf_quads inlined into the loop; out of line, as it is now for
- * the triangles' sake, cost 4 gives 1047 / 896 / 2630, 1244 / 1085 /
- * 2852 in double.) A quad test still costs several box tests, so the SAH
+ * (On the traversal loop of main at 39c1283, cost 4 gives 875 / 757 /
+ * 2326 with leaf_quads kept out of line, 856 / 757 / 2200 inlined, as it
+ * is; main itself there: 1043 / 1036 / 3069.) A quad test still costs
+ * several box tests, so the SAH
  * still wants nearly one quad per leaf; 6 and 8 give the same within
  * 0.2 %. (Four quads tested at once with SSE, same bits per lane, were
  * tried: about 490 instructions a packet, but most lanes of a packet miss,

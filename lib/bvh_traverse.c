@@ -383,13 +383,6 @@ static inline bool leaf_tri4(const ray_pre *pre, const uvt__bvh_tri4 *pk, uint32
 /* The n quads q[0 .. n - 1] against the ray (bilinear patches), each hit
  * kept when it beats the winner under the same rule; the record is made
  * only for a hit that does. */
-/* Kept out of the closest-hit loop (GCC/Clang): inlined there, the quad
- * test's code changed the loop's registers and cost triangle meshes 1 %
- * more instructions per ray (callgrind, Spot triangles, float primary
- * 3.895 M against 3.834 M out of line), for 1 % fewer on quads. */
-#if defined(__GNUC__)
-__attribute__((noinline))
-#endif
 static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                        best_state *b)
 {
