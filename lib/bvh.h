@@ -31,7 +31,8 @@
  * when that is beyond the best hit (plus the slack and the margin of bvh_traverse.c); occlusion
  * queries push them unsorted and stop at the first hit. A leaf's triangle
  * packets are tested four triangles at a time with the operations of the
- * scalar watertight test (bvh_simd.h), its quads with uvt_quad_hit. The
+ * scalar watertight test (bvh_simd.h), its quads with the per-ray half of
+ * uvt_quad_hit (bilinear.h; the per-quad half was done by the build). The
  * per-ray constants are computed once per ray, the slab test is
  * conservative so a box holding a winner is never missed, and the tie rule
  * of render.h (smaller t, then smaller global number) picks the winner, so
@@ -82,16 +83,17 @@
  * about one per 9 triangles with UVT__BVH_TRAVERSE_COST 3 (Spot: 644 nodes
  * for 5856 triangles, 12 bytes per face); per triangle packet 160 / 304
  * bytes, 40 / 76 per triangle when full (Spot's are 82 % full: 1796
- * packets); per quad 52 / 104 bytes and per leaf holding quads a 12-byte
+ * packets); per quad 56 / 104 bytes and per leaf holding quads a 12-byte
  * record. Spot's triangles: 61.4 bytes per face in float, 105.6 in double;
  * the generated 1e5-triangle mesh 61.2 and 105.2; Spot's quads (tested as
- * bilinear patches, so the SAH keeps their leaves small): 118.8 and 170.8.
+ * bilinear patches, so the SAH keeps their leaves small): 122.9 and 170.9.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
 
 #include <stdint.h>
 
+#include "bilinear.h" /* uvt__bvh_quad holds its per-quad half; the traversal calls the rest */
 #include "uvtrace/render.h"
 
 /* The path of the box and triangle-packet tests. At build time: SSE2
@@ -136,10 +138,25 @@ enum { UVT__BVH_SIMD_BASE = 0, UVT__BVH_SIMD_AVX2 = 1 };
 #ifndef UVT__BVH_TRAVERSE_COST
 #define UVT__BVH_TRAVERSE_COST 3
 #endif
-/* The cost of a bilinear-patch test in triangle tests, for the SAH. With
- * 1 (every face alike) Spot's quads need 28.7 M instructions for the batch
- * above, with 2 22.1 M, with 4 17.2 M (then nearly one quad per leaf: 112
- * bytes per face in float, against 76 with 1). */
+/* The cost of a bilinear-patch test in triangle tests, for the SAH.
+ * Measured again with the per-ray half of bilinear.h (the per-quad half
+ * done at build time; about 330 instructions a test in float, against 580
+ * before): callgrind, ray_batch textures/spot quad 64, instructions per
+ * ray (primary / shadow / incoherent, float; double in brackets), wide
+ * nodes, bytes per face in float:
+ *     1: 1619 / 1550 / 4958   (1780 / 1721 / 5053),  352   (not inlined)
+ *     2: 1201 / 1063 / 3243   (1402 / 1245 / 3464),  641,  86.1
+ *     3: 1097 /  952 / 2788   (1299 / 1136 / 3014), 1092, 106.8
+ *     4: 1049 /  898 / 2601   (1252 / 1083 / 2829), 1442, 122.9
+ *     6: 1049 /  898 / 2597   (1252 / 1083 / 2825), 1466, 124.1
+ * (On the traversal loop of main at 39c1283, cost 4 gives 875 / 757 /
+ * 2326 with leaf_quads kept out of line, 856 / 757 / 2200 inlined, as it
+ * is; main itself there: 1043 / 1036 / 3069.) A quad test still costs
+ * several box tests, so the SAH
+ * still wants nearly one quad per leaf; 6 and 8 give the same within
+ * 0.2 %. (Four quads tested at once with SSE, same bits per lane, were
+ * tried: about 490 instructions a packet, but most lanes of a packet miss,
+ * and the best, cost 2, gave 1223 / 1048 / 3202.) */
 #ifndef UVT__BVH_QUAD_COST
 #define UVT__BVH_QUAD_COST 4
 #endif
@@ -200,9 +217,14 @@ typedef struct uvt__bvh_tri4 {
     uint32_t global[4];
 } uvt__bvh_tri4;
 
-/* A quad face (tested as a bilinear patch): corners p0..p3 as x y z. */
+/* A quad face, tested as a bilinear patch: the per-quad half of the test
+ * done at build time (bilinear.h, uvt__bl_prepare), so p[] holds the
+ * corners in the order the per-ray half uses (p1 p0 p3 p2 when mirror is
+ * set) and only quads some ray can hit are stored. 56 bytes in float, 104
+ * in double (the flag fills the padding). */
 typedef struct uvt__bvh_quad {
-    uvt_real p[12];
+    uvt_vec3 p[4];
+    uint32_t mirror; /* 1: p[] are the face's corners mirrored, alpha = 1 - u */
     uint32_t global;
 } uvt__bvh_quad;
 
@@ -226,8 +248,9 @@ typedef struct uvt__bvh {
      * leaves (so a leaf's faces are adjacent, read with no mesh -> face ->
      * position indirection: three dependent loads, each a likely cache
      * miss on a large mesh). A face no ray can hit (a corner that is not
-     * finite, or a triangle uvt_triangle_hit() rejects whatever the ray:
-     * the same test on the same vertices, made once here) is left out. */
+     * finite, a triangle uvt_triangle_hit() rejects whatever the ray, or a
+     * quad uvt_quad_hit() does: the same test on the same vertices, made
+     * once here) is left out. */
     uvt__bvh_tri4 *tri4;
     uvt__bvh_quad *quads;
     uvt__bvh_leaf *leaves;
