@@ -186,6 +186,10 @@ typedef struct uvt__bl_cand {
     uvt_vec3 n;
 } uvt__bl_cand;
 
+/* True when the ray (o, d) may meet the box of p[] within [tmin, t], by
+ * the BVH's box test (defined in bvh_traverse.c, which explains why). */
+bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin, uvt_real t);
+
 /* The per-ray half, for corners p[] from uvt__bl_prepare and a finite ray
  * (o, d): true, and *c written, for the nearest hit with tmin < t < tmax. */
 UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin,
@@ -234,6 +238,9 @@ UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uv
         t = uvt_v3_dot(m, uvt_v3_cross(pa, e)) / nn;
         if (!(t > tmin && t < tmax)) continue;
         if (found && !(t < best.t)) continue;
+        /* A root whose ray cannot meet the corners' box is rounding, not a
+         * hit (bvh_traverse.c, uvt__bl_box_admits: the BVH's own test). */
+        if (!uvt__bl_box_admits(p, o, d, tmin, t)) continue;
         /* dP/dalpha = lerp(e10, e23, v), dP/dbeta = E(u). */
         pu = uvt_v3_lerp(e10, e23, v);
         nrm = uvt_v3_normalize(uvt_v3_cross(pu, e));

@@ -55,6 +55,7 @@
  * and uvt__bvh_occluded that render.c calls. Everything else here must
  * stay static, so the copies do not clash at link time. */
 #ifndef UVT__TRAVERSE_NAME
+#define UVT__TRAVERSE_BASELINE 1 /* this copy also defines uvt__bl_box_admits */
 #if UVT__BVH_SSE
 #define UVT__TRAVERSE_NAME(f) f##_sse2
 #else
@@ -146,9 +147,10 @@ static const unsigned char near_far_rows[8][6] = {
 
 /* The caller (render.c) has checked that the ray is finite with a non-zero
  * direction. */
-static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_real tmax, ray_pre *pre)
+static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                        ray_pre *pre)
 {
-    const size_t row = sizeof bvh->nodes[0].b[0];
+    const size_t row = sizeof(float[4]); /* a row of uvt__bvh4_node.b */
     uvt_real omax, dmax, g, o[3], d[3], inv[3];
     int k;
     pre->wt_ready = false;
@@ -165,7 +167,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
         const double om = uvt_abs(o[0]) > uvt_abs(o[1]) ? uvt_abs(o[0]) : uvt_abs(o[1]);
         const double dm = a0 > a1 ? a0 : a1;
         /* Bitwise & and |: one branch, not nine. */
-        pre->fast = ((bvh->scale <= 0x1p60) & (om <= 0x1p60) & (uvt_abs(o[2]) <= 0x1p60) & (dm <= 0x1p60) &
+        pre->fast = ((scale <= 0x1p60) & (om <= 0x1p60) & (uvt_abs(o[2]) <= 0x1p60) & (dm <= 0x1p60) &
                      (a2 <= 0x1p60) & ((a0 >= 0x1p-60) | (a0 == 0)) & ((a1 >= 0x1p-60) | (a1 == 0)) &
                      ((a2 >= 0x1p-60) | (a2 == 0))) != 0;
     }
@@ -221,7 +223,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
                                         _mm_and_pd(_mm_cmplt_pd(axy, small), _mm_cmpgt_pd(axy, zero)));
         const __m128d outz = _mm_or_pd(_mm_cmpgt_sd(_mm_max_sd(az, _mm_andnot_pd(sign, oz)), big),
                                        _mm_and_pd(_mm_cmplt_sd(az, small), _mm_cmpgt_sd(az, zero)));
-        pre->fast = bvh->scale <= 0x1p60 && !(_mm_movemask_pd(outxy) | (_mm_movemask_pd(outz) & 1));
+        pre->fast = scale <= 0x1p60 && !(_mm_movemask_pd(outxy) | (_mm_movemask_pd(outz) & 1));
         pre->on4[0] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(0, 0, 0, 0));
         pre->on4[1] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(1, 1, 1, 1));
         pre->on4[2] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(2, 2, 2, 2));
@@ -280,7 +282,7 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
     if (uvt_abs(d[2]) > dmax) dmax = uvt_abs(d[2]);
     if (dmax == 0) return false; /* the watertight test's kz component */
     /* G: no point of a box is farther than G along the ray (box4). */
-    g = (omax + bvh->scale) / dmax;
+    g = (omax + scale) / dmax;
     pre->slack = 1024 * UVT_REAL_EPSILON * g;
     if (!(pre->slack < UVT_REAL_MAX)) pre->slack = UVT_REAL_MAX;
     /* Underflow. The bound above is relative: it fails where the
@@ -290,16 +292,19 @@ static bool ray_prepare(const uvt__bvh *bvh, uvt_ray ray, uvt_real tmin, uvt_rea
      * the smallest normal number the distances prune nothing: every box the
      * ray's line meets is searched, which is still exact. */
     {
-        uvt_real sc = omax + bvh->scale, tiny = UVT__REAL_MIN_NORMAL * (1024 / UVT_REAL_EPSILON);
-        if (!(sc * sc > tiny) || !(sc * sc * (sc / dmax) > tiny)) pre->slack = UVT_REAL_MAX;
+        uvt_real sc = omax + scale, tiny = UVT__REAL_MIN_NORMAL * (1024 / UVT_REAL_EPSILON);
+        if (tiny_rule && (!(sc * sc > tiny) || !(sc * sc * (sc / dmax) > tiny))) pre->slack = UVT_REAL_MAX;
     }
     {
-        /* E = 12 u X + FLT_MIN with X = G + |t0| (box4). x carries at most
-         * three roundings (x >= X (1 - 3 u)), the product and the rounding
-         * to float two more: E >= 12 u X (1 - 5 u), more than the 7 u X
-         * box4 needs. An X beyond float's range gives E = inf: every box
-         * the ray's line meets is entered. */
-        uvt_real t0 = tmin - pre->slack, x = g + uvt_abs(t0);
+        /* E = 12 u X + FLT_MIN with X = G + |tmin| + slack, at least
+         * G + |t0| for t0 = tmin - slack (box4), and made of terms that each
+         * grow with the scale, so a smaller scale never gives a larger E
+         * (uvt__bl_box_admits relies on it). x carries at most three
+         * roundings (x >= X (1 - 3 u)), the product and the rounding to
+         * float two more: E >= 12 u X (1 - 5 u), more than the 7 u X box4
+         * needs. An X beyond float's range gives E = inf: every box the
+         * ray's line meets is entered. */
+        uvt_real x = g + uvt_abs(tmin) + pre->slack;
         pre->margin = x < (uvt_real)FLT_MAX ? (float)((uvt_real)UVT__BOX_REL * x) + FLT_MIN : INFINITY;
     }
     return true;
@@ -495,6 +500,89 @@ static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, c
 #endif
 }
 
+#ifdef UVT__TRAVERSE_BASELINE
+/* The box condition of the bilinear-patch test (bilinear.h): true when
+ * the ray's segment [tmin - s, t + s] may meet the box of the corners
+ * p[], decided by this file's own box test with the quad's own scale.
+ *
+ * Why the patch test needs it. The test accepts a root when its computed
+ * u, v and t pass their range checks, and rounding can accept a ray that
+ * passes just outside the quad: o = (x1, -5.5, z1 - 1 ulp), d = (0, 1, 0),
+ * with p1 = (x1, -1, z1) the corner of smallest z, is a hit at t = 4.5 in
+ * float, yet the ray misses the corners' box by one ulp in z, so the BVH,
+ * whose box test is exact on that axis (inv_z = inf), never reaches the
+ * quad. The quad test now asks the BVH's question itself, so the two
+ * cannot disagree:
+ *   - the same test (ray_prepare, box4 or box4_real) on a box inside every
+ *     BVH box that holds the quad: the quad's float box rounded outward as
+ *     bvh_build.c rounds it, with every plane the same or further in;
+ *   - with a scale (the largest corner coordinate) no larger than the
+ *     scene's, so G, the slack s, the interval [tmin - s, t + s] and E are
+ *     each no larger than the BVH's (ray_prepare: each grows with the
+ *     scale; t is below the best hit the BVH prunes with), and the
+ *     underflow rule, which only widens, is left out;
+ *   - in the double build box4_real always, and box4 too where the ray is
+ *     in its range: a ray in box4's range for the scene is in it for the
+ *     quad, whichever test the BVH runs this one has passed.
+ * Every step of the test only enters more with a larger box, interval or
+ * margin, so a ray this test admits enters every node above the quad.
+ * Conversely the test is conservative: a ray whose exact segment meets the
+ * box is admitted, so a true hit (inside the quad, within the slack in t)
+ * is never turned away. Most hits are decided before any of this: when
+ * o + t d, rounded, lies inside the corners' box by more than four times
+ * its rounding bound, the exact point is inside and the test would admit
+ * it. */
+bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin, uvt_real t)
+{
+    uvt__bvh4_node nd;
+    ray_pre pre;
+    box_interval iv;
+    float tn[4];
+    uvt_real lo[3], hi[3], oc[3], dc[3], scale = 0, lo_t, hi_t;
+    uvt_ray ray;
+    bool inside = true;
+    int i, j, k;
+    oc[0] = o.x, oc[1] = o.y, oc[2] = o.z;
+    dc[0] = d.x, dc[1] = d.y, dc[2] = d.z;
+    for (k = 0; k < 3; k++) lo[k] = hi[k] = k == 0 ? p[0].x : k == 1 ? p[0].y : p[0].z;
+    for (i = 0; i < 4; i++) {
+        const uvt_real c[3] = {p[i].x, p[i].y, p[i].z};
+        for (k = 0; k < 3; k++) {
+            if (c[k] < lo[k]) lo[k] = c[k];
+            if (c[k] > hi[k]) hi[k] = c[k];
+            if (uvt_abs(c[k]) > scale) scale = uvt_abs(c[k]);
+        }
+    }
+    /* The quick answer: P = o + t d rounded is within 2 eps (|o| + |t d|)
+     * of the exact point (two roundings of at most u each, u = eps / 2,
+     * plus UVT__REAL_MIN_NORMAL for an underflowed product); four times
+     * that, summed and compared in rounded arithmetic, still bounds it. */
+    for (k = 0; k < 3 && inside; k++) {
+        const uvt_real q = t * dc[k], pk = oc[k] + q;
+        const uvt_real err = 4 * UVT_REAL_EPSILON * (uvt_abs(oc[k]) + uvt_abs(q)) + UVT__REAL_MIN_NORMAL;
+        inside = pk - err >= lo[k] && pk + err <= hi[k];
+    }
+    if (inside) return true;
+    for (k = 0; k < 3; k++)
+        for (j = 0; j < 4; j++) {
+            nd.b[k][j] = float_down(lo[k]);
+            nd.b[3 + k][j] = float_up(hi[k]);
+        }
+    for (j = 0; j < 4; j++) nd.child[j] = UVT__BVH4_EMPTY;
+    ray.origin = o;
+    ray.dir = d;
+    if (!ray_prepare(scale, false, ray, tmin, t, &pre)) return false;
+    lo_t = tmin - pre.slack;
+    hi_t = t + pre.slack;
+#if UVT__BOX_FLOAT_RAY
+    if (!(box4_real(&nd, &pre, lo_t, hi_t, tn) & 1u)) return false;
+    if (!pre.fast) return true;
+#endif
+    box_interval_set(&iv, float_down(lo_t), float_up(hi_t), pre.margin);
+    return (node_test(&nd, &pre, &iv, lo_t, hi_t, tn) & 1u) != 0;
+}
+#endif
+
 /* The bilinear-patch test of a quad face: the per-ray half of
  * uvt_quad_hit (bilinear.h) on the corners the build prepared, so the same
  * bits as the public function (the ray is finite, render.c checks it).
@@ -606,7 +694,7 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene
     best_state b;
 
     (void)scene; /* the faces are copied into the BVH (bvh.h) */
-    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     box_interval_set(&iv, float_down(lo_t), float_up(best_t + pre.slack), pre.margin);
@@ -750,7 +838,7 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene 
     box_interval iv;
 
     (void)scene;
-    if (bvh->n_nodes == 0 || !ray_prepare(bvh, ray, tmin, tmax, &pre)) return false;
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;

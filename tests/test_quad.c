@@ -1365,6 +1365,39 @@ static void split_bits(void)
     CHECK(!uvt__bl_prepare(quad_make(uvt_v3(0, 0, 0), uvt_v3(1, 1, 1), uvt_v3(2, 2, 2), uvt_v3(3, 3, 3)), p,
                            &mirror));
 
+    /* (c) rounding outside the box. The ray runs along y one float ulp
+     * below the corners' smallest z (p1's), so it misses their box and the
+     * quad; the patch test alone accepted it in float, at t = 4.5, which
+     * the BVH, whose box test is exact there, could never return (found
+     * by tests/test_bvh.c's hard quads). One ulp above that z (inside the
+     * box, the same x) the ray still hits near p1. */
+    {
+        uvt_quad gq = quad_make(uvt_v3(UVT_R(-0x1.91d5cap-3), -1, UVT_R(0x1.d1552cp-4)),
+                                uvt_v3(UVT_R(-0x1.fc51ap-8), -1, UVT_R(-0x1.8cd162p-6)),
+                                uvt_v3(UVT_R(0x1.0520aep-7), UVT_R(-0x1.ac160ap-1), UVT_R(0x1.058c26p-5)),
+                                uvt_v3(UVT_R(-0x1.ad611p-3), UVT_R(-0x1.b3b136p-1), UVT_R(0x1.492d26p-4)));
+        uvt_ray gr = uvt_ray_make(uvt_v3(UVT_R(-0x1.fc51ap-8), UVT_R(-5.5), UVT_R(-0x1.8cd164p-6)), uvt_v3(0, 1, 0));
+        CHECK(!uvt_quad_hit(gq, gr, 0, 100, &h));
+        CHECK(!uvt_quad_hit(gq, gr, -1, 100, &h));
+        gr.origin.z = UVT_R(-0x1.8cd160p-6);
+        CHECK(uvt_quad_hit(gq, gr, 0, 100, &h) && h.t > UVT_R(4.49) && h.t < UVT_R(4.51));
+    }
+
+    /* (d) the box condition itself, on the box [0, 1]^3 of a bent quad.
+     * It admits a point inside, a point on a face and, on a flat quad, a
+     * point on its edge (what edge-aimed rays need); it refuses a point
+     * 2^-80 beyond the face x = 1, whose o + t d rounds onto the face (the
+     * quick answer must not take the rounded point for the exact one). */
+    {
+        const uvt_vec3 bent[4] = {{0, 0, 0}, {1, 0, 1}, {1, 1, 0}, {0, 1, 1}};
+        const uvt_vec3 flat[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+        CHECK(uvt__bl_box_admits(bent, uvt_v3(UVT_R(0.5), UVT_R(0.5), UVT_R(-0.5)), uvt_v3(0, 0, 1), 0, 1));
+        CHECK(uvt__bl_box_admits(bent, uvt_v3(1, UVT_R(0.5), UVT_R(-0.5)), uvt_v3(0, 0, 1), 0, 1));
+        CHECK(uvt__bl_box_admits(flat, uvt_v3(1, UVT_R(0.5), -1), uvt_v3(0, 0, 1), 0, 1));
+        CHECK(!uvt__bl_box_admits(flat, uvt_v3(UVT_R(1.5), UVT_R(0.5), -1), uvt_v3(0, 0, 1), 0, 1));
+        CHECK(!uvt__bl_box_admits(bent, uvt_v3(1, UVT_R(0.5), UVT_R(-0.5)), uvt_v3(UVT_R(0x1p-80), 0, 1), 0, 1));
+    }
+
     /* (b) the hard cases. */
     for (i = 0; i < 4000; i++) {
         bool m = false;
@@ -1411,10 +1444,16 @@ static void split_bits(void)
     CHECK(hits > cases / 3);
     printf("split: %ld rays, %ld hits, %ld of 4000 quads mirrored, %ld left out, digest %016llx\n", cases, hits,
            mirrored, left_out, (unsigned long long)digest);
+    /* The digest of every record. It moved once on purpose: the box
+     * condition (bvh_traverse.c, uvt__bl_box_admits) turned 124 (float) and
+     * 86 (double) of these hits into misses, each checked in exact rational
+     * arithmetic to be a ray whose segment misses the corners' box, or
+     * meets it only beyond the reported t (1.4 % to 500 times later), so a
+     * point no bilinear patch of those corners has. */
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
-    CHECK(digest == 0xcebe47e19ad19de6u);
+    CHECK(digest == 0xab838e57b247ac1bu);
 #else
-    CHECK(digest == 0x5780c6ef65c0ae0du);
+    CHECK(digest == 0x4ae1f0aa17ac955eu);
 #endif
 }
 

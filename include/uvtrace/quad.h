@@ -109,6 +109,11 @@ typedef struct uvt_quad {
  *   D, ray (-1, 0.25, 0.3) + t (1, 0, 0): z(a, 0.25) = 0.25 + 0.5 a = 0.3 at
  *      a = 0.1, so t = 1.1, (alpha, beta) = (0.1, 0.25).
  *
+ * A root is kept only when the ray's segment up to it can meet the box of
+ * the four corners (the BVH's own conservative box test: rounding in the
+ * root checks cannot report a hit off the patch that a BVH would not
+ * find; docs/NUMERICS.md, "Roots outside the box").
+ *
  * ACCURACY: t, alpha, beta and the normal within about eps x cond of a
  * binary128 reference (eps = UVT_REAL_EPSILON, cond = (distance + size) /
  * (size |cos incidence|)), the point within about 2 eps x cond of
