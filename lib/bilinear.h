@@ -70,8 +70,16 @@
 #ifndef UVT_BILINEAR_H
 #define UVT_BILINEAR_H
 
+#include <float.h>
+
 #include "uvtrace/quad.h"
 #include "uvtrace/vec.h"
+
+#if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
+#define UVT__BL_MIN_NORMAL FLT_MIN
+#else
+#define UVT__BL_MIN_NORMAL DBL_MIN
+#endif
 
 /* The per-ray half is inlined where it is called, with GCC and Clang,
  * which otherwise keep one out-of-line copy (its calls pass the ray's
@@ -190,6 +198,31 @@ typedef struct uvt__bl_cand {
  * the BVH's box test (defined in bvh_traverse.c, which explains why). */
 bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin, uvt_real t);
 
+/* The exact o_k + t d_k lies in [lo, hi]: the rounded pk = o + t d is
+ * within 2 eps (|o| + |t d|) of it (two roundings of at most u = eps / 2
+ * each, plus the smallest normal number for an underflowed product), and
+ * twice that, summed and compared in rounded arithmetic, still bounds it. */
+static inline bool uvt__bl_axis_inside(uvt_real o, uvt_real d, uvt_real t, uvt_real lo, uvt_real hi)
+{
+    const uvt_real q = t * d, pk = o + q;
+    const uvt_real err = 4 * UVT_REAL_EPSILON * (uvt_abs(o) + uvt_abs(q)) + UVT__BL_MIN_NORMAL;
+    return pk - err >= lo && pk + err <= hi;
+}
+
+/* The box condition of a root at t: true at once when the point at t is
+ * certainly inside the corners' box (then the exact segment meets the
+ * box, and uvt__bl_box_admits, which admits every such ray, would say
+ * true), else uvt__bl_box_admits. The same answer either way. */
+UVT__BL_INLINE bool uvt__bl_box_ok(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin, uvt_real t)
+{
+    const uvt_vec3 lo = uvt_v3_min(uvt_v3_min(p[0], p[1]), uvt_v3_min(p[2], p[3]));
+    const uvt_vec3 hi = uvt_v3_max(uvt_v3_max(p[0], p[1]), uvt_v3_max(p[2], p[3]));
+    if (uvt__bl_axis_inside(o.x, d.x, t, lo.x, hi.x) && uvt__bl_axis_inside(o.y, d.y, t, lo.y, hi.y) &&
+        uvt__bl_axis_inside(o.z, d.z, t, lo.z, hi.z))
+        return true;
+    return uvt__bl_box_admits(p, o, d, tmin, t);
+}
+
 /* The per-ray half, for corners p[] from uvt__bl_prepare and a finite ray
  * (o, d): true, and *c written, for the nearest hit with tmin < t < tmax. */
 UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin,
@@ -239,8 +272,8 @@ UVT__BL_INLINE bool uvt__bl_test(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uv
         if (!(t > tmin && t < tmax)) continue;
         if (found && !(t < best.t)) continue;
         /* A root whose ray cannot meet the corners' box is rounding, not a
-         * hit (bvh_traverse.c, uvt__bl_box_admits: the BVH's own test). */
-        if (!uvt__bl_box_admits(p, o, d, tmin, t)) continue;
+         * hit (uvt__bl_box_ok; bvh_traverse.c, uvt__bl_box_admits: the BVH's own test). */
+        if (!uvt__bl_box_ok(p, o, d, tmin, t)) continue;
         /* dP/dalpha = lerp(e10, e23, v), dP/dbeta = E(u). */
         pu = uvt_v3_lerp(e10, e23, v);
         nrm = uvt_v3_normalize(uvt_v3_cross(pu, e));

@@ -17,7 +17,7 @@
  *      float in both builds, with the origin rounded toward the side that
  *      shortens the entry and lengthens the exit distance (double build),
  *      and enters a box when its entry is at most its exit plus a per-ray
- *      margin E = 12 u (G + |t0|) + FLT_MIN, G = (|o|_max + scale) / |d|_max
+ *      margin E = 12 u (G + |tmin| + slack) + FLT_MIN, G = (|o|_max + scale) / |d|_max
  *      the farthest any box point can be, which exceeds the three roundings
  *      in (b - o) * (1/d) at both ends (pbrt-v4, Bounds3::IntersectP, bounds
  *      them by gamma_3; box4 gives the argument); and it widens the
@@ -139,16 +139,27 @@ static inline float float_up(double x)
     return (double)f < x ? float_step(f, 1) : f;
 }
 
+#if UVT__BVH_SSE
 /* The rows of the near and the far planes (ray_pre.nr, fr) for each sign
  * pattern of 1 / d: bit k set when inv_k < 0. */
 static const unsigned char near_far_rows[8][6] = {
     {0, 1, 2, 3, 4, 5}, {3, 1, 2, 0, 4, 5}, {0, 4, 2, 3, 1, 5}, {3, 4, 2, 0, 1, 5},
     {0, 1, 5, 3, 4, 2}, {3, 1, 5, 0, 4, 2}, {0, 4, 5, 3, 1, 2}, {3, 4, 5, 0, 1, 2}};
+#endif
 
-/* The caller (render.c) has checked that the ray is finite with a non-zero
- * direction. */
-static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                        ray_pre *pre)
+/* The per-ray set-up for a scene of the given scale (the largest
+ * coordinate of any vertex); tiny_rule: the underflow rule below, which
+ * uvt__bl_box_admits leaves out. The caller (render.c) has checked that
+ * the ray is finite with a non-zero direction. Inlined into each query
+ * (uvt__bl_box_admits calls it too, and out of line GCC chose a call:
+ * about 10 more instructions per ray in double). */
+#if defined(__GNUC__) || defined(__clang__)
+#define UVT__PREP_INLINE static inline __attribute__((always_inline))
+#else
+#define UVT__PREP_INLINE static inline
+#endif
+UVT__PREP_INLINE bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                                  ray_pre *pre)
 {
     const size_t row = sizeof(float[4]); /* a row of uvt__bvh4_node.b */
     uvt_real omax, dmax, g, o[3], d[3], inv[3];
@@ -332,7 +343,7 @@ static inline void tri_prepare(ray_pre *pre)
  * give b when a is NaN (0 * inf: a ray in a slab's plane), so a NaN slab
  * gives no bound (and may drop its partner's: a smaller tn, a larger tf,
  * which only enters more). E is the per-ray margin of ray_prepare,
- * E = 12 u X + FLT_MIN (u = FLT_EPSILON / 2), X = G + |t0|, where
+ * E = 12 u X + FLT_MIN (u = FLT_EPSILON / 2), X = G + |tmin| + slack (at least G + |t0|), where
  * G = (|o|_max + scale) / |d|_max bounds the distance |t| of every point of
  * every box (such a point p has |p - o|_max <= scale + |o|_max, since the
  * boxes are rounded outward from vertices no larger than scale: add 2 u,
@@ -528,41 +539,27 @@ static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, c
  * margin, so a ray this test admits enters every node above the quad.
  * Conversely the test is conservative: a ray whose exact segment meets the
  * box is admitted, so a true hit (inside the quad, within the slack in t)
- * is never turned away. Most hits are decided before any of this: when
- * o + t d, rounded, lies inside the corners' box by more than four times
- * its rounding bound, the exact point is inside and the test would admit
- * it. */
+ * is never turned away. Most hits never come here: bilinear.h's
+ * uvt__bl_box_ok admits a point o + t d that lies inside the corners' box
+ * by more than its rounding bound, as this test would. */
 bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tmin, uvt_real t)
 {
     uvt__bvh4_node nd;
     ray_pre pre;
     box_interval iv;
     float tn[4];
-    uvt_real lo[3], hi[3], oc[3], dc[3], scale = 0, lo_t, hi_t;
+    const uvt_vec3 lo3 = uvt_v3_min(uvt_v3_min(p[0], p[1]), uvt_v3_min(p[2], p[3]));
+    const uvt_vec3 hi3 = uvt_v3_max(uvt_v3_max(p[0], p[1]), uvt_v3_max(p[2], p[3]));
+    uvt_real lo[3], hi[3], scale, lo_t, hi_t;
     uvt_ray ray;
-    bool inside = true;
-    int i, j, k;
-    oc[0] = o.x, oc[1] = o.y, oc[2] = o.z;
-    dc[0] = d.x, dc[1] = d.y, dc[2] = d.z;
-    for (k = 0; k < 3; k++) lo[k] = hi[k] = k == 0 ? p[0].x : k == 1 ? p[0].y : p[0].z;
-    for (i = 0; i < 4; i++) {
-        const uvt_real c[3] = {p[i].x, p[i].y, p[i].z};
-        for (k = 0; k < 3; k++) {
-            if (c[k] < lo[k]) lo[k] = c[k];
-            if (c[k] > hi[k]) hi[k] = c[k];
-            if (uvt_abs(c[k]) > scale) scale = uvt_abs(c[k]);
-        }
+    int j, k;
+    lo[0] = lo3.x, lo[1] = lo3.y, lo[2] = lo3.z;
+    hi[0] = hi3.x, hi[1] = hi3.y, hi[2] = hi3.z;
+    scale = 0;
+    for (k = 0; k < 3; k++) {
+        if (-lo[k] > scale) scale = -lo[k];
+        if (hi[k] > scale) scale = hi[k];
     }
-    /* The quick answer: P = o + t d rounded is within 2 eps (|o| + |t d|)
-     * of the exact point (two roundings of at most u each, u = eps / 2,
-     * plus UVT__REAL_MIN_NORMAL for an underflowed product); four times
-     * that, summed and compared in rounded arithmetic, still bounds it. */
-    for (k = 0; k < 3 && inside; k++) {
-        const uvt_real q = t * dc[k], pk = oc[k] + q;
-        const uvt_real err = 4 * UVT_REAL_EPSILON * (uvt_abs(oc[k]) + uvt_abs(q)) + UVT__REAL_MIN_NORMAL;
-        inside = pk - err >= lo[k] && pk + err <= hi[k];
-    }
-    if (inside) return true;
     for (k = 0; k < 3; k++)
         for (j = 0; j < 4; j++) {
             nd.b[k][j] = float_down(lo[k]);
