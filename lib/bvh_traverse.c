@@ -140,6 +140,14 @@ static inline float float_up(double x)
 }
 
 #if UVT__BVH_SSE
+/* Lanes 0, 1, 2 of v, each broadcast to four lanes. */
+static inline void broadcast3(__m128 v, __m128 out[3])
+{
+    out[0] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0));
+    out[1] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1));
+    out[2] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2));
+}
+
 /* The rows of the near and the far planes (ray_pre.nr, fr) for each sign
  * pattern of 1 / d: bit k set when inv_k < 0. */
 static const unsigned char near_far_rows[8][6] = {
@@ -192,12 +200,8 @@ UVT__PREP_INLINE bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, u
         const __m128 o4 = _mm_setr_ps(o[0], o[1], o[2], 0), one = _mm_set1_ps(1);
         const __m128 i4 = _mm_div_ps(one, _mm_setr_ps(d[0], d[1], d[2], 1));
         const unsigned neg = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(i4, _mm_setzero_ps()));
-        pre->on4[0] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(0, 0, 0, 0));
-        pre->on4[1] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(1, 1, 1, 1));
-        pre->on4[2] = _mm_shuffle_ps(o4, o4, _MM_SHUFFLE(2, 2, 2, 2));
-        pre->inv4[0] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(0, 0, 0, 0));
-        pre->inv4[1] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(1, 1, 1, 1));
-        pre->inv4[2] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(2, 2, 2, 2));
+        broadcast3(o4, pre->on4);
+        broadcast3(i4, pre->inv4);
         for (k = 0; k < 3; k++) {
             pre->nr[k] = near_far_rows[neg][k] * row;
             pre->fr[k] = near_far_rows[neg][3 + k] * row;
@@ -235,15 +239,9 @@ UVT__PREP_INLINE bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, u
         const __m128d outz = _mm_or_pd(_mm_cmpgt_sd(_mm_max_sd(az, _mm_andnot_pd(sign, oz)), big),
                                        _mm_and_pd(_mm_cmplt_sd(az, small), _mm_cmpgt_sd(az, zero)));
         pre->fast = scale <= 0x1p60 && !(_mm_movemask_pd(outxy) | (_mm_movemask_pd(outz) & 1));
-        pre->on4[0] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(0, 0, 0, 0));
-        pre->on4[1] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(1, 1, 1, 1));
-        pre->on4[2] = _mm_shuffle_ps(on, on, _MM_SHUFFLE(2, 2, 2, 2));
-        pre->of4[0] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(0, 0, 0, 0));
-        pre->of4[1] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(1, 1, 1, 1));
-        pre->of4[2] = _mm_shuffle_ps(of, of, _MM_SHUFFLE(2, 2, 2, 2));
-        pre->inv4[0] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(0, 0, 0, 0));
-        pre->inv4[1] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(1, 1, 1, 1));
-        pre->inv4[2] = _mm_shuffle_ps(i4, i4, _MM_SHUFFLE(2, 2, 2, 2));
+        broadcast3(on, pre->on4);
+        broadcast3(of, pre->of4);
+        broadcast3(i4, pre->inv4);
         _mm_storeu_pd(pre->invr, ixy);
         _mm_store_sd(pre->invr + 2, iz);
         for (k = 0; k < 3; k++) {
