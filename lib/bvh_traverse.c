@@ -29,7 +29,10 @@
  *      few ulps of (|o| + |p|) / |d_kz|, and |d_kz| = |d|_max; the factor 1024
  *      also leaves room for the bilinear-patch test.
  *   The boxes themselves are stored as floats rounded outward, so they
- *   contain every vertex exactly. Where the test's products can underflow
+ *   contain every vertex exactly. A watertight triangle hit lies inside its
+ *   triangle exactly; the bilinear-patch test's root checks round, so it
+ *   refuses by itself a root whose ray this box test would not let reach
+ *   the quad (uvt__bl_box_admits below). Where the test's products can underflow
  *   (a uniformly tiny scene, ray_prepare) the relative bound does not hold
  *   and the slack becomes infinite: boxes are then skipped only when the
  *   ray's line misses them. (A scene mixing sizes 1 and 1e-15 near the
