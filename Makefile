@@ -427,7 +427,8 @@ endif
 # the tests (valgrind, xvfb, clang) and the NASA earth map. Uses sudo unless
 # run as root; on other systems prints what to install.
 DEPS_APT := build-essential pkg-config libopenimageio-dev openimageio-tools libglfw3-dev \
-            libgl1-mesa-dri xvfb xauth valgrind clang xplanet-images libembree-dev python3 parallel
+            libgl1-mesa-dri xvfb xauth valgrind clang xplanet-images libembree-dev python3 parallel \
+            shellcheck
 deps:
 	@if command -v apt-get >/dev/null 2>&1; then \
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
