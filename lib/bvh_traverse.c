@@ -161,16 +161,12 @@ static const unsigned char near_far_rows[8][6] = {
 /* The per-ray set-up for a scene of the given scale (the largest
  * coordinate of any vertex); tiny_rule: the underflow rule below, which
  * uvt__bl_box_admits leaves out. The caller (render.c) has checked that
- * the ray is finite with a non-zero direction. Inlined into each query
- * (uvt__bl_box_admits calls it too, and out of line GCC chose a call:
- * about 10 more instructions per ray in double). */
-#if defined(__GNUC__) || defined(__clang__)
-#define UVT__PREP_INLINE static inline __attribute__((always_inline))
-#else
-#define UVT__PREP_INLINE static inline
-#endif
-UVT__PREP_INLINE bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                                  ray_pre *pre)
+ * the ray is finite with a non-zero direction. Out of line (GCC's choice
+ * now that uvt__bl_box_admits calls it too); forcing it inline measured
+ * worse: float shadow rays 601 -> 630 instructions on Spot, 1468 -> 1556
+ * on the generated mesh (callgrind). */
+static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                        ray_pre *pre)
 {
     const size_t row = sizeof(float[4]); /* a row of uvt__bvh4_node.b */
     uvt_real omax, dmax, g, o[3], d[3], inv[3];
