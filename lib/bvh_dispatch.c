@@ -29,12 +29,13 @@
  * What it buys (callgrind, instructions per query inside
  * uvt_renderer_intersect / uvt_renderer_occluded, tests/bench/ray_batch.c
  * textures/spot tri 64, 4096 rays per batch; sse2 -> avx2):
- *     double: primary 1098 -> 927, shadow rays alone 955 -> 760,
- *             incoherent 2690 -> 1946 (one vsubpd / vmulpd per packet
+ *     double: primary 1055 -> 877, shadow rays alone 917 -> 704,
+ *             incoherent 2632 -> 1888 (one vsubpd / vmulpd per packet
  *             row where SSE2 needs two, and no register copies);
- *     float:  primary 770 -> 734, shadow alone 594 -> 554, incoherent
- *             1832 -> 1718 (the same 128-bit operations, VEX-encoded).
- * Spot's quads gain 1-3 %: uvt_quad_hit is outside this copy.
+ *     float:  primary 772 -> 732, shadow alone 601 -> 554, incoherent
+ *             1838 -> 1703 (the same 128-bit operations, VEX-encoded).
+ * Spot's quads gain 7-10 % (float primary 908 -> 846, double 1059 ->
+ * 983): the patch test (bilinear.h) is inlined into each copy.
  * Counted instructions, not time. Where the floating-point units are 256
  * bits wide (Intel since Haswell, AMD since Zen 2) a 256-bit vsubpd or
  * vmulpd issues like a 128-bit one, so fewer instructions should mean
