@@ -5,17 +5,14 @@
  * documented in uvtrace/camera.h. */
 #include "uvtrace/camera.h"
 
-/* The camera's orthonormal frame and image-plane half sizes, with the
- * fallbacks of camera.h applied. */
-typedef struct camera_frame {
-    uvt_vec3 w, right, up;
-    uvt_real half_w, half_h;
-    uvt_real width, height;
-} camera_frame;
+#include "camera_internal.h"
+
+typedef uvt__camera_frame camera_frame;
 
 static camera_frame frame_of(const uvt_camera *cam)
 {
     camera_frame f;
+    f.eye = cam->eye;
     uvt_real vfov = cam->vfov_deg;
     int width = cam->width > 0 ? cam->width : 1;
     int height = cam->height > 0 ? cam->height : 1;
@@ -61,31 +58,38 @@ uvt_ray uvt_camera_ray(const uvt_camera *cam, uvt_real px, uvt_real py)
     return uvt_ray_make(cam->eye, dir);
 }
 
+void uvt__camera_frame_of(const uvt_camera *cam, uvt__camera_frame *f) { *f = frame_of(cam); }
+
 /* D = d / |d| with d = w + sx right + sy up. Differentiating,
  *     dD = (dd - D (D . dd)) / |d|,
  * the part of dd perpendicular to D, over |d| (Igehy 1999, eq. 9 for a
  * normalized direction); dd/dpx = (2 half_w / width) right and
  * dd/dpy = -(2 half_h / height) up, since sx and sy are linear in px, py. */
-uvt_ray_differential uvt_camera_ray_differential(const uvt_camera *cam, uvt_real px, uvt_real py)
+uvt_ray_differential uvt__camera_frame_differential(const uvt__camera_frame *f, uvt_real px, uvt_real py)
 {
-    camera_frame f = frame_of(cam);
     uvt_ray_differential rd;
-    uvt_vec3 d = plane_point(&f, px, py), dir = uvt_v3_normalize(d);
-    uvt_vec3 ddx = uvt_v3_scale(f.right, 2 * f.half_w / f.width);
-    uvt_vec3 ddy = uvt_v3_scale(f.up, -2 * f.half_h / f.height);
+    uvt_vec3 d = plane_point(f, px, py), dir = uvt_v3_normalize(d);
+    uvt_vec3 ddx = uvt_v3_scale(f->right, 2 * f->half_w / f->width);
+    uvt_vec3 ddy = uvt_v3_scale(f->up, -2 * f->half_h / f->height);
     uvt_real len = uvt_v3_length(d);
 
     rd.dorigin_dx = uvt_v3(0, 0, 0);
     rd.dorigin_dy = uvt_v3(0, 0, 0);
     if (uvt_v3_is_zero(dir)) {
         /* non-finite (px, py): the ray is w, and it has no neighbours */
-        rd.ray = uvt_ray_make(cam->eye, f.w);
+        rd.ray = uvt_ray_make(f->eye, f->w);
         rd.ddir_dx = uvt_v3(0, 0, 0);
         rd.ddir_dy = uvt_v3(0, 0, 0);
         return rd;
     }
-    rd.ray = uvt_ray_make(cam->eye, dir);
+    rd.ray = uvt_ray_make(f->eye, dir);
     rd.ddir_dx = uvt_v3_scale(uvt_v3_sub(ddx, uvt_v3_scale(dir, uvt_v3_dot(dir, ddx))), 1 / len);
     rd.ddir_dy = uvt_v3_scale(uvt_v3_sub(ddy, uvt_v3_scale(dir, uvt_v3_dot(dir, ddy))), 1 / len);
     return rd;
+}
+
+uvt_ray_differential uvt_camera_ray_differential(const uvt_camera *cam, uvt_real px, uvt_real py)
+{
+    camera_frame f = frame_of(cam);
+    return uvt__camera_frame_differential(&f, px, py);
 }

@@ -158,6 +158,7 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
 {
     const uvt_scene *scene;
     uvt_render_options def;
+    uvt__camera_frame frame;
     uvt_explain *e = out;
     int a;
 
@@ -182,7 +183,8 @@ uvt_status uvt_render_explain(const uvt_renderer *r, const uvt_camera *camera,
     e->height = camera->height;
     uvt__sample_position(x, y, sample, opt->spp, &e->px, &e->py);
     camera_terms(camera, e);
-    e->rd = uvt__sample_ray(camera, x, y, sample, opt->spp);
+    uvt__camera_frame_of(camera, &frame);
+    e->rd = uvt__sample_ray(&frame, x, y, sample, opt->spp);
     e->ray = e->rd.ray;
     e->background = scene->background;
     e->material = -1;

@@ -646,14 +646,14 @@ static void sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real
 /* The ray differential of sample k of pixel (x, y): the camera's, with each
  * sample's filter covering its stratum, 1/gx by 1/gy pixels. What every
  * sample of uvt_render traces, and what `uvtrace explain` follows. */
-uvt_ray_differential uvt__sample_ray(const uvt_camera *cam, int x, int y, int k, int spp)
+uvt_ray_differential uvt__sample_ray(const uvt__camera_frame *cam, int x, int y, int k, int spp)
 {
     uvt_ray_differential rd;
     uvt_real px, py;
     int gx, gy;
     strata(spp, &gx, &gy);
     sample_position(x, y, k, spp, &px, &py);
-    rd = uvt_camera_ray_differential(cam, px, py);
+    rd = uvt__camera_frame_differential(cam, px, py);
     if (gx > 1) {
         rd.ddir_dx = uvt_v3_scale(rd.ddir_dx, 1 / (uvt_real)gx);
         rd.dorigin_dx = uvt_v3_scale(rd.dorigin_dx, 1 / (uvt_real)gx);
@@ -685,7 +685,7 @@ static float to_pixel_float(double v)
 
 /* The pixel's AOV into px[0..2] and, when coverage, the fraction of its
  * samples that hit into px[3]. */
-static void pixel_value(const uvt_renderer *r, const uvt_camera *cam, int spp, uvt_aov aov, int x,
+static void pixel_value(const uvt_renderer *r, const uvt__camera_frame *cam, int spp, uvt_aov aov, int x,
                         int y, float *px, bool coverage)
 {
     double sum[3] = {0, 0, 0};
@@ -709,13 +709,15 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
                           const uvt_render_options *opt, int x, int y)
 {
     uvt_render_options def;
+    uvt__camera_frame frame;
     float rgb[3];
     if (!r || !camera) return uvt_v3(0, 0, 0);
     if (!opt) {
         uvt_render_options_init(&def);
         opt = &def;
     }
-    pixel_value(r, camera, opt->spp < 1 ? 1 : opt->spp > UVT_RENDER_MAX_SPP ? UVT_RENDER_MAX_SPP : opt->spp,
+    uvt__camera_frame_of(camera, &frame);
+    pixel_value(r, &frame, opt->spp < 1 ? 1 : opt->spp > UVT_RENDER_MAX_SPP ? UVT_RENDER_MAX_SPP : opt->spp,
                 opt->aov, x, y, rgb, false);
     return uvt_v3(rgb[0], rgb[1], rgb[2]);
 }
@@ -724,7 +726,7 @@ uvt_vec3 uvt_render_pixel(const uvt_renderer *r, const uvt_camera *camera,
 
 typedef struct render_job {
     const uvt_renderer *r;
-    const uvt_camera *cam;
+    uvt__camera_frame cam; /* made once for the whole render */
     const uvt_render_options *opt;
     uvt_image *out;
     int x0, y0; /* the window's top-left pixel in the full image */
@@ -742,7 +744,7 @@ static void render_tile(render_job *job, int tile)
     if (y1 > job->out->height) y1 = job->out->height;
     for (y = y0; y < y1; y++)
         for (x = x0; x < x1; x++)
-            pixel_value(job->r, job->cam, job->opt->spp, job->opt->aov, job->x0 + x, job->y0 + y,
+            pixel_value(job->r, &job->cam, job->opt->spp, job->opt->aov, job->x0 + x, job->y0 + y,
                         uvt_image_texel(job->out, x, y), job->out->channels == 4);
 }
 
@@ -808,7 +810,7 @@ uvt_status uvt_render(const uvt_renderer *r, const uvt_camera *camera,
     if (st) return st;
 
     job.r = r;
-    job.cam = camera;
+    uvt__camera_frame_of(camera, &job.cam);
     job.opt = opt;
     job.out = out;
     job.x0 = x0;

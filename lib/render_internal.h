@@ -4,6 +4,7 @@
 #ifndef UVT_RENDER_INTERNAL_H
 #define UVT_RENDER_INTERNAL_H
 
+#include "camera_internal.h"
 #include "uvtrace/explain.h"
 
 /* The scene a renderer was built from, and the material of a hit
@@ -20,8 +21,9 @@ uvt_vec3 uvt__shade_explain(const uvt_renderer *r, const uvt_ray_differential *r
                             const uvt_intersection *sh, uvt_explain *tr);
 
 /* Where sample k of pixel (x, y) lies for spp samples (render.h), and the
- * ray differential uvt_render traces for it. */
+ * ray differential uvt_render traces for it, for the camera's frame
+ * (camera_internal.h). */
 void uvt__sample_position(int x, int y, int k, int spp, uvt_real *px, uvt_real *py);
-uvt_ray_differential uvt__sample_ray(const uvt_camera *cam, int x, int y, int k, int spp);
+uvt_ray_differential uvt__sample_ray(const uvt__camera_frame *cam, int x, int y, int k, int spp);
 
 #endif
