@@ -27,8 +27,11 @@
  * function (copies of floating-point numbers are exact), the traversal
  * calls the same uvt__bl_test on the same p' (render.c has already checked
  * that the ray is finite, and uvt_quad_hit rejects only non-finite rays
- * there), and the winner's record is made by the same uvt__bl_record. Each
- * function is static inline in this one header and compiled with the same
+ * there), the box condition of a root (uvt__bl_box_ok) depends only on
+ * p', the ray, tmin and the root's t, and the winner's record is made by
+ * the same uvt__bl_record. Each function is static inline in this one
+ * header (but uvt__bl_box_admits, one out-of-line function in
+ * bvh_traverse.c that every caller shares) and compiled with the same
  * flags (no contraction, -ffp-contract=off; the fmas of
  * uvt__bl_diff_of_products are explicit, correctly rounded calls): the
  * same operations on the same inputs, rounded the same way, give the same
