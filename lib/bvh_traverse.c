@@ -577,17 +577,14 @@ bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tm
 }
 #endif
 
-/* The bilinear-patch test of a quad face: the per-ray half of
+/* Whether the ray hits a quad face (occlusion): the per-ray half of
  * uvt_quad_hit (bilinear.h) on the corners the build prepared, so the same
- * bits as the public function (the ray is finite, render.c checks it).
- * hit may be NULL. */
-static inline bool quad_face_hit(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                                 uvt_hit *hit)
+ * decision as the public function (the ray is finite, render.c checks
+ * it). */
+static inline bool quad_face_hits(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax)
 {
     uvt__bl_cand c;
-    if (!uvt__bl_test(qf->p, ray.origin, ray.dir, tmin, tmax, &c)) return false;
-    if (hit) uvt__bl_record(ray, &c, qf->mirror != 0, hit);
-    return true;
+    return uvt__bl_test(qf->p, ray.origin, ray.dir, tmin, tmax, &c);
 }
 
 typedef struct stack_entry {
@@ -817,7 +814,7 @@ static bool any_quad(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real t
 {
     uint32_t i;
     for (i = 0; i < n; i++)
-        if (quad_face_hit(&q[i], ray, tmin, tmax, NULL)) return true;
+        if (quad_face_hits(&q[i], ray, tmin, tmax)) return true;
     return false;
 }
 
