@@ -95,6 +95,7 @@
 
 #include "bilinear.h" /* uvt__bvh_quad holds its per-quad half; the traversal calls the rest */
 #include "uvtrace/render.h"
+#include "watertight.h"
 
 /* The path of the box and triangle-packet tests. At build time: SSE2
  * (part of every x86-64, so no -march flag; double packets take two
@@ -297,14 +298,41 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
 
 void uvt__bvh_free(uvt__bvh *bvh);
 
-/* The ray must be finite with a non-zero direction (render.c checks it).
- * Closest face hit with tmin < t < tmax; on a hit writes *hit, *prim and
+/* The winner of a closest-hit query: its face, and where the traversal
+ * found it. pk, lane: the packet and lane of a triangle (pk NULL for a
+ * quad). */
+typedef struct uvt__bvh_winner {
+    uvt__bvh_prim prim;
+    const uvt__bvh_tri4 *pk;
+    int lane;
+} uvt__bvh_winner;
+
+/* The ray must be finite with a non-zero direction (query.c checks it).
+ * Closest face hit with tmin < t < tmax; on a hit writes *hit, *win and
  * returns true. `best_t` / `best_global` carry an already-found hit (e.g. a
  * sphere) that a face must beat under the tie rule; pass tmax and
- * UINT32_MAX for none. */
+ * UINT32_MAX for none. *hit is the face's hit test's record, but for a
+ * triangle only t and coords: uvt__bvh_winner_record adds the point and
+ * the unit normal, for the callers that want them (uvt_renderer_closest
+ * does not). */
 bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
-                        uvt__bvh_prim *prim);
+                        uvt__bvh_winner *win);
+
+/* Completes the record of uvt__bvh_intersect's hit: for a triangle, the
+ * point and the normal uvt_triangle_hit would have returned (the same
+ * operations on the same copies of the corners, watertight.h; the normal
+ * is non-zero, since zero-area faces are never hit). */
+static inline void uvt__bvh_winner_record(const uvt__bvh_winner *win, uvt_ray ray, uvt_hit *hit)
+{
+    const uvt__bvh_tri4 *pk = win->pk;
+    const int l = win->lane;
+    if (!pk) return;
+    (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
+                               uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
+                               uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &hit->normal);
+    hit->point = uvt_ray_at(ray, hit->t);
+}
 
 /* Any face hit with tmin < t < tmax. */
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
@@ -315,7 +343,7 @@ bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,
 #define UVT__BVH_QUERIES(suffix)                                                                   \
     bool uvt__bvh_intersect##suffix(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,     \
                                     uvt_real tmin, uvt_real tmax, uvt_real best_t,                 \
-                                    uint32_t best_global, uvt_hit *hit, uvt__bvh_prim *prim);      \
+                                    uint32_t best_global, uvt_hit *hit, uvt__bvh_winner *win);     \
     bool uvt__bvh_occluded##suffix(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray,      \
                                    uvt_real tmin, uvt_real tmax)
 UVT__BVH_QUERIES(_sse2);

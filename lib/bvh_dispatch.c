@@ -82,13 +82,13 @@ const char *uvt_bvh_simd(void)
 
 bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
-                        uvt__bvh_prim *prim)
+                        uvt__bvh_winner *win)
 {
 #if UVT__DISPATCH_AVX2
     if (bvh->simd == UVT__BVH_SIMD_AVX2)
-        return uvt__bvh_intersect_avx2(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, prim);
+        return uvt__bvh_intersect_avx2(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, win);
 #endif
-    return UVT__BASE(uvt__bvh_intersect)(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, prim);
+    return UVT__BASE(uvt__bvh_intersect)(bvh, scene, ray, tmin, tmax, best_t, best_global, hit, win);
 }
 
 bool uvt__bvh_occluded(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,

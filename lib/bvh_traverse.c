@@ -674,7 +674,7 @@ static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real
 
 bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
-                        uvt__bvh_prim *prim)
+                        uvt__bvh_winner *win)
 {
     ray_pre pre;
     stack_entry stack[UVT__BVH4_STACK];
@@ -765,23 +765,17 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene
     }
 done:
     if (!b.pk && !b.quad) return false;
-    if (hit) {
-        if (b.pk) {
-            /* The record uvt_triangle_hit would have returned for this face:
-             * the same candidate and the same normal computation. The normal
-             * is non-zero (zero-area faces are never hit, bvh.h). */
-            const uvt__bvh_tri4 *pk = b.pk;
-            const int l = b.lane;
-            uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
-                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
-                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
-            uvt__wt_record(ray, &b.c, nrm, hit);
-        } else {
-            *hit = b.qhit;
-        }
+    if (b.quad) {
+        *hit = b.qhit;
+    } else {
+        /* uvt__wt_record's t and coords; uvt__bvh_winner_record makes the
+         * point and the unit normal when they are asked for. */
+        hit->t = b.c.t;
+        hit->coords = uvt__wt_coords(&b.c);
     }
-    if (prim) {
+    win->pk = b.pk;
+    win->lane = b.lane;
+    {
         /* The mesh: the last with first_global <= the winner's number (a
          * mesh without faces shares its first_global with the next one). */
         size_t lo = 0, hi = bvh->n_meshes - 1;
@@ -790,9 +784,9 @@ done:
             if (bvh->first_global[mid] <= b.global) lo = mid;
             else hi = mid - 1;
         }
-        prim->mesh = (uint32_t)lo;
-        prim->face = (uint32_t)(b.global - bvh->first_global[lo]);
-        prim->global = b.global;
+        win->prim.mesh = (uint32_t)lo;
+        win->prim.face = (uint32_t)(b.global - bvh->first_global[lo]);
+        win->prim.global = b.global;
     }
     return true;
 }

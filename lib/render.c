@@ -19,16 +19,6 @@
 #include "uvtrace/render.h"
 #include "uvtrace/triangle.h"
 
-struct uvt_renderer {
-    const uvt_scene *scene;
-    size_t *first_global; /* per mesh: global number of its face 0 */
-    uvt__bvh bvh;
-    uvt_real size;        /* max |coordinate| over all geometry, for epsilons */
-    uvt_material default_material;
-    uvt_bvh_stats stats;
-    uvt__texfilter tex;   /* MIP pyramids of filtered materials (texfilter.h) */
-};
-
 /* ---- names and options -------------------------------------------------- */
 
 static const char *const aov_names[] = {"color", "uv", "normal", "depth", "barycentric", "lod"};
@@ -273,111 +263,6 @@ void uvt_renderer_stats(const uvt_renderer *r, uvt_bvh_stats *stats)
         return;
     }
     *stats = r->stats;
-}
-
-/* ---- queries ------------------------------------------------------------ */
-
-/* Fills uv, shading normal and material of a face hit (see uvt_intersection). */
-static void face_attributes(const uvt_mesh *mesh, const uvt_face *face, uvt_intersection *sh)
-{
-    uvt_vec3 c = sh->hit.coords, n;
-    n = sh->hit.normal;
-    if (face->n == 3) {
-        if (face->vt[0] >= 0)
-            sh->uv = uvt_triangle_interpolate_v2(c, mesh->uvs[face->vt[0]], mesh->uvs[face->vt[1]],
-                                      mesh->uvs[face->vt[2]]);
-        else
-            sh->uv = uvt_v2(c.y, c.z);
-        if (face->vn[0] >= 0)
-            n = uvt_v3_normalize(uvt_triangle_interpolate_v3(c, mesh->normals[face->vn[0]],
-                                                  mesh->normals[face->vn[1]],
-                                                  mesh->normals[face->vn[2]]));
-    } else {
-        uvt_vec2 ab = uvt_v2(c.x, c.y);
-        if (face->vt[0] >= 0) {
-            uvt_vec2 t[4];
-            int k;
-            for (k = 0; k < 4; k++) t[k] = mesh->uvs[face->vt[k]];
-            sh->uv = uvt_quad_interpolate_v2(ab, t);
-        } else {
-            sh->uv = ab;
-        }
-        if (face->vn[0] >= 0) {
-            uvt_vec3 v[4];
-            int k;
-            for (k = 0; k < 4; k++) v[k] = mesh->normals[face->vn[k]];
-            n = uvt_v3_normalize(uvt_quad_interpolate_v3(ab, v));
-        }
-    }
-    sh->shading_normal = uvt_v3_is_zero(n) ? sh->hit.normal : n;
-    sh->material = mesh->face_materials && mesh->face_materials[face - mesh->faces] >= 0
-                       ? mesh->face_materials[face - mesh->faces]
-                       : mesh->material;
-}
-
-/* A finite ray with a non-zero direction. */
-static inline bool ray_valid(uvt_ray ray)
-{
-    return uvt_v3_is_finite(ray.origin) && uvt_v3_is_finite(ray.dir) && !uvt_v3_is_zero(ray.dir);
-}
-
-bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
-                            uvt_intersection *out)
-{
-    const uvt_scene *scene;
-    uvt_hit best, h;
-    uvt_real best_t = tmax;
-    uint32_t best_global = UINT32_MAX;
-    size_t i;
-    uvt__bvh_prim prim;
-
-    if (!r || !(tmin < tmax) || !ray_valid(ray)) return false;
-    scene = r->scene;
-    if (scene->n_spheres) memset(&best, 0, sizeof best);
-    /* Spheres, brute force; on equal t the earlier sphere stays. */
-    for (i = 0; i < scene->n_spheres; i++) {
-        if (uvt_sphere_hit(scene->spheres[i].sphere, ray, tmin, tmax, &h) && h.t < best_t) {
-            best = h;
-            best_t = h.t;
-            best_global = (uint32_t)i;
-        }
-    }
-    if (uvt__bvh_intersect(&r->bvh, scene, ray, tmin, tmax, best_t, best_global, &h, &prim)) {
-        if (out) {
-            const uvt_mesh *mesh = &scene->meshes[prim.mesh];
-            const uvt_face *face = &mesh->faces[prim.face];
-            memset(out, 0, sizeof *out);
-            out->hit = h;
-            out->kind = face->n == 3 ? UVT_KIND_TRIANGLE : UVT_KIND_QUAD;
-            out->object = prim.mesh;
-            out->face = prim.face;
-            out->primitive = prim.global;
-            face_attributes(mesh, face, out);
-        }
-        return true;
-    }
-    if (best_global == UINT32_MAX) return false;
-    if (out) {
-        memset(out, 0, sizeof *out);
-        out->hit = best;
-        out->kind = UVT_KIND_SPHERE;
-        out->object = best_global;
-        out->face = 0;
-        out->primitive = best_global;
-        out->uv = uvt_v2(best.coords.x, best.coords.y);
-        out->shading_normal = best.normal;
-        out->material = scene->spheres[best_global].material;
-    }
-    return true;
-}
-
-bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax)
-{
-    size_t i;
-    if (!r || !(tmin < tmax) || !ray_valid(ray)) return false;
-    for (i = 0; i < r->scene->n_spheres; i++)
-        if (uvt_sphere_hit(r->scene->spheres[i].sphere, ray, tmin, tmax, NULL)) return true;
-    return uvt__bvh_occluded(&r->bvh, r->scene, ray, tmin, tmax);
 }
 
 /* ---- shading ------------------------------------------------------------ */

@@ -1,11 +1,24 @@
-/* render_internal.h - what lib/explain.c shares with the renderer
- * (lib/render.c): the renderer's own shading, run with a record of its
- * terms, and its sample placement. Not installed. */
+/* render_internal.h - what the renderer's files share: the renderer itself
+ * (made and shaded by lib/render.c, queried by lib/query.c), and what
+ * lib/explain.c takes from the shading: the renderer's own shading, run
+ * with a record of its terms, and its sample placement. Not installed. */
 #ifndef UVT_RENDER_INTERNAL_H
 #define UVT_RENDER_INTERNAL_H
 
+#include "bvh.h"
 #include "camera_internal.h"
+#include "texfilter.h"
 #include "uvtrace/explain.h"
+
+struct uvt_renderer {
+    const uvt_scene *scene;
+    size_t *first_global; /* per mesh: global number of its face 0 */
+    uvt__bvh bvh;
+    uvt_real size;        /* max |coordinate| over all geometry, for epsilons */
+    uvt_material default_material;
+    uvt_bvh_stats stats;
+    uvt__texfilter tex;   /* MIP pyramids of filtered materials (texfilter.h) */
+};
 
 /* The scene a renderer was built from, and the material of a hit
  * (-1: the default material). */

@@ -154,12 +154,17 @@ static inline bool uvt__wt_test(const uvt__wt_ray *pre, const uvt_real p0[3], co
 
 /* Step 8: the hit record of a candidate, n being the triangle's unit
  * normal. */
+static inline uvt_vec3 uvt__wt_coords(const uvt__wt_cand *c)
+{
+    return uvt_v3(c->u / c->det, c->v / c->det, c->w / c->det);
+}
+
 static inline void uvt__wt_record(uvt_ray ray, const uvt__wt_cand *c, uvt_vec3 n, uvt_hit *hit)
 {
     hit->t = c->t;
     hit->point = uvt_ray_at(ray, c->t);
     hit->normal = n;
-    hit->coords = uvt_v3(c->u / c->det, c->v / c->det, c->w / c->det);
+    hit->coords = uvt__wt_coords(c);
 }
 
 /* The unit normal normalize((p1 - p0) x (p2 - p0)); false when the cross

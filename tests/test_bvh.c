@@ -102,9 +102,40 @@ static bool same_hit(const uvt_hit *a, const uvt_hit *b)
            same_bits(&a->coords, &b->coords, sizeof a->coords);
 }
 
+/* Every field of two records, bit for bit. */
+static bool same_intersection(const uvt_intersection *a, const uvt_intersection *b)
+{
+    return same_hit(&a->hit, &b->hit) && a->kind == b->kind && a->object == b->object &&
+           a->face == b->face && a->primitive == b->primitive && same_bits(&a->uv, &b->uv, sizeof a->uv) &&
+           same_bits(&a->shading_normal, &b->shading_normal, sizeof a->shading_normal) &&
+           a->material == b->material;
+}
+
+static uvt_real ulp_nudge(uvt_real x, int dir);
+
+/* uvt_renderer_closest and uvt_renderer_record against
+ * uvt_renderer_intersect's answer (hit: whether it hit, got: its record):
+ * the same hit or miss, the same t, coords and primitive, and the record
+ * made afterwards the same bits. Also: a closest with its t one ulp off is
+ * refused. False on any difference. */
+static bool closest_agrees(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax, bool hit,
+                           const uvt_intersection *got)
+{
+    uvt_closest c;
+    uvt_intersection rec;
+    if (uvt_renderer_closest(r, ray, tmin, tmax, &c) != hit) return false;
+    if (!hit) return true;
+    if (!same_bits(&c.t, &got->hit.t, sizeof c.t) || !same_bits(&c.coords, &got->hit.coords, sizeof c.coords) ||
+        c.primitive != got->primitive)
+        return false;
+    if (uvt_renderer_record(r, ray, tmin, tmax, &c, &rec) != UVT_OK || !same_intersection(&rec, got)) return false;
+    c.t = ulp_nudge(c.t, 1);
+    return uvt_renderer_record(r, ray, tmin, tmax, &c, &rec) == UVT_ERR_ARG;
+}
+
 /* Counters for one batch of rays. */
 typedef struct tally {
-    long rays, hits, wrong_hitmiss, wrong_prim, wrong_bits, wrong_occluded, ties;
+    long rays, hits, wrong_hitmiss, wrong_prim, wrong_bits, wrong_occluded, wrong_closest, ties;
     double t_bvh, t_brute;
 } tally;
 
@@ -118,6 +149,7 @@ static void check_ray(const uvt_renderer *r, const uvt_scene *s, uvt_ray ray, uv
     hr = uvt_renderer_intersect(r, ray, tmin, tmax, &got);
     occ = uvt_renderer_occluded(r, ray, tmin, tmax);
     ta->t_bvh += now() - t0;
+    if (!closest_agrees(r, ray, tmin, tmax, hr, &got)) ta->wrong_closest++;
     t0 = now();
     hb = brute(s, ray, tmin, tmax, &ref);
     ta->t_brute += now() - t0;
@@ -167,14 +199,15 @@ static void count_tie(const uvt_scene *s, uvt_ray ray, uvt_real tmin, uvt_real t
 static void report(const char *name, const tally *ta)
 {
     printf("%-34s rays %7ld  hits %7ld  ties %5ld  wrong: hit/miss %ld prim %ld bits %ld "
-           "occluded %ld  (bvh %.2f us/ray, brute %.2f us/ray)\n",
+           "occluded %ld closest %ld  (bvh %.2f us/ray, brute %.2f us/ray)\n",
            name, ta->rays, ta->hits, ta->ties, ta->wrong_hitmiss, ta->wrong_prim, ta->wrong_bits,
-           ta->wrong_occluded, 1e6 * ta->t_bvh / (double)(ta->rays ? ta->rays : 1),
+           ta->wrong_occluded, ta->wrong_closest, 1e6 * ta->t_bvh / (double)(ta->rays ? ta->rays : 1),
            1e6 * ta->t_brute / (double)(ta->rays ? ta->rays : 1));
     CHECK_INT(ta->wrong_hitmiss, 0);
     CHECK_INT(ta->wrong_prim, 0);
     CHECK_INT(ta->wrong_bits, 0);
     CHECK_INT(ta->wrong_occluded, 0);
+    CHECK_INT(ta->wrong_closest, 0);
 }
 
 /* ---- generated meshes ----------------------------------------------------- */
@@ -699,6 +732,42 @@ static void test_degenerate(void)
     CHECK_INT(h.primitive, 0);
     CHECK_NEAR(h.uv.x, 0.25, 4 * UVT_REAL_EPSILON); /* no vt: uv = (t, w) */
     CHECK_NEAR(h.uv.y, 0.5, 4 * UVT_REAL_EPSILON);
+    {
+        /* The same hit without its record, then its record (render.h's
+         * example); a closest that is not this query's is refused. */
+        const uvt_ray ray = uvt_ray_make(uvt_v3((uvt_real)0.25, (uvt_real)0.5, 1), uvt_v3(0, 0, -1));
+        uvt_closest c, c2;
+        uvt_intersection rec;
+        CHECK(uvt_renderer_closest(r, ray, 0, UVT_REAL_MAX, &c));
+        CHECK(uvt_renderer_closest(r, ray, 0, UVT_REAL_MAX, NULL));
+        CHECK_NEAR(c.t, 3, 4 * UVT_REAL_EPSILON);
+        CHECK_NEAR(c.coords.x, 0.25, 4 * UVT_REAL_EPSILON);
+        CHECK_NEAR(c.coords.y, 0.25, 4 * UVT_REAL_EPSILON);
+        CHECK_NEAR(c.coords.z, 0.5, 4 * UVT_REAL_EPSILON);
+        CHECK_INT(c.primitive, 0);
+        CHECK_INT(uvt_renderer_record(r, ray, 0, UVT_REAL_MAX, &c, &rec), UVT_OK);
+        CHECK(same_intersection(&rec, &h));
+        CHECK_NEAR(rec.uv.x, 0.25, 4 * UVT_REAL_EPSILON);
+        CHECK_NEAR(rec.uv.y, 0.5, 4 * UVT_REAL_EPSILON);
+        CHECK(rec.hit.normal.x == 0 && rec.hit.normal.y == 0 && rec.hit.normal.z == 1);
+        CHECK_INT(uvt_renderer_record(NULL, ray, 0, UVT_REAL_MAX, &c, &rec), UVT_ERR_ARG);
+        CHECK_INT(uvt_renderer_record(r, ray, 0, UVT_REAL_MAX, NULL, &rec), UVT_ERR_ARG);
+        CHECK_INT(uvt_renderer_record(r, ray, 0, UVT_REAL_MAX, &c, NULL), UVT_ERR_ARG);
+        CHECK_INT(uvt_renderer_record(r, ray, 0, 3, &c, &rec), UVT_ERR_ARG); /* t = 3 not in (0, 3) */
+        CHECK_INT(uvt_renderer_record(r, ray, 3, 0, &c, &rec), UVT_ERR_ARG);
+        c2 = c;
+        c2.primitive = 1; /* no such primitive */
+        CHECK_INT(uvt_renderer_record(r, ray, 0, UVT_REAL_MAX, &c2, &rec), UVT_ERR_ARG);
+        c2 = c;
+        c2.coords.x = ulp_nudge(c2.coords.x, 1);
+        CHECK_INT(uvt_renderer_record(r, ray, 0, UVT_REAL_MAX, &c2, &rec), UVT_ERR_ARG);
+        /* Another ray: its own closest differs, so c is not its hit. */
+        CHECK_INT(uvt_renderer_record(r, uvt_ray_make(uvt_v3((uvt_real)0.25, (uvt_real)0.25, 1), uvt_v3(0, 0, -1)),
+                                      0, UVT_REAL_MAX, &c, &rec),
+                  UVT_ERR_ARG);
+        CHECK(!uvt_renderer_closest(r, uvt_ray_make(uvt_v3(2, 2, 1), uvt_v3(0, 0, -1)), 0, UVT_REAL_MAX, &c2));
+        CHECK(!uvt_renderer_closest(NULL, ray, 0, UVT_REAL_MAX, &c2));
+    }
     /* Open interval: t = 3 is not inside (0, 3). */
     CHECK(!uvt_renderer_intersect(r, uvt_ray_make(uvt_v3((uvt_real)0.25, (uvt_real)0.5, 1), uvt_v3(0, 0, -1)),
                                   0, 3, &h));

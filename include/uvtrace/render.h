@@ -294,6 +294,43 @@ typedef struct uvt_intersection {
 bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                             uvt_intersection *out);
 
+/* The closest hit without its record: where it is and what was hit.
+ *   t          the hit's distance (uvt_intersection.hit.t);
+ *   coords     the primitive's coordinates (hit.coords): (s, t, w) on a
+ *              triangle, (alpha, beta, 0) on a quad, a sphere's (u, v, 0);
+ *   primitive  the global number (ORDER OF HITS; uvt_intersection.primitive).
+ * What Embree's rtcIntersect1 returns, for callers that need the record of
+ * few of their hits, or none (a distance, a pick, a hit count). */
+typedef struct uvt_closest {
+    uvt_real t;
+    uvt_vec3 coords;
+    size_t primitive;
+} uvt_closest;
+
+/* The hit uvt_renderer_intersect finds, with the same t, coords and
+ * primitive (the same bits), without making its record: no point, unit
+ * normal, uv, shading normal or material. Writes *out (which may be NULL)
+ * only when it returns true. On Spot's triangles in the float build a
+ * primary ray costs about 20 % fewer instructions than with the record
+ * (BENCHMARKS.md). */
+bool uvt_renderer_closest(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                          uvt_closest *out);
+
+/* The record of a hit c found by uvt_renderer_closest(r, ray, tmin, tmax):
+ * the primitive's own hit test runs again on that ray and interval, and
+ * *out becomes what uvt_renderer_intersect(r, ray, tmin, tmax, out) writes,
+ * bit for bit. UVT_OK; UVT_ERR_ARG when r, c or out is NULL, the ray or
+ * the interval is one no query hits with, c->primitive is not a
+ * primitive of the scene, or that primitive does not report c's t and
+ * coords for this ray and interval (c came from another query); *out is
+ * then not written. Example (tests/test_bvh.c): a ray from (0.25, 0.5, 1)
+ * along -z meets the triangle (0,0,-2) (1,0,-2) (0,1,-2), a mesh's only
+ * face and the scene's only primitive, at t = 3 with coords (s, t, w) =
+ * (0.25, 0.25, 0.5); its record adds the point (0.25, 0.5, -2), the normal
+ * (0, 0, 1) and, the face having no vt, uv = (t, w) = (0.25, 0.5). */
+uvt_status uvt_renderer_record(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
+                               const uvt_closest *c, uvt_intersection *out);
+
 /* Whether anything is hit with tmin < t < tmax; stops at the first hit found.
  * Always equals uvt_renderer_intersect(r, ray, tmin, tmax, NULL). */
 bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax);

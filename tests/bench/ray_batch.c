@@ -4,7 +4,7 @@
  * only timed.
  *
  *   valgrind --tool=callgrind --toggle-collect=uvt_renderer_intersect \
- *            --toggle-collect=uvt_renderer_occluded \
+ *            --toggle-collect=uvt_renderer_occluded --toggle-collect=uvt_renderer_closest \
  *            build/bench/double/ray_batch textures/spot tri 64
  *   callgrind_annotate callgrind.out.PID | head
  *
@@ -14,9 +14,10 @@
  * bench_surface_rays). Meshes: tri, quad (Spot from SPOTDIR), gen (a generated
  * 1e5-triangle mesh).
  *
- * Usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent]
+ * Usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent|closest]
  * (the last: which batches are traced; all by default, the shadow batch
- * needs the primary one for its origins, so it traces both).
+ * needs the primary one for its origins, so it traces both; closest: the
+ * primary rays through uvt_renderer_closest, the hit without its record).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -34,18 +35,19 @@ int main(int argc, char **argv)
     uvt_real rad;
     size_t n, i;
     long hits = 0, shadowed = 0, ihits = 0;
-    int res, do_primary = 1, do_shadow = 1, do_inco = 1;
+    int res, do_primary = 1, do_shadow = 1, do_inco = 1, do_closest = 0;
     char path[1024];
     if (argc != 4 && argc != 5) {
-        fprintf(stderr, "usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent]\n");
+        fprintf(stderr, "usage: ray_batch SPOTDIR tri|quad|gen RES [all|primary|shadow|incoherent|closest]\n");
         return 2;
     }
     if (argc == 5 && strcmp(argv[4], "all")) {
         do_primary = !strcmp(argv[4], "primary") || !strcmp(argv[4], "shadow");
         do_shadow = !strcmp(argv[4], "shadow");
         do_inco = !strcmp(argv[4], "incoherent");
-        if (!do_primary && !do_inco) {
-            fprintf(stderr, "ray_batch: the batch must be all, primary, shadow or incoherent\n");
+        do_closest = !strcmp(argv[4], "closest");
+        if (!do_primary && !do_inco && !do_closest) {
+            fprintf(stderr, "ray_batch: the batch must be all, primary, shadow, incoherent or closest\n");
             return 2;
         }
     }
@@ -91,11 +93,12 @@ int main(int argc, char **argv)
         }
         if (do_shadow) shadowed += uvt_renderer_occluded(r, uvt_ray_make(o, uvt_v3_sub(light, o)), 0, 1);
     }
+    for (i = 0; do_closest && i < n; i++) hits += uvt_renderer_closest(r, rays[i], 0, UVT_REAL_MAX, NULL);
     for (i = 0; do_inco && i < n; i++) ihits += uvt_renderer_intersect(r, inco[i], UVT_R(1e-4) * rad, UVT_REAL_MAX, NULL);
     printf("ray_batch %s, uvt_real = %s, box and packet tests %s: %zu primary (%ld hits), %zu shadow (%ld occluded), "
            "%zu incoherent (%ld hits); intersect calls %zu, occluded calls %zu\n",
-           argv[2], UVT_REAL_NAME, uvt_bvh_simd(), do_primary ? n : 0, hits, do_shadow ? n : 0, shadowed,
-           do_inco ? n : 0, ihits, (size_t)(do_primary + do_inco) * n, do_shadow ? n : 0);
+           argv[2], UVT_REAL_NAME, uvt_bvh_simd(), do_primary || do_closest ? n : 0, hits, do_shadow ? n : 0, shadowed,
+           do_inco ? n : 0, ihits, (size_t)(do_primary + do_inco + do_closest) * n, do_shadow ? n : 0);
     uvt_renderer_free(r);
     uvt_scene_free(&scene);
     free(rays);
