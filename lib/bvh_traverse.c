@@ -151,11 +151,18 @@ static inline void broadcast3(__m128 v, __m128 out[3])
     out[2] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2));
 }
 
-/* The rows of the near and the far planes (ray_pre.nr, fr) for each sign
- * pattern of 1 / d: bit k set when inv_k < 0. */
-static const unsigned char near_far_rows[8][6] = {
-    {0, 1, 2, 3, 4, 5}, {3, 1, 2, 0, 4, 5}, {0, 4, 2, 3, 1, 5}, {3, 4, 2, 0, 1, 5},
-    {0, 1, 5, 3, 4, 2}, {3, 1, 5, 0, 4, 2}, {0, 4, 5, 3, 1, 2}, {3, 4, 5, 0, 1, 2}};
+/* The byte offsets of the rows of the near and the far planes (ray_pre.nr,
+ * fr: row r at r * 16 bytes) for each sign pattern of 1 / d, bit k set
+ * when inv_k < 0; copied whole, so the set-up does no per-axis work for
+ * them (the loop that scaled row numbers cost 30 instructions a ray). */
+#define UVT__ROW(r) ((r) * sizeof(float[4]))
+#define UVT__ROWS(a, b, c, d, e, f) {UVT__ROW(a), UVT__ROW(b), UVT__ROW(c), UVT__ROW(d), UVT__ROW(e), UVT__ROW(f)}
+static const size_t near_far_rows[8][6] = {
+    UVT__ROWS(0, 1, 2, 3, 4, 5), UVT__ROWS(3, 1, 2, 0, 4, 5), UVT__ROWS(0, 4, 2, 3, 1, 5),
+    UVT__ROWS(3, 4, 2, 0, 1, 5), UVT__ROWS(0, 1, 5, 3, 4, 2), UVT__ROWS(3, 1, 5, 0, 4, 2),
+    UVT__ROWS(0, 4, 5, 3, 1, 2), UVT__ROWS(3, 4, 5, 0, 1, 2)};
+#undef UVT__ROWS
+#undef UVT__ROW
 #endif
 
 /* The per-ray set-up for a scene of the given scale (the largest
@@ -168,9 +175,7 @@ static const unsigned char near_far_rows[8][6] = {
 static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                         ray_pre *pre)
 {
-    const size_t row = sizeof(float[4]); /* a row of uvt__bvh4_node.b */
-    uvt_real omax, dmax, g, o[3], d[3], inv[3];
-    int k;
+    uvt_real omax, dmax, g, o[3], d[3];
     pre->wt_ready = false;
     pre->ray = ray;
     pre->tmin = tmin;
@@ -201,11 +206,8 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
         const unsigned neg = (unsigned)_mm_movemask_ps(_mm_cmplt_ps(i4, _mm_setzero_ps()));
         broadcast3(o4, pre->on4);
         broadcast3(i4, pre->inv4);
-        for (k = 0; k < 3; k++) {
-            pre->nr[k] = near_far_rows[neg][k] * row;
-            pre->fr[k] = near_far_rows[neg][3 + k] * row;
-        }
-        (void)inv;
+        memcpy(pre->nr, near_far_rows[neg], sizeof pre->nr);
+        memcpy(pre->fr, near_far_rows[neg] + 3, sizeof pre->fr);
     }
 #elif UVT__BVH_SSE
     {
@@ -243,43 +245,45 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
         broadcast3(i4, pre->inv4);
         _mm_storeu_pd(pre->invr, ixy);
         _mm_store_sd(pre->invr + 2, iz);
-        for (k = 0; k < 3; k++) {
-            pre->nr[k] = near_far_rows[neg][k] * row;
-            pre->fr[k] = near_far_rows[neg][3 + k] * row;
-            pre->o[k] = o[k];
-        }
-        (void)inv;
+        memcpy(pre->nr, near_far_rows[neg], sizeof pre->nr);
+        memcpy(pre->fr, near_far_rows[neg] + 3, sizeof pre->fr);
+        memcpy(pre->o, o, sizeof pre->o);
     }
 #else
-    for (k = 0; k < 3; k++) {
-        /* A zero component gives +-inf; the sign of inv (not of d, which
-         * may be -0) picks the near slab plane. */
-        inv[k] = 1 / d[k];
-        pre->nr[k] = (size_t)(inv[k] < 0 ? 3 + k : k) * row;
-        pre->fr[k] = (size_t)(inv[k] < 0 ? k : 3 + k) * row;
+    {
+        const size_t row = sizeof(float[4]); /* a row of uvt__bvh4_node.b */
+        uvt_real inv[3];
+        int k;
+        for (k = 0; k < 3; k++) {
+            /* A zero component gives +-inf; the sign of inv (not of d, which
+             * may be -0) picks the near slab plane. */
+            inv[k] = 1 / d[k];
+            pre->nr[k] = (size_t)(inv[k] < 0 ? 3 + k : k) * row;
+            pre->fr[k] = (size_t)(inv[k] < 0 ? k : 3 + k) * row;
 #if UVT__BOX_FLOAT_RAY
-        pre->o[k] = o[k];
-        pre->invr[k] = inv[k];
-        if (pre->fast) {
-            /* Against a near plane the origin moves along d (up for
-             * d > 0), against a far plane against d: see box4. A float at
-             * or above o: o + w rounded to nearest, w = |o| 2^-23 + 2^-149
-             * (two float ulps of o, or the smallest subnormal), exceeds
-             * o by more than the rounding to float can take back; likewise
-             * o - w rounds to a float at or below o. No branch, unlike
-             * rounding to nearest and stepping (float_up). */
-            const uvt_real w = uvt_abs(o[k]) * 0x1p-23 + 0x1p-149;
-            const float up = (float)(o[k] + w), down = (float)(o[k] - w);
-            pre->on[k] = inv[k] < 0 ? down : up;
-            pre->of[k] = inv[k] < 0 ? up : down;
-            pre->inv[k] = (float)inv[k];
-        } else {
-            pre->on[k] = pre->of[k] = pre->inv[k] = 0; /* box4_real reads o and invr */
-        }
+            pre->o[k] = o[k];
+            pre->invr[k] = inv[k];
+            if (pre->fast) {
+                /* Against a near plane the origin moves along d (up for
+                 * d > 0), against a far plane against d: see box4. A float at
+                 * or above o: o + w rounded to nearest, w = |o| 2^-23 + 2^-149
+                 * (two float ulps of o, or the smallest subnormal), exceeds
+                 * o by more than the rounding to float can take back; likewise
+                 * o - w rounds to a float at or below o. No branch, unlike
+                 * rounding to nearest and stepping (float_up). */
+                const uvt_real w = uvt_abs(o[k]) * 0x1p-23 + 0x1p-149;
+                const float up = (float)(o[k] + w), down = (float)(o[k] - w);
+                pre->on[k] = inv[k] < 0 ? down : up;
+                pre->of[k] = inv[k] < 0 ? up : down;
+                pre->inv[k] = (float)inv[k];
+            } else {
+                pre->on[k] = pre->of[k] = pre->inv[k] = 0; /* box4_real reads o and invr */
+            }
 #else
-        pre->on[k] = pre->of[k] = o[k];
-        pre->inv[k] = inv[k];
+            pre->on[k] = pre->of[k] = o[k];
+            pre->inv[k] = inv[k];
 #endif
+        }
     }
 #endif
     omax = uvt_abs(o[0]);

@@ -2,7 +2,9 @@
 // one process, on the same inputs (issue 5, part 4).
 //
 //   Embree 3 (rtcIntersect1, single-ray): the same meshes (Spot and the
-//   generated ones), the same primary rays, one thread and all cores; the
+//   generated ones), the same primary rays, one thread and all cores
+//   (uvt_renderer_closest, which returns what rtcIntersect1 does, and
+//   uvt_renderer_intersect with the whole record, "with record"); the
 //   leak count on the edge-aimed rays of the generated closed meshes (Embree
 //   default and with RTC_SCENE_FLAG_ROBUST); uvtrace's ratio.
 //   OpenImageIO TextureSystem: the same float texture, the same (u, v)
@@ -224,10 +226,10 @@ static void embree_more(RTCScene es, double ebuild, const uvt_renderer *r, const
                 [&] {
                     parallel(n, threads, [&](size_t b, size_t e) {
                         double acc = 0;
-                        uvt_intersection h;
+                        uvt_closest h;
                         for (size_t i = b; i < e; i++) {
                             if (occl) acc += uvt_renderer_occluded(r, rays[i], t0, t1);
-                            else if (uvt_renderer_intersect(r, rays[i], t0, t1, &h)) acc += (double)h.hit.t;
+                            else if (uvt_renderer_closest(r, rays[i], t0, t1, &h)) acc += (double)h.t;
                         }
                         bench_sink += acc;
                     });
@@ -290,7 +292,21 @@ static void embree_mesh(RTCDevice dev, const char *name, uvt_mesh mesh, bool qua
         int threads = tc ? cores : 1;
         if (tc && cores == 1) continue;
         bench_progress("embree vs uvtrace: %s, %d thread(s)", name, threads);
+        // uvt_renderer_closest returns what rtcIntersect1 does (t, the
+        // barycentrics, the primitive); the row "with record" below times
+        // uvt_renderer_intersect, which also makes the whole record.
         bench_stats u = rate(
+            [&] {
+                parallel(n, threads, [&](size_t b, size_t e) {
+                    double acc = 0;
+                    uvt_closest h;
+                    for (size_t i = b; i < e; i++)
+                        if (uvt_renderer_closest(r, rays[i], 0, UVT_REAL_MAX, &h)) acc += (double)h.t;
+                    bench_sink += acc;
+                });
+            },
+            (double)n);
+        bench_stats ur = rate(
             [&] {
                 parallel(n, threads, [&](size_t b, size_t e) {
                     double acc = 0;
@@ -313,6 +329,8 @@ static void embree_mesh(RTCDevice dev, const char *name, uvt_mesh mesh, bool qua
             },
             (double)n);
         row("embree", name, prims, threads, u, p, n, ul, pl, prl, disagree, st.build_seconds, es.build, -1);
+        std::string rec = std::string(name) + ": primary with record";
+        row("embree", rec.c_str(), prims, threads, ur, p, n, -1, -1, -1, disagree, st.build_seconds, es.build, -1);
     }
     embree_more(es.scene, es.build, r, scene.meshes[0], name, rays, st.build_seconds);
     uvt_renderer_free(r);

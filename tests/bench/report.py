@@ -606,7 +606,9 @@ if emb:
       "primary rays; Embree's quads are two triangles (v0 v1 v3, v2 v3 v1), uvtrace's are bilinear patches. "
       "Leaks: edge-aimed rays (within an ulp of shared edges and vertices, crossing the closed surface there) "
       "that hit nothing, for uvtrace / Embree default / Embree with RTC_SCENE_FLAG_ROBUST. *disagree* = primary "
-      "rays where one reports a hit and the other does not.")
+      "rays where one reports a hit and the other does not. uvtrace's closest-hit rays go through "
+      "uvt_renderer_closest, which returns what rtcIntersect1 does (t, the primitive's coordinates, its number); "
+      "the rows *primary with record* go through uvt_renderer_intersect, which makes the whole record as well.")
     w("")
     w("| precision | mesh | faces | threads | uvtrace Mrays/s | Embree Mrays/s | uvtrace / Embree | leaks uvtrace / Embree / robust | n leak rays | disagree | build s uvtrace / Embree |")
     w("|---|---|--:|--:|--:|--:|--:|---|--:|--:|---|")
@@ -670,7 +672,7 @@ for prec in ("float", "double"):
 # and >= 0.8 in double (closest hit and occlusion), bilinear patches >= 0.7
 # of Embree's quads, at most 64 / 112 bytes per face (float / double).
 for r in emb:
-    if r["threads"] == "1":
+    if r["threads"] == "1" and "with record" not in r["test"]:
         target = 0.7 if "quads" in r["test"] else (1.0 if r["precision"] == "float" else 0.8)
         w("- BVH vs Embree (rtcIntersect1 / rtcOccluded1), one thread, %s, %s: uvtrace / Embree = %.2f "
           "(target >= %.1f: %s)." % (r["precision"], r["test"], float(r["ratio"]), target,
@@ -691,7 +693,9 @@ if emb:
       "%s times the scalar one), with FMA and no exactness constraint. uvtrace tests four triangles at once "
       "with SSE2 (two __m128d in double) and the operations of its scalar watertight test (no FMA, the "
       "exact-zero fallback kept), picks the winner by the tie rule, checks a widened, conservative box "
-      "interval, and returns the whole hit record. Embree's quads are two flat triangles; uvtrace solves the "
+      "interval. The closest-hit rows time uvt_renderer_closest, which returns what rtcIntersect1 does (t, the "
+      "primitive's coordinates, its number); the rows *with record* time uvt_renderer_intersect, which also "
+      "makes the point, the unit normal, uv and the shading normal. Embree's quads are two flat triangles; uvtrace solves the "
       "bilinear patch." % f(peak_by.get(("avx2fma", "float"), 0) / peak_by.get(("scalar", "float"), 1)))
     w("")
 if oi:
