@@ -155,19 +155,17 @@ bool uvt_renderer_intersect(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, u
 bool uvt_renderer_closest(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                           uvt_closest *out)
 {
-    uvt_hit best, h;
+    uvt_hit best;
     uvt_real best_t = tmax;
     uint32_t best_global;
     uvt__bvh_winner win;
 
     if (!r || !(tmin < tmax) || !ray_valid(ray)) return false;
     best_global = spheres_closest(r->scene, ray, tmin, tmax, &best_t, &best);
-    if (uvt__bvh_intersect(&r->bvh, r->scene, ray, tmin, tmax, best_t, best_global, &h, &win)) {
-        best = h;
+    if (uvt__bvh_intersect(&r->bvh, r->scene, ray, tmin, tmax, best_t, best_global, &best, &win))
         best_global = win.prim.global;
-    } else if (best_global == UINT32_MAX) {
+    else if (best_global == UINT32_MAX)
         return false;
-    }
     if (out) {
         out->t = best.t;
         out->coords = best.coords;
@@ -181,33 +179,33 @@ uvt_status uvt_renderer_record(const uvt_renderer *r, uvt_ray ray, uvt_real tmin
 {
     const uvt_scene *scene;
     uvt_hit h;
+    size_t mesh = 0, face = 0;
+    bool hit;
     if (!r || !c || !out || !(tmin < tmax) || !ray_valid(ray)) return UVT_ERR_ARG;
     scene = r->scene;
     if (c->primitive < scene->n_spheres) {
-        if (!uvt_sphere_hit(scene->spheres[c->primitive].sphere, ray, tmin, tmax, &h)) return UVT_ERR_ARG;
-        if (h.t != c->t || !same_coords(h.coords, c->coords)) return UVT_ERR_ARG;
-        sphere_record(scene, c->primitive, h, out);
-        return UVT_OK;
+        hit = uvt_sphere_hit(scene->spheres[c->primitive].sphere, ray, tmin, tmax, &h);
     } else {
         /* The mesh: the last with first_global <= the number (a mesh
          * without faces shares its first_global with the next one). */
-        size_t lo = 0, hi, face;
+        size_t hi;
         if (scene->n_meshes == 0) return UVT_ERR_ARG;
         hi = scene->n_meshes - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo + 1) / 2;
-            if (r->first_global[mid] <= c->primitive) lo = mid;
+        while (mesh < hi) {
+            size_t mid = mesh + (hi - mesh + 1) / 2;
+            if (r->first_global[mid] <= c->primitive) mesh = mid;
             else hi = mid - 1;
         }
-        if (c->primitive < r->first_global[lo]) return UVT_ERR_ARG;
-        face = c->primitive - r->first_global[lo];
-        if (face >= scene->meshes[lo].n_faces) return UVT_ERR_ARG;
-        if (!uvt__face_hit(&scene->meshes[lo], &scene->meshes[lo].faces[face], ray, tmin, tmax, &h))
-            return UVT_ERR_ARG;
-        if (h.t != c->t || !same_coords(h.coords, c->coords)) return UVT_ERR_ARG;
-        face_record(scene, lo, face, c->primitive, h, out);
-        return UVT_OK;
+        if (c->primitive < r->first_global[mesh]) return UVT_ERR_ARG;
+        face = c->primitive - r->first_global[mesh];
+        if (face >= scene->meshes[mesh].n_faces) return UVT_ERR_ARG;
+        hit = uvt__face_hit(&scene->meshes[mesh], &scene->meshes[mesh].faces[face], ray, tmin, tmax, &h);
     }
+    /* The primitive must report exactly c's hit for this ray and interval. */
+    if (!hit || h.t != c->t || !same_coords(h.coords, c->coords)) return UVT_ERR_ARG;
+    if (c->primitive < scene->n_spheres) sphere_record(scene, c->primitive, h, out);
+    else face_record(scene, mesh, face, c->primitive, h, out);
+    return UVT_OK;
 }
 
 bool uvt_renderer_occluded(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax)
