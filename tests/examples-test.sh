@@ -25,7 +25,7 @@ for prog in "$dir"/*; do
         bad "$name exited with an error or printed nothing: $(head -c 300 "$tmp/$name/err.txt")"
     fi
 done
-[ "$n" -ge 6 ] && ok || bad "only $n example programs in $dir"
+[ "$n" -ge 7 ] && ok || bad "only $n example programs in $dir"
 
 # texture_sample: 4 x 2 gray image, value = 4 * stored row + column.
 out="$tmp/texture_sample/out.txt"
@@ -47,5 +47,21 @@ expect 'bilinear \(0\.375, 0\.5\): textbook 5\.5, exact at \(0\.5, 0\.25\) 5\.5 
 expect 'nearest +\(0\.3, 0\.5\): textbook 5, exact 1 ' "rows closed at the top"
 expect 'nearest +\(0\.125, 0\): textbook 0, exact 4 ' "v = 0 under repeat"
 expect 'nearest +\(-1e-30, 0\.75\): textbook 0, exact 3 ' "u - floor(u) rounds to 1"
+
+# pick: the centre pixel is on the sphere (global number 0), and its record
+# is the sphere's: centre (0, 0.8, 0), radius 0.8, so |point - centre| = 0.8
+# and the unit normal is (point - centre) / 0.8; u = 0.25 faces +z
+# (sphere.h), v = 0.5 + asin(n_y) / pi = 0.5 + asin(0.1240) / pi = 0.5396.
+out="$tmp/pick/out.txt"
+expect '^centre: primitive 0 \(sphere\) at t = 2\.424' "the centre ray meets the sphere first"
+awk '/^centre:/ { gsub(/[(),]/, " "); for (i = 1; i <= NF; i++) { if ($i == "point") { x = $(i+1); y = $(i+2); z = $(i+3) }
+     if ($i == "normal") { a = $(i+1); b = $(i+2); c = $(i+3) } if ($i == "uv") { u = $(i+1); v = $(i+2) } }
+     r = sqrt(x * x + (y - 0.8) ^ 2 + z * z); d = (a - x / 0.8) ^ 2 + (b - (y - 0.8) / 0.8) ^ 2 + (c - z / 0.8) ^ 2
+     ok = (r > 0.7999 && r < 0.8001 && d < 1e-7 && u == 0.25 && v > 0.5395 && v < 0.5397) }
+     END { exit !ok }' "$out" && ok || bad "pick: the centre's record is not the sphere's point, normal and uv"
+expect '^pixels: sphere [1-9][0-9]*, floor [1-9][0-9]*, triangle [1-9][0-9]*, nothing [1-9]' "the pick buffer finds every primitive"
+n=$(grep -c '^[.SFT]\{56\}$' "$out")
+[ "$n" -eq 20 ] && ok || bad "pick: the buffer is not 20 lines of 56 marks ($n)"
+
 echo "examples: $passed passed, $failed failed"
 [ $failed -eq 0 ]
