@@ -25,7 +25,7 @@
  *     uvt__bl_test(p', ray) -> candidate; uvt__bl_record(candidate, mirror).
  * The BVH computes p' and mirror from the same corners with the same
  * function (copies of floating-point numbers are exact), the traversal
- * calls the same uvt__bl_test on the same p' (render.c has already checked
+ * calls the same uvt__bl_test on the same p' (query.c has already checked
  * that the ray is finite, and uvt_quad_hit rejects only non-finite rays
  * there), the box condition of a root (uvt__bl_box_ok) depends only on
  * p', the ray, tmin and the root's t, and the winner's record is made by
@@ -44,7 +44,7 @@
  * bytes per quad for about 25 instructions of some 300.
  *
  * Per-ray constants. The test has none beyond the ray's finiteness, which
- * render.c checks once per ray: every other product mixes the ray with an
+ * query.c checks once per ray: every other product mixes the ray with an
  * edge or a corner (d x e00, qn . d, ...), so nothing else can be hoisted
  * out of the loop over a leaf's quads without changing an operation.
  *

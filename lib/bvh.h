@@ -1,5 +1,5 @@
 /* bvh.h - the bounding volume hierarchy over a scene's triangles and quads
- * (internal, not installed; used by render.c).
+ * (internal, not installed; used by query.c and render.c).
  *
  * Build, in two steps.
  *  1. (bvh_build.c) A binary tree by the binned surface area heuristic (Wald, "On fast

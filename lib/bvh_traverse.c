@@ -55,7 +55,7 @@
  * uvt__bvh_intersect_avx2 from bvh_traverse_avx2.c, which defines
  * UVT__TRAVERSE_NAME and includes this file in a translation unit built
  * with -mavx2. bvh_dispatch.c defines the unsuffixed uvt__bvh_intersect
- * and uvt__bvh_occluded that render.c calls. Everything else here must
+ * and uvt__bvh_occluded that query.c calls. Everything else here must
  * stay static, so the copies do not clash at link time. */
 #ifndef UVT__TRAVERSE_NAME
 #define UVT__TRAVERSE_BASELINE 1 /* this copy also defines uvt__bl_box_admits */
@@ -167,7 +167,7 @@ static const size_t near_far_rows[8][6] = {
 
 /* The per-ray set-up for a scene of the given scale (the largest
  * coordinate of any vertex); tiny_rule: the underflow rule below, which
- * uvt__bl_box_admits leaves out. The caller (render.c) has checked that
+ * uvt__bl_box_admits leaves out. The caller (query.c) has checked that
  * the ray is finite with a non-zero direction. Out of line (GCC's choice
  * now that uvt__bl_box_admits calls it too); forcing it inline measured
  * worse: float shadow rays 601 -> 630 instructions on Spot, 1468 -> 1556
@@ -583,7 +583,7 @@ bool uvt__bl_box_admits(const uvt_vec3 p[4], uvt_vec3 o, uvt_vec3 d, uvt_real tm
 
 /* Whether the ray hits a quad face (occlusion): the per-ray half of
  * uvt_quad_hit (bilinear.h) on the corners the build prepared, so the same
- * decision as the public function (the ray is finite, render.c checks
+ * decision as the public function (the ray is finite, query.c checks
  * it). */
 static inline bool quad_face_hits(const uvt__bvh_quad *qf, uvt_ray ray, uvt_real tmin, uvt_real tmax)
 {

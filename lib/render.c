@@ -1,6 +1,6 @@
-/* render.c - the renderer: scene checks, closest-hit queries over spheres
- * (brute force) and faces (BVH), (u, v) and normals at the hit, shading, AOVs,
- * stratified supersampling and the tiled multi-threaded render loop. The
+/* render.c - the renderer: scene checks and the BVH build, shading, AOVs,
+ * stratified supersampling and the tiled multi-threaded render loop (the
+ * ray queries, with (u, v) and normals at the hit, are in query.c). The
  * behaviour is documented in uvtrace/render.h. */
 #include <float.h>
 #include <math.h>
@@ -15,9 +15,7 @@
 #include "internal.h"
 #include "render_internal.h"
 #include "texfilter.h"
-#include "uvtrace/quad.h"
 #include "uvtrace/render.h"
-#include "uvtrace/triangle.h"
 
 /* ---- names and options -------------------------------------------------- */
 
