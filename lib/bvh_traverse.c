@@ -838,10 +838,23 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene 
             float tn[4];
             unsigned mask = node_test(nd, &pre, &iv, lo_t, hi_t, tn);
             if (mask) {
-                /* Any order finds an occluder: the lowest lane next, the
-                 * others pushed unsorted. */
-                word = nd->child[low_lane[mask]];
-                for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = nd->child[low_lane[mask]];
+                /* Any order finds an occluder (the order only affects
+                 * speed): the entered child whose box begins farthest
+                 * along the ray next, the others pushed unsorted. A shadow
+                 * ray starts on a surface that it leaves, so the boxes
+                 * nearest its origin hold that surface and seldom its
+                 * occluder. Callgrind, float, sse2, instructions per ray
+                 * against the lowest lane first: shadow rays (ray_batch)
+                 * Spot triangles 580 -> 558, Spot quads 779 -> 723, the
+                 * generated 1e5 triangles 1448 -> 1214; incoherent rays
+                 * (random directions from the surface, any hit) 1201 ->
+                 * 1204, 1712 -> 1726, 1702 -> 1613. */
+                unsigned far = low_lane[mask], m2;
+                for (m2 = mask & (mask - 1); m2; m2 &= m2 - 1)
+                    if (tn[low_lane[m2]] > tn[far]) far = low_lane[m2];
+                word = nd->child[far];
+                for (; mask; mask &= mask - 1)
+                    if (low_lane[mask] != far) stack[sp++] = nd->child[low_lane[mask]];
                 continue;
             }
         } else if (!(word & UVT__BVH4_MIXED)) {
