@@ -321,6 +321,7 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     float clo[4], chi[4], sc[4], ra[UVT__BVH_BINS], lo[4], hi[4], big;
     v4f scale, cmin = info->cbox.lo, top, rel;
     int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
+    int ne[UVT__BVH_BINS]; /* the bins of one axis that hold faces */
     size_t i, l, r;
 
     v4_get(info->box.lo, lo);
@@ -358,44 +359,59 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
         box3 lbox;
         size_t ln = 0, lq = 0;
         double lw = 0;
+        int m = 0, t;
         if (!(sc[k] > 0)) continue;
-        for (b = 0; b < nb; b++) wb[b] = weight(cnt[k][b], cq[k][b]);
-        /* rbox, rn, rq, rw, ra [b]: everything in bins b .. nb - 1. */
-        rbox[nb - 1] = bins[k][nb - 1];
-        rn[nb - 1] = cnt[k][nb - 1];
-        rq[nb - 1] = cq[k][nb - 1];
-        rw[nb - 1] = wb[nb - 1];
-        ra[nb - 1] = rel_area(&rbox[nb - 1], rel);
-        for (b = nb - 2; b >= 1; b--) {
-            rbox[b] = rbox[b + 1];
-            box_add(&rbox[b], &bins[k][b]);
-            rn[b] = rn[b + 1] + cnt[k][b];
-            rq[b] = rq[b + 1] + cq[k][b];
-            rw[b] = rw[b + 1] + wb[b];
-            ra[b] = rel_area(&rbox[b], rel);
+        /* The sweep visits only the bins that hold faces (ne[0 .. m - 1]):
+         * a plane after an empty bin separates the same faces as the plane
+         * before that bin (equal boxes, counts and weights, so an equal
+         * cost, never taken by the strict < below), or none (ln = 0). Adding
+         * an empty bin changes no box (min and max with +-inf) and no
+         * weight sum (+ 0), so the costs, the plane taken and the
+         * children's boxes and counts are the bits of the sweep over every
+         * plane. On Spot's quads a third of the small nodes' bins are
+         * empty. */
+        for (b = 0; b < nb; b++)
+            if (cnt[k][b]) {
+                ne[m] = b;
+                wb[m++] = weight(cnt[k][b], cq[k][b]);
+            }
+        if (m < 2) continue;
+        /* rbox, rn, rq, rw, ra [t]: everything in the bins ne[t .. m - 1],
+         * summed from the top down as over every bin. */
+        rbox[m - 1] = bins[k][ne[m - 1]];
+        rn[m - 1] = cnt[k][ne[m - 1]];
+        rq[m - 1] = cq[k][ne[m - 1]];
+        rw[m - 1] = wb[m - 1];
+        ra[m - 1] = rel_area(&rbox[m - 1], rel);
+        for (t = m - 2; t >= 1; t--) {
+            rbox[t] = rbox[t + 1];
+            box_add(&rbox[t], &bins[k][ne[t]]);
+            rn[t] = rn[t + 1] + cnt[k][ne[t]];
+            rq[t] = rq[t + 1] + cq[k][ne[t]];
+            rw[t] = rw[t + 1] + wb[t];
+            ra[t] = rel_area(&rbox[t], rel);
         }
         box_empty(&lbox);
-        for (b = 1; b < nb; b++) {
+        for (t = 1; t < m; t++) {
             double cost;
-            box_add(&lbox, &bins[k][b - 1]);
-            ln += cnt[k][b - 1];
-            lq += cq[k][b - 1];
-            lw += wb[b - 1];
-            if (ln == 0 || rn[b] == 0) continue;
+            box_add(&lbox, &bins[k][ne[t - 1]]);
+            ln += cnt[k][ne[t - 1]];
+            lq += cq[k][ne[t - 1]];
+            lw += wb[t - 1];
             /* flat boxes (parent = 0): any split that separates is fine */
             cost = parent > 0 ? UVT__BVH_TRAVERSE_COST +
-                                    ((double)rel_area(&lbox, rel) * lw + (double)ra[b] * rw[b]) / parent
+                                    ((double)rel_area(&lbox, rel) * lw + (double)ra[t] * rw[t]) / parent
                               : UVT__BVH_TRAVERSE_COST + total;
             if (cost < best_cost || (best_axis < 0 && info->n > UVT__BVH_MAX_LEAF)) {
                 best_cost = cost;
                 best_axis = k;
-                best_plane = b;
+                best_plane = ne[t - 1] + 1;
                 left->box = lbox;
                 left->n = ln;
                 left->nq = lq;
-                right->box = rbox[b];
-                right->n = rn[b];
-                right->nq = rq[b];
+                right->box = rbox[t];
+                right->n = rn[t];
+                right->nq = rq[t];
             }
         }
     }
