@@ -301,6 +301,67 @@ static void select_kth(build_item *items, size_t n, size_t k, int axis)
     }
 }
 
+/* weight() of a bin's counts: the same value (every count is exact in a
+ * double), without the conversions of 64-bit unsigned integers. */
+static double bin_weight(uint32_t n, uint32_t nq)
+{
+    return (double)(n - nq) + UVT__BVH_QUAD_COST * (double)nq;
+}
+
+/* sah_split of a node of two faces a = items[begin], b = items[begin + 1]
+ * (1201 of the 2875 inner nodes of Spot's quads: the SAH wants nearly one
+ * quad per leaf), without bins. With nb = 2, an axis whose scale sc[k] is
+ * > 0 has two distinct centroids (a NaN centroid does not enter the
+ * centroid box, which then has extent 0): the lower one is in bin 0 (its
+ * x is 0, or NaN = 0 * inf, clamped to 0), the other in bin 1 (x =
+ * extent * (2 (1 - 1e-6) / extent), at least 1 up to rounding, or inf).
+ * Every such axis offers the one plane between the two faces, at the same
+ * cost (the same two boxes and weights; a + b = b + a), so the sweep takes
+ * the first such axis or none, and its partition puts the lower face
+ * first (swapping the two if needed). The boxes are grown from empty as
+ * the bins are. The same bits as the sweep: the trees are the same bytes
+ * (tests/test_bvh_build.c prints their hashes). */
+static size_t pair_split(build_item *items, size_t begin, const range_info *info, const float sc[4], v4f rel,
+                         double parent, double total, range_info *left, range_info *right)
+{
+    const build_item *a, *b;
+    float ca[4], cb[4];
+    double cost;
+    int k;
+    for (k = 0; k < 3 && !(sc[k] > 0); k++) continue;
+    if (k == 3) return begin;
+    v4_get(centroid(&items[begin]), ca);
+    v4_get(centroid(&items[begin + 1]), cb);
+    a = &items[begin];
+    b = &items[begin + 1];
+    if (!(ca[k] < cb[k])) {
+        a = &items[begin + 1];
+        b = &items[begin];
+    }
+    box_empty(&left->box);
+    box_grow(&left->box, v4_item(a->lo), v4_item(a->hi));
+    box_empty(&right->box);
+    box_grow(&right->box, v4_item(b->lo), v4_item(b->hi));
+    cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + ((double)rel_area(&left->box, rel) * bin_weight(1, a->quad) +
+                                                  (double)rel_area(&right->box, rel) * bin_weight(1, b->quad)) /
+                                                     parent
+                      : UVT__BVH_TRAVERSE_COST + total;
+    if (!(cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
+    left->n = right->n = 1;
+    left->nq = a->quad;
+    right->nq = b->quad;
+    box_empty(&left->cbox);
+    box_empty(&right->cbox);
+    {
+        v4f c = centroid(a);
+        box_grow(&left->cbox, c, c);
+        c = centroid(b);
+        box_grow(&right->cbox, c, c);
+    }
+    if (a != &items[begin]) item_swap(&items[begin], &items[begin + 1]);
+    return begin + 1;
+}
+
 /* The binned SAH split of items[begin .. end - 1] (Wald 2007): count the
  * faces and grow boxes in nb bins of centroid position on all three axes
  * in one pass, then sweep the nb - 1 planes between bins. nb is
@@ -314,8 +375,8 @@ static void select_kth(build_item *items, size_t n, size_t k, int axis)
 static size_t sah_split(build_item *items, size_t begin, size_t end, const range_info *info,
                         range_info *left, range_info *right)
 {
-    box3 bins[3][UVT__BVH_BINS], rbox[UVT__BVH_BINS];
-    uint32_t cnt[3][UVT__BVH_BINS], cq[3][UVT__BVH_BINS];
+    sah_bin bins[3][UVT__BVH_BINS];
+    box3 rbox[UVT__BVH_BINS];
     size_t rn[UVT__BVH_BINS], rq[UVT__BVH_BINS];
     double wb[UVT__BVH_BINS], rw[UVT__BVH_BINS], parent, total = weight(info->n, info->nq), best_cost = total;
     float clo[4], chi[4], sc[4], ra[UVT__BVH_BINS], lo[4], hi[4], big;
@@ -336,24 +397,35 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     for (k = 0; k < 3; k++) {
         float extent = chi[k] - clo[k];
         sc[k] = extent > 0 ? (float)nb * (1 - 1e-6f) / extent : 0;
-        for (b = 0; b < nb; b++) {
-            box_empty(&bins[k][b]);
-            cnt[k][b] = cq[k][b] = 0;
-        }
     }
+    if (info->n == 2) return pair_split(items, begin, info, sc, rel, parent, total, left, right);
+    for (k = 0; k < 3; k++)
+        for (b = 0; b < nb; b++) {
+            box_empty(&bins[k][b].box);
+            bins[k][b].n = bins[k][b].nq = 0;
+        }
     sc[3] = 0;
     scale = v4_of(sc);
     top = v4_set((float)(nb - 1));
     for (i = begin; i < end; i++) {
         const build_item *it = &items[i];
         v4f ilo = v4_item(it->lo), ihi = v4_item(it->hi);
+        uint32_t q = it->quad;
         int bi[4];
+        sah_bin *b0, *b1, *b2;
         bins_of(centroid(it), cmin, scale, top, bi);
-        for (k = 0; k < 3; k++) {
-            box_grow(&bins[k][bi[k]], ilo, ihi);
-            cnt[k][bi[k]]++;
-            cq[k][bi[k]] += it->quad;
-        }
+        b0 = &bins[0][bi[0]];
+        b1 = &bins[1][bi[1]];
+        b2 = &bins[2][bi[2]];
+        box_grow(&b0->box, ilo, ihi);
+        box_grow(&b1->box, ilo, ihi);
+        box_grow(&b2->box, ilo, ihi);
+        b0->n++;
+        b1->n++;
+        b2->n++;
+        b0->nq += q;
+        b1->nq += q;
+        b2->nq += q;
     }
     for (k = 0; k < 3; k++) {
         box3 lbox;
@@ -371,32 +443,32 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
          * plane. On Spot's quads a third of the small nodes' bins are
          * empty. */
         for (b = 0; b < nb; b++)
-            if (cnt[k][b]) {
+            if (bins[k][b].n) {
                 ne[m] = b;
-                wb[m++] = weight(cnt[k][b], cq[k][b]);
+                wb[m++] = bin_weight(bins[k][b].n, bins[k][b].nq);
             }
         if (m < 2) continue;
         /* rbox, rn, rq, rw, ra [t]: everything in the bins ne[t .. m - 1],
          * summed from the top down as over every bin. */
-        rbox[m - 1] = bins[k][ne[m - 1]];
-        rn[m - 1] = cnt[k][ne[m - 1]];
-        rq[m - 1] = cq[k][ne[m - 1]];
+        rbox[m - 1] = bins[k][ne[m - 1]].box;
+        rn[m - 1] = bins[k][ne[m - 1]].n;
+        rq[m - 1] = bins[k][ne[m - 1]].nq;
         rw[m - 1] = wb[m - 1];
         ra[m - 1] = rel_area(&rbox[m - 1], rel);
         for (t = m - 2; t >= 1; t--) {
             rbox[t] = rbox[t + 1];
-            box_add(&rbox[t], &bins[k][ne[t]]);
-            rn[t] = rn[t + 1] + cnt[k][ne[t]];
-            rq[t] = rq[t + 1] + cq[k][ne[t]];
+            box_add(&rbox[t], &bins[k][ne[t]].box);
+            rn[t] = rn[t + 1] + bins[k][ne[t]].n;
+            rq[t] = rq[t + 1] + bins[k][ne[t]].nq;
             rw[t] = rw[t + 1] + wb[t];
             ra[t] = rel_area(&rbox[t], rel);
         }
         box_empty(&lbox);
         for (t = 1; t < m; t++) {
             double cost;
-            box_add(&lbox, &bins[k][ne[t - 1]]);
-            ln += cnt[k][ne[t - 1]];
-            lq += cq[k][ne[t - 1]];
+            box_add(&lbox, &bins[k][ne[t - 1]].box);
+            ln += bins[k][ne[t - 1]].n;
+            lq += bins[k][ne[t - 1]].nq;
             lw += wb[t - 1];
             /* flat boxes (parent = 0): any split that separates is fine */
             cost = parent > 0 ? UVT__BVH_TRAVERSE_COST +
