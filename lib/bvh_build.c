@@ -179,14 +179,46 @@ typedef struct build_task {
 #define UVT__BVH_PAR_MIN 4096
 #define UVT__BVH_MAX_THREADS 64
 
+/* nextafterf(f, -INFINITY) and nextafterf(f, INFINITY) for a finite f,
+ * by one step of its bits (a libm call per coordinate that is not a float
+ * took 262 k of the double build's 11.4 M instructions on Spot's quads):
+ * zero (either sign) steps to the smallest subnormal of the direction's
+ * sign, a positive f down and a negative f up towards zero (-0 from the
+ * smallest negative subnormal, as nextafterf gives). */
+static float step_down(float f)
+{
+    uint32_t u;
+    if (f == 0) u = 0x80000001u;
+    else {
+        memcpy(&u, &f, sizeof u);
+        if (f > 0) u--;
+        else u++;
+    }
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+static float step_up(float f)
+{
+    uint32_t u;
+    if (f == 0) u = 1;
+    else {
+        memcpy(&u, &f, sizeof u);
+        if (f > 0) u++;
+        else u--;
+    }
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
 /* The largest float <= x (the smallest >= x for round_up), saturating. */
 static float round_down(double x)
 {
     float f;
     if (x > FLT_MAX) return FLT_MAX;
     if (x < -FLT_MAX) return -INFINITY;
-    f = (float)x;
-    if ((double)f > x) f = nextafterf(f, -INFINITY);
+    f = (float)x; /* finite: x is in [-FLT_MAX, FLT_MAX] (or NaN) */
+    if ((double)f > x) f = step_down(f);
     return f;
 }
 
@@ -196,7 +228,7 @@ static float round_up(double x)
     if (x < -FLT_MAX) return -FLT_MAX;
     if (x > FLT_MAX) return INFINITY;
     f = (float)x;
-    if ((double)f < x) f = nextafterf(f, INFINITY);
+    if ((double)f < x) f = step_up(f);
     return f;
 }
 
@@ -653,26 +685,35 @@ static void *setup_items(void *arg)
         for (f = i - start; f < mesh->n_faces && i < job->end; f++, i++) {
             const uvt_face *face = &mesh->faces[f];
             build_item *it = &job->items[i];
-            double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+            /* The bounds in uvt_real (converting to double is exact and
+             * keeps the order, so they are the double bounds), a NaN
+             * coordinate never taken. The largest |coordinate| of the
+             * corners on an axis is max(-lo, hi) when lo <= hi (some
+             * coordinate is not NaN). */
+            uvt_real lo[3], hi[3];
             int v, k;
             job->prims[i].mesh = (uint32_t)m;
             job->prims[i].face = (uint32_t)f;
             job->prims[i].global = (uint32_t)(job->first_global[m] + f);
+            lo[0] = lo[1] = lo[2] = (uvt_real)HUGE_VAL;
+            hi[0] = hi[1] = hi[2] = -(uvt_real)HUGE_VAL;
             for (v = 0; v < face->n; v++) {
                 uvt_vec3 p = mesh->positions[face->v[v]];
-                double c[3];
-                c[0] = p.x;
-                c[1] = p.y;
-                c[2] = p.z;
-                for (k = 0; k < 3; k++) {
-                    if (c[k] < lo[k]) lo[k] = c[k];
-                    if (c[k] > hi[k]) hi[k] = c[k];
-                    if (fabs(c[k]) > scale) scale = fabs(c[k]);
-                }
+                if (p.x < lo[0]) lo[0] = p.x;
+                if (p.x > hi[0]) hi[0] = p.x;
+                if (p.y < lo[1]) lo[1] = p.y;
+                if (p.y > hi[1]) hi[1] = p.y;
+                if (p.z < lo[2]) lo[2] = p.z;
+                if (p.z > hi[2]) hi[2] = p.z;
             }
             for (k = 0; k < 3; k++) {
-                it->lo[k] = round_down(lo[k]);
-                it->hi[k] = round_up(hi[k]);
+                double l = lo[k], h = hi[k];
+                if (l <= h) {
+                    double a = -l > h ? -l : h;
+                    if (a > scale) scale = a;
+                }
+                it->lo[k] = round_down(l);
+                it->hi[k] = round_up(h);
             }
             it->id = (uint32_t)i;
             it->quad = face->n == 4;
