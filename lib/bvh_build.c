@@ -179,34 +179,35 @@ typedef struct build_task {
 #define UVT__BVH_PAR_MIN 4096
 #define UVT__BVH_MAX_THREADS 64
 
-/* nextafterf(f, -INFINITY) and nextafterf(f, INFINITY) for a finite f,
- * by one step of its bits (a libm call per coordinate that is not a float
- * took 262 k of the double build's 11.4 M instructions on Spot's quads):
- * zero (either sign) steps to the smallest subnormal of the direction's
- * sign, a positive f down and a negative f up towards zero (-0 from the
- * smallest negative subnormal, as nextafterf gives). */
-static float step_down(float f)
+/* f, or if go is 1 nextafterf(f, -INFINITY) (step_down) or nextafterf(f,
+ * INFINITY) (step_up), for a finite f, by one step of its bits: a libm
+ * call per coordinate that is not a float took 262 k of the double
+ * build's 11.4 M instructions on Spot's quads, and whether to step is a
+ * coin toss there (8.4 k of its 71 k mispredicted branches, callgrind's
+ * branch simulation), so it is arithmetic. Zero (either sign) steps to
+ * the smallest subnormal of the direction's sign; otherwise the bits move
+ * away from zero or towards it (-0 from the smallest negative subnormal
+ * upwards, as nextafterf gives). */
+static float step_down(float f, uint32_t go)
 {
     uint32_t u;
-    if (f == 0) u = 0x80000001u;
-    else {
-        memcpy(&u, &f, sizeof u);
-        if (f > 0) u--;
-        else u++;
-    }
+    memcpy(&u, &f, sizeof u);
+    if (f == 0) {
+        if (go) u = 0x80000001u;
+    } else
+        u += go * ((u >> 31) * 2u - 1u); /* - go for f > 0, + go for f < 0 */
     memcpy(&f, &u, sizeof f);
     return f;
 }
 
-static float step_up(float f)
+static float step_up(float f, uint32_t go)
 {
     uint32_t u;
-    if (f == 0) u = 1;
-    else {
-        memcpy(&u, &f, sizeof u);
-        if (f > 0) u++;
-        else u--;
-    }
+    memcpy(&u, &f, sizeof u);
+    if (f == 0) {
+        if (go) u = 1;
+    } else
+        u += go * (1u - (u >> 31) * 2u); /* + go for f > 0, - go for f < 0 */
     memcpy(&f, &u, sizeof f);
     return f;
 }
@@ -217,9 +218,8 @@ static float round_down(double x)
     float f;
     if (x > FLT_MAX) return FLT_MAX;
     if (x < -FLT_MAX) return -INFINITY;
-    f = (float)x; /* finite: x is in [-FLT_MAX, FLT_MAX] (or NaN) */
-    if ((double)f > x) f = step_down(f);
-    return f;
+    f = (float)x; /* finite: x is in [-FLT_MAX, FLT_MAX] (or NaN: kept) */
+    return step_down(f, (double)f > x);
 }
 
 static float round_up(double x)
@@ -228,8 +228,7 @@ static float round_up(double x)
     if (x < -FLT_MAX) return -FLT_MAX;
     if (x > FLT_MAX) return INFINITY;
     f = (float)x;
-    if ((double)f < x) f = step_up(f);
-    return f;
+    return step_up(f, (double)f < x);
 }
 
 /* Half the surface area of a box scaled by s per axis (the SAH only uses
@@ -474,12 +473,12 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
          * children's boxes and counts are the bits of the sweep over every
          * plane. On Spot's quads a third of the small nodes' bins are
          * empty. */
-        for (b = 0; b < nb; b++)
-            if (bins[k][b].n) {
-                ne[m] = b;
-                wb[m++] = bin_weight(bins[k][b].n, bins[k][b].nq);
-            }
+        for (b = 0; b < nb; b++) {
+            ne[m] = b; /* no branch: whether a small node's bin is empty is hard to predict */
+            m += bins[k][b].n != 0;
+        }
         if (m < 2) continue;
+        for (t = 0; t < m; t++) wb[t] = bin_weight(bins[k][ne[t]].n, bins[k][ne[t]].nq);
         /* rbox, rn, rq, rw, ra [t]: everything in the bins ne[t .. m - 1],
          * summed from the top down as over every bin. */
         rbox[m - 1] = bins[k][ne[m - 1]].box;
