@@ -195,7 +195,7 @@ static float step_down(float f, uint32_t go)
     if (f == 0) {
         if (go) u = 0x80000001u;
     } else
-        u += go * ((u >> 31) * 2u - 1u); /* - go for f > 0, + go for f < 0 */
+        u += (0u - go) & ((u >> 31) * 2u - 1u); /* - go for f > 0, + go for f < 0 */
     memcpy(&f, &u, sizeof f);
     return f;
 }
@@ -207,7 +207,7 @@ static float step_up(float f, uint32_t go)
     if (f == 0) {
         if (go) u = 1;
     } else
-        u += go * (1u - (u >> 31) * 2u); /* + go for f > 0, - go for f < 0 */
+        u += (0u - go) & (1u - (u >> 31) * 2u); /* + go for f > 0, - go for f < 0 */
     memcpy(&f, &u, sizeof f);
     return f;
 }
@@ -697,20 +697,19 @@ static void *setup_items(void *arg)
             lo[0] = lo[1] = lo[2] = (uvt_real)HUGE_VAL;
             hi[0] = hi[1] = hi[2] = -(uvt_real)HUGE_VAL;
             for (v = 0; v < face->n; v++) {
+                /* written as x < y ? x : y, the form of MINSD / MAXSD: no
+                 * branch on the data */
                 uvt_vec3 p = mesh->positions[face->v[v]];
-                if (p.x < lo[0]) lo[0] = p.x;
-                if (p.x > hi[0]) hi[0] = p.x;
-                if (p.y < lo[1]) lo[1] = p.y;
-                if (p.y > hi[1]) hi[1] = p.y;
-                if (p.z < lo[2]) lo[2] = p.z;
-                if (p.z > hi[2]) hi[2] = p.z;
+                lo[0] = p.x < lo[0] ? p.x : lo[0];
+                hi[0] = p.x > hi[0] ? p.x : hi[0];
+                lo[1] = p.y < lo[1] ? p.y : lo[1];
+                hi[1] = p.y > hi[1] ? p.y : hi[1];
+                lo[2] = p.z < lo[2] ? p.z : lo[2];
+                hi[2] = p.z > hi[2] ? p.z : hi[2];
             }
             for (k = 0; k < 3; k++) {
-                double l = lo[k], h = hi[k];
-                if (l <= h) {
-                    double a = -l > h ? -l : h;
-                    if (a > scale) scale = a;
-                }
+                double l = lo[k], h = hi[k], a = -l > h ? -l : h;
+                if (l <= h) scale = a > scale ? a : scale;
                 it->lo[k] = round_down(l);
                 it->hi[k] = round_up(h);
             }
