@@ -162,6 +162,7 @@ typedef struct sah_bin {
  * threads it may use (itself included). */
 typedef struct build_task {
     build_item *items;
+    uint32_t *scratch; /* one per face of the task's range: sah_split's partition */
     uvt__bvh_node *nodes;
     size_t n_nodes, n_leaves;
     int max_depth, threads;
@@ -403,7 +404,7 @@ static size_t pair_split(build_item *items, size_t begin, const range_info *info
  * than the leaf, or the node has more than UVT__BVH_MAX_LEAF faces),
  * partitions the items in place, fills the children's infos and returns
  * the index of the first right item; otherwise returns begin. */
-static size_t sah_split(build_item *items, size_t begin, size_t end, const range_info *info,
+static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size_t end, const range_info *info,
                         range_info *left, range_info *right)
 {
     sah_bin bins[3][UVT__BVH_BINS];
@@ -414,7 +415,7 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     v4f scale, cmin = info->cbox.lo, top, rel;
     int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
     int ne[UVT__BVH_BINS]; /* the bins of one axis that hold faces */
-    size_t i, l, r;
+    size_t i;
 
     v4_get(info->box.lo, lo);
     v4_get(info->box.hi, hi);
@@ -520,34 +521,43 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     }
     if (best_axis < 0 || !(best_cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
 
-    /* Partition: items of bins < best_plane to the front. Each item is
-     * final once it is passed by l (left) or r (right); its centroid then
-     * grows its side's centroid box. */
-    box_empty(&left->cbox);
-    box_empty(&right->cbox);
-    l = begin;
-    r = end;
-    for (;;) {
-        v4f c;
-        int bi[4];
-        while (l < r) {
-            c = centroid(&items[l]);
-            bins_of(c, cmin, scale, top, bi);
-            if (bi[best_axis] >= best_plane) break;
+    /* Partition: items of bins < best_plane to the front, as the two-sided
+     * scan (Hoare) would: it swaps the k-th right item before mid (the
+     * first left->n positions) with the k-th left item counted from the
+     * end, and nothing else, so the same order is made here without a
+     * branch on which side an item is on (half of them mispredicted:
+     * 11 k of the 57 k of Spot's quads, callgrind's simulation): the
+     * positions of both kinds are listed (in scratch, relative to begin),
+     * then swapped in pairs. The scan grew the left centroid box in
+     * ascending and the right one in descending position, as here. */
+    {
+        size_t mid = begin + left->n, nr = 0, nl = 0, j;
+        uint32_t *lefts = scratch + left->n; /* at most min(left->n, right->n) of each */
+        for (i = begin; i < mid; i++) {
+            int bi[4];
+            bins_of(centroid(&items[i]), cmin, scale, top, bi);
+            scratch[nr] = (uint32_t)(i - begin);
+            nr += bi[best_axis] >= best_plane;
+        }
+        for (i = end; i > mid; i--) {
+            int bi[4];
+            bins_of(centroid(&items[i - 1]), cmin, scale, top, bi);
+            lefts[nl] = (uint32_t)(i - 1 - begin);
+            nl += bi[best_axis] < best_plane;
+        }
+        for (j = 0; j < nr; j++) item_swap(&items[begin + scratch[j]], &items[begin + lefts[j]]);
+        box_empty(&left->cbox);
+        box_empty(&right->cbox);
+        for (i = begin; i < mid; i++) {
+            v4f c = centroid(&items[i]);
             box_grow(&left->cbox, c, c);
-            l++;
         }
-        while (l < r) {
-            c = centroid(&items[r - 1]);
-            bins_of(c, cmin, scale, top, bi);
-            if (bi[best_axis] < best_plane) break;
+        for (i = end; i > mid; i--) {
+            v4f c = centroid(&items[i - 1]);
             box_grow(&right->cbox, c, c);
-            r--;
         }
-        if (l >= r) break;
-        item_swap(&items[l], &items[r - 1]);
+        return mid;
     }
-    return l;
 }
 
 static void make_leaf(build_task *t, size_t node, size_t begin, size_t end)
@@ -579,8 +589,10 @@ static bool build_pair_parallel(build_task *t, size_t node, size_t begin, size_t
 
     memset(&sub, 0, sizeof sub);
     sub.items = t->items;
-    sub.nodes = (uvt__bvh_node *)malloc((2 * (end - mid) - 1) * sizeof *sub.nodes);
+    /* the node array, then the scratch (a multiple of 4 bytes in) */
+    sub.nodes = (uvt__bvh_node *)malloc((2 * (end - mid) - 1) * sizeof *sub.nodes + (end - mid) * sizeof *sub.scratch);
     if (!sub.nodes) return false;
+    sub.scratch = (uint32_t *)(void *)(sub.nodes + 2 * (end - mid) - 1);
     sub.threads = keep / 2;
     sub.begin = mid;
     sub.end = end;
@@ -633,7 +645,7 @@ static void build_node(build_task *t, size_t begin, size_t end, int depth, const
         make_leaf(t, node, begin, end);
         return;
     }
-    if (depth < UVT__BVH_SAH_DEPTH) mid = sah_split(t->items, begin, end, info, &linfo, &rinfo);
+    if (depth < UVT__BVH_SAH_DEPTH) mid = sah_split(t->items, t->scratch, begin, end, info, &linfo, &rinfo);
     if (mid == begin) {
         float lo[4], hi[4];
         if (n <= UVT__BVH_MAX_LEAF) {
@@ -750,12 +762,13 @@ uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *f
     if (threads <= 0) threads = default_threads();
     if (threads > UVT__BVH_MAX_THREADS) threads = UVT__BVH_MAX_THREADS;
     /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
-    if (!uvt__mul_size(n, sizeof *task.items, &b_items) ||
+    if (!uvt__mul_size(n, sizeof *task.items + sizeof *task.scratch, &b_items) ||
         !uvt__mul_size(2 * n - 1, sizeof *task.nodes, &b_nodes) ||
         !uvt__mul_size(n, sizeof *out->prims, &b_prims))
         return UVT_ERR_LIMIT;
     memset(&task, 0, sizeof task);
-    task.items = (build_item *)malloc(b_items);
+    task.items = (build_item *)malloc(b_items); /* the items, then the scratch */
+    task.scratch = task.items ? (uint32_t *)(void *)(task.items + n) : NULL;
     task.nodes = (uvt__bvh_node *)malloc(b_nodes);
     scene_prims = (uvt__bvh_prim *)malloc(b_prims);
     out->prims = (uvt__bvh_prim *)malloc(b_prims);
