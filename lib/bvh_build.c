@@ -408,13 +408,14 @@ static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size
                         range_info *left, range_info *right)
 {
     sah_bin bins[3][UVT__BVH_BINS];
-    box3 rbox[UVT__BVH_BINS];
+    box3 rbox[UVT__BVH_BINS], lb[UVT__BVH_BINS];
     size_t rn[UVT__BVH_BINS], rq[UVT__BVH_BINS];
     double wb[UVT__BVH_BINS], rw[UVT__BVH_BINS], parent, total = weight(info->n, info->nq), best_cost = total;
     float clo[4], chi[4], sc[4], ra[UVT__BVH_BINS], lo[4], hi[4], big;
     v4f scale, cmin = info->cbox.lo, top, rel;
     int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
     int ne[UVT__BVH_BINS]; /* the bins of one axis that hold faces */
+    int forced = info->n > UVT__BVH_MAX_LEAF; /* a split must be taken */
     size_t i;
 
     v4_get(info->box.lo, lo);
@@ -461,9 +462,8 @@ static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size
     }
     for (k = 0; k < 3; k++) {
         box3 lbox;
-        size_t ln = 0, lq = 0;
         double lw = 0;
-        int m = 0, t;
+        int m = 0, t, taken;
         if (!(sc[k] > 0)) continue;
         /* The sweep visits only the bins that hold faces (ne[0 .. m - 1]):
          * a plane after an empty bin separates the same faces as the plane
@@ -495,28 +495,41 @@ static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size
             rw[t] = rw[t + 1] + wb[t];
             ra[t] = rel_area(&rbox[t], rel);
         }
+        /* The plane taken is chosen without a branch on the cost (whether
+         * a plane beats the best so far is a coin toss); lb[t] keeps the
+         * left box of each plane for the children's infos. */
         box_empty(&lbox);
+        taken = 0;
         for (t = 1; t < m; t++) {
             double cost;
+            int better;
             box_add(&lbox, &bins[k][ne[t - 1]].box);
-            ln += bins[k][ne[t - 1]].n;
-            lq += bins[k][ne[t - 1]].nq;
+            lb[t] = lbox;
             lw += wb[t - 1];
             /* flat boxes (parent = 0): any split that separates is fine */
             cost = parent > 0 ? UVT__BVH_TRAVERSE_COST +
                                     ((double)rel_area(&lbox, rel) * lw + (double)ra[t] * rw[t]) / parent
                               : UVT__BVH_TRAVERSE_COST + total;
-            if (cost < best_cost || (best_axis < 0 && info->n > UVT__BVH_MAX_LEAF)) {
+            if (forced && best_axis < 0 && taken == 0) {
+                /* the first plane of a node too big for a leaf */
                 best_cost = cost;
-                best_axis = k;
-                best_plane = ne[t - 1] + 1;
-                left->box = lbox;
-                left->n = ln;
-                left->nq = lq;
-                right->box = rbox[t];
-                right->n = rn[t];
-                right->nq = rq[t];
+                taken = t;
+            } else {
+                /* cost < best_cost ? cost : best_cost is MINSD's form */
+                better = cost < best_cost;
+                best_cost = cost < best_cost ? cost : best_cost;
+                taken += (t - taken) & -better;
             }
+        }
+        if (taken > 0) {
+            best_axis = k;
+            best_plane = ne[taken - 1] + 1;
+            left->box = lb[taken];
+            left->n = info->n - rn[taken]; /* every face is in one bin of each axis */
+            left->nq = info->nq - rq[taken];
+            right->box = rbox[taken];
+            right->n = rn[taken];
+            right->nq = rq[taken];
         }
     }
     if (best_axis < 0 || !(best_cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
