@@ -17,10 +17,26 @@
  *    same). A bin holds a float box and two counts (faces, quads), so the
  *    SAH weight, faces + (UVT__BVH_QUAD_COST - 1) quads, is exact and
  *    does not depend on the order the items are visited in.
- *  - The chosen split partitions the items in place (two-sided scan), and
- *    the children's boxes and weights come from the bins' sweep; the
- *    children's centroid bounds are grown by the same partition pass. No
- *    node rereads its items to find its own bounds.
+ *  - The sweep visits only the bins that hold faces, and a node of two
+ *    faces (1201 of the 2875 inner nodes of Spot's quads, whose SAH wants
+ *    nearly one quad per leaf) is split without bins (pair_split); both
+ *    give the bits of the sweep over every plane (sah_split says why).
+ *  - The chosen split partitions the items in place, in the order of a
+ *    two-sided scan, and the children's boxes and weights come from the
+ *    bins' sweep; the children's centroid bounds are grown after the
+ *    partition. No node rereads its items to find its own bounds.
+ *  - Few branches on the data. On Spot's quads the build's time followed
+ *    its mispredicted branches as much as its instructions (the partition
+ *    below without a branch: 8.40 M -> 8.61 M instructions in float, but
+ *    976-1012 -> 851-856 us): the side of an item in the partition,
+ *    whether a plane beats the best, whether a bin is empty, whether a
+ *    coordinate rounds down. Each is arithmetic now (masks, the MINSD /
+ *    MAXSD forms, a listed partition), with the same bits. Binary build
+ *    of Spot's quads, one thread, before and after these changes
+ *    (callgrind: instructions, mispredicted branches of its simulation;
+ *    CPU time, median of 400 builds): float 11.03 M, 70.2 k, 1233-1255 us
+ *    -> 8.77 M, 45.4 k, 844-846 us; double 11.41 M, 83.8 k, 1394-1421 us
+ *    -> 9.12 M, 46.0 k, 870-894 us.
  *  - Threads: a node of at least UVT__BVH_PAR_MIN faces, when more than
  *    one thread is left to it, builds its second subtree on a new thread
  *    (pthreads) into a node array of its own, and appends it after the
@@ -346,7 +362,9 @@ static double bin_weight(uint32_t n, uint32_t nq)
  * > 0 has two distinct centroids (a NaN centroid does not enter the
  * centroid box, which then has extent 0): the lower one is in bin 0 (its
  * x is 0, or NaN = 0 * inf, clamped to 0), the other in bin 1 (x =
- * extent * (2 (1 - 1e-6) / extent), at least 1 up to rounding, or inf).
+ * extent * (2 (1 - 1e-6) / extent), within a few ulps of 1.999998, or inf
+ * where the scale overflows; an extent that overflows makes the scale 0,
+ * an axis not considered).
  * Every such axis offers the one plane between the two faces, at the same
  * cost (the same two boxes and weights; a + b = b + a), so the sweep takes
  * the first such axis or none, and its partition puts the lower face
@@ -472,8 +490,9 @@ static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size
          * an empty bin changes no box (min and max with +-inf) and no
          * weight sum (+ 0), so the costs, the plane taken and the
          * children's boxes and counts are the bits of the sweep over every
-         * plane. On Spot's quads a third of the small nodes' bins are
-         * empty. */
+         * plane. Empty, of the bins of the sweeps (after pair_split):
+         * Spot's quads 10287 of 36870 (7509 of 23238 in nodes of fewer
+         * than 16 faces), its triangles 26382 of 67213. */
         for (b = 0; b < nb; b++) {
             ne[m] = b; /* no branch: whether a small node's bin is empty is hard to predict */
             m += bins[k][b].n != 0;
