@@ -17,10 +17,26 @@
  *    same). A bin holds a float box and two counts (faces, quads), so the
  *    SAH weight, faces + (UVT__BVH_QUAD_COST - 1) quads, is exact and
  *    does not depend on the order the items are visited in.
- *  - The chosen split partitions the items in place (two-sided scan), and
- *    the children's boxes and weights come from the bins' sweep; the
- *    children's centroid bounds are grown by the same partition pass. No
- *    node rereads its items to find its own bounds.
+ *  - The sweep visits only the bins that hold faces, and a node of two
+ *    faces (1201 of the 2875 inner nodes of Spot's quads, whose SAH wants
+ *    nearly one quad per leaf) is split without bins (pair_split); both
+ *    give the bits of the sweep over every plane (sah_split says why).
+ *  - The chosen split partitions the items in place, in the order of a
+ *    two-sided scan, and the children's boxes and weights come from the
+ *    bins' sweep; the children's centroid bounds are grown after the
+ *    partition. No node rereads its items to find its own bounds.
+ *  - Few branches on the data. On Spot's quads the build's time followed
+ *    its mispredicted branches as much as its instructions (the partition
+ *    below without a branch: 8.40 M -> 8.61 M instructions in float, but
+ *    976-1012 -> 851-856 us): the side of an item in the partition,
+ *    whether a plane beats the best, whether a bin is empty, whether a
+ *    coordinate rounds down. Each is arithmetic now (masks, the MINSD /
+ *    MAXSD forms, a listed partition), with the same bits. Binary build
+ *    of Spot's quads, one thread, before and after these changes
+ *    (callgrind: instructions, mispredicted branches of its simulation;
+ *    CPU time, median of 400 builds): float 11.03 M, 70.2 k, 1233-1255 us
+ *    -> 8.77 M, 45.4 k, 844-846 us; double 11.41 M, 83.8 k, 1394-1421 us
+ *    -> 9.12 M, 46.0 k, 870-894 us.
  *  - Threads: a node of at least UVT__BVH_PAR_MIN faces, when more than
  *    one thread is left to it, builds its second subtree on a new thread
  *    (pthreads) into a node array of its own, and appends it after the
@@ -162,6 +178,7 @@ typedef struct sah_bin {
  * threads it may use (itself included). */
 typedef struct build_task {
     build_item *items;
+    uint32_t *scratch; /* one per face of the task's range: sah_split's partition */
     uvt__bvh_node *nodes;
     size_t n_nodes, n_leaves;
     int max_depth, threads;
@@ -179,15 +196,47 @@ typedef struct build_task {
 #define UVT__BVH_PAR_MIN 4096
 #define UVT__BVH_MAX_THREADS 64
 
+/* f, or if go is 1 nextafterf(f, -INFINITY) (step_down) or nextafterf(f,
+ * INFINITY) (step_up), for a finite f, by one step of its bits: a libm
+ * call per coordinate that is not a float took 262 k of the double
+ * build's 11.4 M instructions on Spot's quads, and whether to step is a
+ * coin toss there (8.4 k of its 71 k mispredicted branches, callgrind's
+ * branch simulation), so it is arithmetic. Zero (either sign) steps to
+ * the smallest subnormal of the direction's sign; otherwise the bits move
+ * away from zero or towards it (-0 from the smallest negative subnormal
+ * upwards, as nextafterf gives). */
+static float step_down(float f, uint32_t go)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    if (f == 0) {
+        if (go) u = 0x80000001u;
+    } else
+        u += (0u - go) & ((u >> 31) * 2u - 1u); /* - go for f > 0, + go for f < 0 */
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+static float step_up(float f, uint32_t go)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    if (f == 0) {
+        if (go) u = 1;
+    } else
+        u += (0u - go) & (1u - (u >> 31) * 2u); /* + go for f > 0, - go for f < 0 */
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
 /* The largest float <= x (the smallest >= x for round_up), saturating. */
 static float round_down(double x)
 {
     float f;
     if (x > FLT_MAX) return FLT_MAX;
     if (x < -FLT_MAX) return -INFINITY;
-    f = (float)x;
-    if ((double)f > x) f = nextafterf(f, -INFINITY);
-    return f;
+    f = (float)x; /* finite: x is in [-FLT_MAX, FLT_MAX] (or NaN: kept) */
+    return step_down(f, (double)f > x);
 }
 
 static float round_up(double x)
@@ -196,8 +245,7 @@ static float round_up(double x)
     if (x < -FLT_MAX) return -FLT_MAX;
     if (x > FLT_MAX) return INFINITY;
     f = (float)x;
-    if ((double)f < x) f = nextafterf(f, INFINITY);
-    return f;
+    return step_up(f, (double)f < x);
 }
 
 /* Half the surface area of a box scaled by s per axis (the SAH only uses
@@ -301,6 +349,69 @@ static void select_kth(build_item *items, size_t n, size_t k, int axis)
     }
 }
 
+/* weight() of a bin's counts: the same value (every count is exact in a
+ * double), without the conversions of 64-bit unsigned integers. */
+static double bin_weight(uint32_t n, uint32_t nq)
+{
+    return (double)(n - nq) + UVT__BVH_QUAD_COST * (double)nq;
+}
+
+/* sah_split of a node of two faces a = items[begin], b = items[begin + 1]
+ * (1201 of the 2875 inner nodes of Spot's quads: the SAH wants nearly one
+ * quad per leaf), without bins. With nb = 2, an axis whose scale sc[k] is
+ * > 0 has two distinct centroids (a NaN centroid does not enter the
+ * centroid box, which then has extent 0): the lower one is in bin 0 (its
+ * x is 0, or NaN = 0 * inf, clamped to 0), the other in bin 1 (x =
+ * extent * (2 (1 - 1e-6) / extent), within a few ulps of 1.999998, or inf
+ * where the scale overflows; an extent that overflows makes the scale 0,
+ * an axis not considered).
+ * Every such axis offers the one plane between the two faces, at the same
+ * cost (the same two boxes and weights; a + b = b + a), so the sweep takes
+ * the first such axis or none, and its partition puts the lower face
+ * first (swapping the two if needed). The boxes are grown from empty as
+ * the bins are. The same bits as the sweep: the trees are the same bytes
+ * (tests/test_bvh_build.c prints their hashes). */
+static size_t pair_split(build_item *items, size_t begin, const range_info *info, const float sc[4], v4f rel,
+                         double parent, double total, range_info *left, range_info *right)
+{
+    const build_item *a, *b;
+    float ca[4], cb[4];
+    double cost;
+    int k;
+    for (k = 0; k < 3 && !(sc[k] > 0); k++) continue;
+    if (k == 3) return begin;
+    v4_get(centroid(&items[begin]), ca);
+    v4_get(centroid(&items[begin + 1]), cb);
+    a = &items[begin];
+    b = &items[begin + 1];
+    if (!(ca[k] < cb[k])) {
+        a = &items[begin + 1];
+        b = &items[begin];
+    }
+    box_empty(&left->box);
+    box_grow(&left->box, v4_item(a->lo), v4_item(a->hi));
+    box_empty(&right->box);
+    box_grow(&right->box, v4_item(b->lo), v4_item(b->hi));
+    cost = parent > 0 ? UVT__BVH_TRAVERSE_COST + ((double)rel_area(&left->box, rel) * bin_weight(1, a->quad) +
+                                                  (double)rel_area(&right->box, rel) * bin_weight(1, b->quad)) /
+                                                     parent
+                      : UVT__BVH_TRAVERSE_COST + total;
+    if (!(cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
+    left->n = right->n = 1;
+    left->nq = a->quad;
+    right->nq = b->quad;
+    box_empty(&left->cbox);
+    box_empty(&right->cbox);
+    {
+        v4f c = centroid(a);
+        box_grow(&left->cbox, c, c);
+        c = centroid(b);
+        box_grow(&right->cbox, c, c);
+    }
+    if (a != &items[begin]) item_swap(&items[begin], &items[begin + 1]);
+    return begin + 1;
+}
+
 /* The binned SAH split of items[begin .. end - 1] (Wald 2007): count the
  * faces and grow boxes in nb bins of centroid position on all three axes
  * in one pass, then sweep the nb - 1 planes between bins. nb is
@@ -311,17 +422,19 @@ static void select_kth(build_item *items, size_t n, size_t k, int axis)
  * than the leaf, or the node has more than UVT__BVH_MAX_LEAF faces),
  * partitions the items in place, fills the children's infos and returns
  * the index of the first right item; otherwise returns begin. */
-static size_t sah_split(build_item *items, size_t begin, size_t end, const range_info *info,
+static size_t sah_split(build_item *items, uint32_t *scratch, size_t begin, size_t end, const range_info *info,
                         range_info *left, range_info *right)
 {
-    box3 bins[3][UVT__BVH_BINS], rbox[UVT__BVH_BINS];
-    uint32_t cnt[3][UVT__BVH_BINS], cq[3][UVT__BVH_BINS];
+    sah_bin bins[3][UVT__BVH_BINS];
+    box3 rbox[UVT__BVH_BINS], lb[UVT__BVH_BINS];
     size_t rn[UVT__BVH_BINS], rq[UVT__BVH_BINS];
     double wb[UVT__BVH_BINS], rw[UVT__BVH_BINS], parent, total = weight(info->n, info->nq), best_cost = total;
     float clo[4], chi[4], sc[4], ra[UVT__BVH_BINS], lo[4], hi[4], big;
     v4f scale, cmin = info->cbox.lo, top, rel;
     int k, b, nb = info->n < UVT__BVH_BINS ? (int)info->n : UVT__BVH_BINS, best_axis = -1, best_plane = 0;
-    size_t i, l, r;
+    int ne[UVT__BVH_BINS]; /* the bins of one axis that hold faces */
+    int forced = info->n > UVT__BVH_MAX_LEAF; /* a split must be taken */
+    size_t i;
 
     v4_get(info->box.lo, lo);
     v4_get(info->box.hi, hi);
@@ -335,100 +448,148 @@ static size_t sah_split(build_item *items, size_t begin, size_t end, const range
     for (k = 0; k < 3; k++) {
         float extent = chi[k] - clo[k];
         sc[k] = extent > 0 ? (float)nb * (1 - 1e-6f) / extent : 0;
-        for (b = 0; b < nb; b++) {
-            box_empty(&bins[k][b]);
-            cnt[k][b] = cq[k][b] = 0;
-        }
     }
+    if (info->n == 2) return pair_split(items, begin, info, sc, rel, parent, total, left, right);
+    for (k = 0; k < 3; k++)
+        for (b = 0; b < nb; b++) {
+            box_empty(&bins[k][b].box);
+            bins[k][b].n = bins[k][b].nq = 0;
+        }
     sc[3] = 0;
     scale = v4_of(sc);
     top = v4_set((float)(nb - 1));
     for (i = begin; i < end; i++) {
         const build_item *it = &items[i];
         v4f ilo = v4_item(it->lo), ihi = v4_item(it->hi);
+        uint32_t q = it->quad;
         int bi[4];
+        sah_bin *b0, *b1, *b2;
         bins_of(centroid(it), cmin, scale, top, bi);
-        for (k = 0; k < 3; k++) {
-            box_grow(&bins[k][bi[k]], ilo, ihi);
-            cnt[k][bi[k]]++;
-            cq[k][bi[k]] += it->quad;
-        }
+        b0 = &bins[0][bi[0]];
+        b1 = &bins[1][bi[1]];
+        b2 = &bins[2][bi[2]];
+        box_grow(&b0->box, ilo, ihi);
+        box_grow(&b1->box, ilo, ihi);
+        box_grow(&b2->box, ilo, ihi);
+        b0->n++;
+        b1->n++;
+        b2->n++;
+        b0->nq += q;
+        b1->nq += q;
+        b2->nq += q;
     }
     for (k = 0; k < 3; k++) {
         box3 lbox;
-        size_t ln = 0, lq = 0;
         double lw = 0;
+        int m = 0, t, taken;
         if (!(sc[k] > 0)) continue;
-        for (b = 0; b < nb; b++) wb[b] = weight(cnt[k][b], cq[k][b]);
-        /* rbox, rn, rq, rw, ra [b]: everything in bins b .. nb - 1. */
-        rbox[nb - 1] = bins[k][nb - 1];
-        rn[nb - 1] = cnt[k][nb - 1];
-        rq[nb - 1] = cq[k][nb - 1];
-        rw[nb - 1] = wb[nb - 1];
-        ra[nb - 1] = rel_area(&rbox[nb - 1], rel);
-        for (b = nb - 2; b >= 1; b--) {
-            rbox[b] = rbox[b + 1];
-            box_add(&rbox[b], &bins[k][b]);
-            rn[b] = rn[b + 1] + cnt[k][b];
-            rq[b] = rq[b + 1] + cq[k][b];
-            rw[b] = rw[b + 1] + wb[b];
-            ra[b] = rel_area(&rbox[b], rel);
+        /* The sweep visits only the bins that hold faces (ne[0 .. m - 1]):
+         * a plane after an empty bin separates the same faces as the plane
+         * before that bin (equal boxes, counts and weights, so an equal
+         * cost, never taken by the strict < below), or none (ln = 0). Adding
+         * an empty bin changes no box (min and max with +-inf) and no
+         * weight sum (+ 0), so the costs, the plane taken and the
+         * children's boxes and counts are the bits of the sweep over every
+         * plane. Empty, of the bins of the sweeps (after pair_split):
+         * Spot's quads 10287 of 36870 (7509 of 23238 in nodes of fewer
+         * than 16 faces), its triangles 26382 of 67213. */
+        for (b = 0; b < nb; b++) {
+            ne[m] = b; /* no branch: whether a small node's bin is empty is hard to predict */
+            m += bins[k][b].n != 0;
         }
+        if (m < 2) continue;
+        for (t = 0; t < m; t++) wb[t] = bin_weight(bins[k][ne[t]].n, bins[k][ne[t]].nq);
+        /* rbox, rn, rq, rw, ra [t]: everything in the bins ne[t .. m - 1],
+         * summed from the top down as over every bin. */
+        rbox[m - 1] = bins[k][ne[m - 1]].box;
+        rn[m - 1] = bins[k][ne[m - 1]].n;
+        rq[m - 1] = bins[k][ne[m - 1]].nq;
+        rw[m - 1] = wb[m - 1];
+        ra[m - 1] = rel_area(&rbox[m - 1], rel);
+        for (t = m - 2; t >= 1; t--) {
+            rbox[t] = rbox[t + 1];
+            box_add(&rbox[t], &bins[k][ne[t]].box);
+            rn[t] = rn[t + 1] + bins[k][ne[t]].n;
+            rq[t] = rq[t + 1] + bins[k][ne[t]].nq;
+            rw[t] = rw[t + 1] + wb[t];
+            ra[t] = rel_area(&rbox[t], rel);
+        }
+        /* The plane taken is chosen without a branch on the cost (whether
+         * a plane beats the best so far is a coin toss); lb[t] keeps the
+         * left box of each plane for the children's infos. */
         box_empty(&lbox);
-        for (b = 1; b < nb; b++) {
+        taken = 0;
+        for (t = 1; t < m; t++) {
             double cost;
-            box_add(&lbox, &bins[k][b - 1]);
-            ln += cnt[k][b - 1];
-            lq += cq[k][b - 1];
-            lw += wb[b - 1];
-            if (ln == 0 || rn[b] == 0) continue;
+            int better;
+            box_add(&lbox, &bins[k][ne[t - 1]].box);
+            lb[t] = lbox;
+            lw += wb[t - 1];
             /* flat boxes (parent = 0): any split that separates is fine */
             cost = parent > 0 ? UVT__BVH_TRAVERSE_COST +
-                                    ((double)rel_area(&lbox, rel) * lw + (double)ra[b] * rw[b]) / parent
+                                    ((double)rel_area(&lbox, rel) * lw + (double)ra[t] * rw[t]) / parent
                               : UVT__BVH_TRAVERSE_COST + total;
-            if (cost < best_cost || (best_axis < 0 && info->n > UVT__BVH_MAX_LEAF)) {
+            if (forced && best_axis < 0 && taken == 0) {
+                /* the first plane of a node too big for a leaf */
                 best_cost = cost;
-                best_axis = k;
-                best_plane = b;
-                left->box = lbox;
-                left->n = ln;
-                left->nq = lq;
-                right->box = rbox[b];
-                right->n = rn[b];
-                right->nq = rq[b];
+                taken = t;
+            } else {
+                /* cost < best_cost ? cost : best_cost is MINSD's form */
+                better = cost < best_cost;
+                best_cost = cost < best_cost ? cost : best_cost;
+                taken += (t - taken) & -better;
             }
+        }
+        if (taken > 0) {
+            best_axis = k;
+            best_plane = ne[taken - 1] + 1;
+            left->box = lb[taken];
+            left->n = info->n - rn[taken]; /* every face is in one bin of each axis */
+            left->nq = info->nq - rq[taken];
+            right->box = rbox[taken];
+            right->n = rn[taken];
+            right->nq = rq[taken];
         }
     }
     if (best_axis < 0 || !(best_cost < total || info->n > UVT__BVH_MAX_LEAF)) return begin;
 
-    /* Partition: items of bins < best_plane to the front. Each item is
-     * final once it is passed by l (left) or r (right); its centroid then
-     * grows its side's centroid box. */
-    box_empty(&left->cbox);
-    box_empty(&right->cbox);
-    l = begin;
-    r = end;
-    for (;;) {
-        v4f c;
-        int bi[4];
-        while (l < r) {
-            c = centroid(&items[l]);
-            bins_of(c, cmin, scale, top, bi);
-            if (bi[best_axis] >= best_plane) break;
+    /* Partition: items of bins < best_plane to the front, as the two-sided
+     * scan (Hoare) would: it swaps the k-th right item before mid (the
+     * first left->n positions) with the k-th left item counted from the
+     * end, and nothing else, so the same order is made here without a
+     * branch on which side an item is on (half of them mispredicted:
+     * 11 k of the 57 k of Spot's quads, callgrind's simulation): the
+     * positions of both kinds are listed (in scratch, relative to begin),
+     * then swapped in pairs. The scan grew the left centroid box in
+     * ascending and the right one in descending position, as here. */
+    {
+        size_t mid = begin + left->n, nr = 0, nl = 0, j;
+        uint32_t *lefts = scratch + left->n; /* at most min(left->n, right->n) of each */
+        for (i = begin; i < mid; i++) {
+            int bi[4];
+            bins_of(centroid(&items[i]), cmin, scale, top, bi);
+            scratch[nr] = (uint32_t)(i - begin);
+            nr += bi[best_axis] >= best_plane;
+        }
+        for (i = end; i > mid; i--) {
+            int bi[4];
+            bins_of(centroid(&items[i - 1]), cmin, scale, top, bi);
+            lefts[nl] = (uint32_t)(i - 1 - begin);
+            nl += bi[best_axis] < best_plane;
+        }
+        for (j = 0; j < nr; j++) item_swap(&items[begin + scratch[j]], &items[begin + lefts[j]]);
+        box_empty(&left->cbox);
+        box_empty(&right->cbox);
+        for (i = begin; i < mid; i++) {
+            v4f c = centroid(&items[i]);
             box_grow(&left->cbox, c, c);
-            l++;
         }
-        while (l < r) {
-            c = centroid(&items[r - 1]);
-            bins_of(c, cmin, scale, top, bi);
-            if (bi[best_axis] < best_plane) break;
+        for (i = end; i > mid; i--) {
+            v4f c = centroid(&items[i - 1]);
             box_grow(&right->cbox, c, c);
-            r--;
         }
-        if (l >= r) break;
-        item_swap(&items[l], &items[r - 1]);
+        return mid;
     }
-    return l;
 }
 
 static void make_leaf(build_task *t, size_t node, size_t begin, size_t end)
@@ -460,8 +621,10 @@ static bool build_pair_parallel(build_task *t, size_t node, size_t begin, size_t
 
     memset(&sub, 0, sizeof sub);
     sub.items = t->items;
-    sub.nodes = (uvt__bvh_node *)malloc((2 * (end - mid) - 1) * sizeof *sub.nodes);
+    /* the node array, then the scratch (a multiple of 4 bytes in) */
+    sub.nodes = (uvt__bvh_node *)malloc((2 * (end - mid) - 1) * sizeof *sub.nodes + (end - mid) * sizeof *sub.scratch);
     if (!sub.nodes) return false;
+    sub.scratch = (uint32_t *)(void *)(sub.nodes + 2 * (end - mid) - 1);
     sub.threads = keep / 2;
     sub.begin = mid;
     sub.end = end;
@@ -514,7 +677,7 @@ static void build_node(build_task *t, size_t begin, size_t end, int depth, const
         make_leaf(t, node, begin, end);
         return;
     }
-    if (depth < UVT__BVH_SAH_DEPTH) mid = sah_split(t->items, begin, end, info, &linfo, &rinfo);
+    if (depth < UVT__BVH_SAH_DEPTH) mid = sah_split(t->items, t->scratch, begin, end, info, &linfo, &rinfo);
     if (mid == begin) {
         float lo[4], hi[4];
         if (n <= UVT__BVH_MAX_LEAF) {
@@ -565,26 +728,34 @@ static void *setup_items(void *arg)
         for (f = i - start; f < mesh->n_faces && i < job->end; f++, i++) {
             const uvt_face *face = &mesh->faces[f];
             build_item *it = &job->items[i];
-            double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+            /* The bounds in uvt_real (converting to double is exact and
+             * keeps the order, so they are the double bounds), a NaN
+             * coordinate never taken. The largest |coordinate| of the
+             * corners on an axis is max(-lo, hi) when lo <= hi (some
+             * coordinate is not NaN). */
+            uvt_real lo[3], hi[3];
             int v, k;
             job->prims[i].mesh = (uint32_t)m;
             job->prims[i].face = (uint32_t)f;
             job->prims[i].global = (uint32_t)(job->first_global[m] + f);
+            lo[0] = lo[1] = lo[2] = (uvt_real)HUGE_VAL;
+            hi[0] = hi[1] = hi[2] = -(uvt_real)HUGE_VAL;
             for (v = 0; v < face->n; v++) {
+                /* written as x < y ? x : y, the form of MINSD / MAXSD: no
+                 * branch on the data */
                 uvt_vec3 p = mesh->positions[face->v[v]];
-                double c[3];
-                c[0] = p.x;
-                c[1] = p.y;
-                c[2] = p.z;
-                for (k = 0; k < 3; k++) {
-                    if (c[k] < lo[k]) lo[k] = c[k];
-                    if (c[k] > hi[k]) hi[k] = c[k];
-                    if (fabs(c[k]) > scale) scale = fabs(c[k]);
-                }
+                lo[0] = p.x < lo[0] ? p.x : lo[0];
+                hi[0] = p.x > hi[0] ? p.x : hi[0];
+                lo[1] = p.y < lo[1] ? p.y : lo[1];
+                hi[1] = p.y > hi[1] ? p.y : hi[1];
+                lo[2] = p.z < lo[2] ? p.z : lo[2];
+                hi[2] = p.z > hi[2] ? p.z : hi[2];
             }
             for (k = 0; k < 3; k++) {
-                it->lo[k] = round_down(lo[k]);
-                it->hi[k] = round_up(hi[k]);
+                double l = lo[k], h = hi[k], a = -l > h ? -l : h;
+                if (l <= h) scale = a > scale ? a : scale;
+                it->lo[k] = round_down(l);
+                it->hi[k] = round_up(h);
             }
             it->id = (uint32_t)i;
             it->quad = face->n == 4;
@@ -623,12 +794,13 @@ uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *f
     if (threads <= 0) threads = default_threads();
     if (threads > UVT__BVH_MAX_THREADS) threads = UVT__BVH_MAX_THREADS;
     /* Every byte count checked for overflow (a 32-bit size_t runs out first). */
-    if (!uvt__mul_size(n, sizeof *task.items, &b_items) ||
+    if (!uvt__mul_size(n, sizeof *task.items + sizeof *task.scratch, &b_items) ||
         !uvt__mul_size(2 * n - 1, sizeof *task.nodes, &b_nodes) ||
         !uvt__mul_size(n, sizeof *out->prims, &b_prims))
         return UVT_ERR_LIMIT;
     memset(&task, 0, sizeof task);
-    task.items = (build_item *)malloc(b_items);
+    task.items = (build_item *)malloc(b_items); /* the items, then the scratch */
+    task.scratch = task.items ? (uint32_t *)(void *)(task.items + n) : NULL;
     task.nodes = (uvt__bvh_node *)malloc(b_nodes);
     scene_prims = (uvt__bvh_prim *)malloc(b_prims);
     out->prims = (uvt__bvh_prim *)malloc(b_prims);
