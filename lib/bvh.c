@@ -21,6 +21,7 @@
  * packets). */
 typedef char uvt__bvh_node_is_32_bytes[sizeof(uvt__bvh_node) == 32 ? 1 : -1];
 typedef char uvt__bvh4_node_is_112_bytes[sizeof(uvt__bvh4_node) == 112 ? 1 : -1];
+typedef char uvt__bvh8_node_is_224_bytes[sizeof(uvt__bvh8_node) == 224 ? 1 : -1];
 typedef char uvt__bvh_tri4_is_packed[sizeof(uvt__bvh_tri4) == 36 * sizeof(uvt_real) + 16 ? 1 : -1];
 typedef char uvt__bvh_leaf_fits_word[UVT__BVH_MAX_LEAF <= 32 ? 1 : -1];
 typedef char uvt__bvh_quad_is_packed[sizeof(uvt__bvh_quad) == 12 * sizeof(uvt_real) + 8 ? 1 : -1];
@@ -48,23 +49,15 @@ bool uvt__face_hit(const uvt_mesh *mesh, const uvt_face *face, uvt_ray ray, uvt_
 
 /* ---- collapse to 4-wide nodes (see bvh.h) ------------------------------ */
 
-/* Half the surface area of a node's box (0 for an empty or NaN box). */
-static double half_area_f(const float b[6])
+/* bvh.h */
+double uvt__bvh_half_area(const float b[6])
 {
     double dx = (double)b[3] - b[0], dy = (double)b[4] - b[1], dz = (double)b[5] - b[2];
     if (!(dx >= 0) || !(dy >= 0) || !(dz >= 0)) return 0;
     return dx * dy + dy * dz + dz * dx;
 }
 
-/* What the collapse carries: the binary tree, the wide nodes written so
- * far, and the face arrays the leaves are appended to. */
-typedef struct collapse_ctx {
-    const uvt__bvh_node *bin;
-    const uvt__bvh_prim *prims;
-    const uvt_scene *scene;
-    uvt__bvh *bvh;
-    int max_depth;
-} collapse_ctx;
+typedef uvt__bvh_collapse_ctx collapse_ctx; /* bvh.h */
 
 /* Can uvt_triangle_hit() hit the triangle (a, b, c) for some ray? It
  * rejects a triangle with a corner that is not finite or whose normal
@@ -94,7 +87,7 @@ static bool tri_hittable(uvt_vec3 a, uvt_vec3 b, uvt_vec3 c)
  * (bvh.h) is left out: a quad uvt__bl_prepare() rejects (a corner that is
  * not finite, or collapsed to a line or a point), a triangle tri_hittable()
  * rejects. */
-static uint32_t leaf_word(collapse_ctx *cx, size_t bi)
+uint32_t uvt__bvh_leaf_word(collapse_ctx *cx, size_t bi)
 {
     uvt__bvh *bvh = cx->bvh;
     const uvt__bvh_prim *pr = cx->prims + cx->bin[bi].offset;
@@ -160,7 +153,7 @@ static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth);
 
 static uint32_t child_word(collapse_ctx *cx, size_t bi, int depth)
 {
-    if (cx->bin[bi].count > 0) return leaf_word(cx, bi);
+    if (cx->bin[bi].count > 0) return uvt__bvh_leaf_word(cx, bi);
     return collapse(cx, bi, depth);
 }
 
@@ -175,7 +168,7 @@ static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
     const uvt__bvh_node *bin = cx->bin;
     uvt__bvh4_node *out = cx->bvh->nodes + cx->bvh->n_nodes;
     size_t kids[4], idx = cx->bvh->n_nodes++;
-    double area[4]; /* half_area_f of an inner kid, -1 for a leaf */
+    double area[4]; /* uvt__bvh_half_area of an inner kid, -1 for a leaf */
     int nk, i, k;
     if (depth > cx->max_depth) cx->max_depth = depth;
     if (bin[bi].count > 0) {
@@ -186,7 +179,7 @@ static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
         kids[0] = bi + 1;
         kids[1] = bin[bi].offset;
         nk = 2;
-        for (i = 0; i < 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
+        for (i = 0; i < 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : uvt__bvh_half_area(bin[kids[i]].box);
     }
     while (nk < 4) {
         int best = -1;
@@ -203,7 +196,7 @@ static uint32_t collapse(collapse_ctx *cx, size_t bi, int depth)
         }
         kids[best + 1] = bin[kids[best]].offset;
         kids[best] = kids[best] + 1;
-        for (i = best; i < best + 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : half_area_f(bin[kids[i]].box);
+        for (i = best; i < best + 2; i++) area[i] = bin[kids[i]].count > 0 ? -1 : uvt__bvh_half_area(bin[kids[i]].box);
         nk++;
     }
     for (i = 0; i < nk; i++) {
@@ -241,12 +234,15 @@ static void *shrink(void *p, size_t n, size_t max, size_t sz)
 uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *first_global)
 {
     size_t n = 0, m, i, b_tri4, b_quads, b_leaves, b_first, b_wide, n_wide_max, n_tri4_max = 0;
+    size_t node_size;
     uvt__bvh_binary bin;
     collapse_ctx cx;
     uvt_status st;
 
     memset(bvh, 0, sizeof *bvh);
     bvh->simd = uvt__bvh_simd_choose(); /* the queries' path (bvh_dispatch.c) */
+    /* The AVX2 path reads 8-wide nodes (bvh8.c), the others 4-wide ones. */
+    node_size = bvh->simd == UVT__BVH_SIMD_AVX2 ? sizeof *bvh->nodes8 : sizeof *bvh->nodes;
     for (m = 0; m < scene->n_meshes; m++) {
         if (scene->meshes[m].n_faces > (size_t)UINT32_MAX - n) return UVT_ERR_LIMIT;
         n += scene->meshes[m].n_faces;
@@ -266,7 +262,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
      * one), and one for a root that is a leaf. */
     n_wide_max = bin.n_nodes - bin.n_leaves;
     if (n_wide_max == 0) n_wide_max = 1;
-    if (!uvt__mul_size(n_wide_max, sizeof *bvh->nodes, &b_wide)) {
+    if (!uvt__mul_size(n_wide_max, node_size, &b_wide)) {
         uvt__bvh_binary_free(&bin);
         return UVT_ERR_LIMIT;
     }
@@ -276,12 +272,13 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     for (i = 0; i < bin.n_nodes; i++) n_tri4_max += (bin.nodes[i].count + 3) / 4;
     b_tri4 = n_tri4_max * sizeof *bvh->tri4;
     b_leaves = bin.n_leaves * sizeof *bvh->leaves;
-    bvh->nodes = (uvt__bvh4_node *)malloc(b_wide);
+    if (bvh->simd == UVT__BVH_SIMD_AVX2) bvh->nodes8 = (uvt__bvh8_node *)malloc(b_wide);
+    else bvh->nodes = (uvt__bvh4_node *)malloc(b_wide);
     bvh->tri4 = (uvt__bvh_tri4 *)malloc(b_tri4);
     bvh->quads = (uvt__bvh_quad *)malloc(b_quads);
     bvh->leaves = (uvt__bvh_leaf *)malloc(b_leaves);
     bvh->first_global = (size_t *)malloc(b_first);
-    if (!bvh->nodes || !bvh->tri4 || !bvh->quads || !bvh->leaves || !bvh->first_global) {
+    if ((!bvh->nodes && !bvh->nodes8) || !bvh->tri4 || !bvh->quads || !bvh->leaves || !bvh->first_global) {
         uvt__bvh_binary_free(&bin);
         uvt__bvh_free(bvh);
         return UVT_ERR_NOMEM;
@@ -294,8 +291,13 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     cx.scene = scene;
     cx.bvh = bvh;
     cx.max_depth = 0;
-    collapse(&cx, 0, 0);
-    bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, n_wide_max, sizeof *bvh->nodes);
+    if (bvh->nodes8) {
+        uvt__bvh8_collapse(&cx, 0, 0);
+        bvh->nodes8 = (uvt__bvh8_node *)shrink(bvh->nodes8, bvh->n_nodes, n_wide_max, node_size);
+    } else {
+        collapse(&cx, 0, 0);
+        bvh->nodes = (uvt__bvh4_node *)shrink(bvh->nodes, bvh->n_nodes, n_wide_max, node_size);
+    }
     bvh->tri4 = (uvt__bvh_tri4 *)shrink(bvh->tri4, bvh->n_tri4, n_tri4_max, sizeof *bvh->tri4);
     bvh->quads = (uvt__bvh_quad *)shrink(bvh->quads, bvh->n_quads, n, sizeof *bvh->quads);
     bvh->leaves = (uvt__bvh_leaf *)shrink(bvh->leaves, bvh->n_mixed, bin.n_leaves, sizeof *bvh->leaves);
@@ -305,7 +307,7 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     bvh->binary_depth = bin.max_depth;
     bvh->scale = (uvt_real)bin.scale;
     uvt__bvh_binary_free(&bin);
-    bvh->bytes = bvh->n_nodes * sizeof *bvh->nodes + bvh->n_tri4 * sizeof *bvh->tri4 +
+    bvh->bytes = bvh->n_nodes * node_size + bvh->n_tri4 * sizeof *bvh->tri4 +
                  bvh->n_quads * sizeof *bvh->quads + bvh->n_mixed * sizeof *bvh->leaves + b_first;
     return UVT_OK;
 }
@@ -314,6 +316,7 @@ void uvt__bvh_free(uvt__bvh *bvh)
 {
     if (!bvh) return;
     free(bvh->nodes);
+    free(bvh->nodes8);
     free(bvh->tri4);
     free(bvh->quads);
     free(bvh->leaves);

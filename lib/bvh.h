@@ -20,7 +20,9 @@
  *     the collapse meets each leaf, its faces' corners are copied: the
  *     triangles as packets of four (uvt__bvh_tri4, structure of arrays),
  *     the quads one by one (uvt__bvh_quad), so a leaf's faces are adjacent
- *     in memory and nearby leaves are near each other.
+ *     in memory and nearby leaves are near each other. On the AVX2 path
+ *     (uvt__bvh.simd) the tree is collapsed into 8-wide nodes instead
+ *     (uvt__bvh8_node, bvh8.c), with the same leaves and the same words.
  *
  * Traversal (bvh_traverse.c): iterative with a fixed stack (UVT__BVH4_STACK entries of 8
  * bytes), the four child boxes of a node tested at once in float in both
@@ -87,6 +89,19 @@
  * record. Spot's triangles: 61.4 bytes per face in float, 105.6 in double;
  * the generated 1e5-triangle mesh 61.2 and 105.2; Spot's quads (tested as
  * bilinear patches, so the SAH keeps their leaves small): 122.9 and 170.9.
+ *
+ * The 8-wide node of the AVX2 path (uvt__bvh8_node, 224 bytes): the same
+ * rows with eight lanes, one __m256 each, then the eight child words:
+ *     bytes   0..31  b[0] low x of children 0..7
+ *            32..63  b[1] low y      64..95  b[2] low z
+ *            96..127 b[3] high x    128..159 b[4] high y   160..191 b[5] high z
+ *           192..223 child[0..7]
+ * The node of the example above as an 8-wide root holds the same three
+ * children in lanes 0..2 and +inf / -inf / UVT__BVH4_EMPTY in lanes 3..7;
+ * the test of each lane is box4's on that lane (bvh_traverse_avx2.c), so
+ * it enters children 0 and 1 as before. About one node per 7 binary inner
+ * nodes instead of 3, twice the bytes each: the node bytes per face stay
+ * about the same (BENCHMARKS.md, issue 15).
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -166,6 +181,8 @@ enum { UVT__BVH_SIMD_BASE = 0, UVT__BVH_SIMD_AVX2 = 1 };
  * (each wide level consumes at least one binary level), and each level
  * leaves at most 3 siblings on the stack. */
 #define UVT__BVH4_STACK (3 * UVT__BVH_STACK + 1)
+/* The same argument with 8-wide nodes: at most 7 siblings a level. */
+#define UVT__BVH8_STACK (7 * UVT__BVH_STACK + 1)
 
 /* The binary tree of the build (step 1 above). 32 bytes. The box is float
  * in both precisions, rounded outward from the
@@ -196,6 +213,13 @@ typedef struct uvt__bvh4_node {
     float b[6][4];
     uint32_t child[4];
 } uvt__bvh4_node;
+
+/* The 8-wide node of the AVX2 path: 224 bytes, b[k][j] and child[j] as in
+ * uvt__bvh4_node for eight children (one row fills a __m256). */
+typedef struct uvt__bvh8_node {
+    float b[6][8];
+    uint32_t child[8];
+} uvt__bvh8_node;
 
 #define UVT__BVH4_LEAF 0x80000000u
 #define UVT__BVH4_MIXED 0x40000000u
@@ -242,8 +266,9 @@ typedef struct uvt__bvh_prim {
 } uvt__bvh_prim;
 
 typedef struct uvt__bvh {
-    uvt__bvh4_node *nodes; /* nodes[0] is the root */
-    size_t n_nodes, n_leaves;
+    uvt__bvh4_node *nodes; /* nodes[0] is the root; NULL when nodes8 is used */
+    uvt__bvh8_node *nodes8; /* the AVX2 path's tree instead (bvh8.c), else NULL */
+    size_t n_nodes, n_leaves; /* n_nodes: of whichever tree was built */
     /* The faces, copied leaf by leaf in the order the collapse meets the
      * leaves (so a leaf's faces are adjacent, read with no mesh -> face ->
      * position indirection: three dependent loads, each a likely cache
@@ -289,6 +314,27 @@ uvt_status uvt__bvh_build_binary_threads(const uvt_scene *scene, const size_t *f
                                          int threads, uvt__bvh_binary *out);
 
 void uvt__bvh_binary_free(uvt__bvh_binary *bin);
+
+/* Step 2's state (bvh.c): the binary tree, the wide nodes written so far
+ * (bvh->n_nodes), and the face arrays the leaves are appended to. */
+typedef struct uvt__bvh_collapse_ctx {
+    const uvt__bvh_node *bin;
+    const uvt__bvh_prim *prims;
+    const uvt_scene *scene;
+    uvt__bvh *bvh;
+    int max_depth;
+} uvt__bvh_collapse_ctx;
+
+/* Appends the faces of the binary leaf bi and returns its child word
+ * (bvh.c); shared by both collapses, so both trees have the same leaves. */
+uint32_t uvt__bvh_leaf_word(uvt__bvh_collapse_ctx *cx, size_t bi);
+
+/* Half the surface area of a float box (0 for an empty or NaN box). */
+double uvt__bvh_half_area(const float b[6]);
+
+/* The 8-wide collapse of binary node bi at wide depth `depth` into
+ * bvh->nodes8 (bvh8.c); returns the node's index. */
+uint32_t uvt__bvh8_collapse(uvt__bvh_collapse_ctx *cx, size_t bi, int depth);
 
 /* Builds over every face of scene->meshes (indices already validated).
  * global number of face f of mesh m = first_global[m] + f. On failure *bvh

@@ -439,17 +439,18 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float 
  * three roundings in double and a relative widening, 2^-1074 the absolute
  * error below DBL_MIN). The entry distances are rounded down to float for
  * the stack. Rare (a direction component below 2^-60, a scene beyond
- * 2^60), so plain C. */
-static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                          float tn_out[4])
+ * 2^60), so plain C. The rows of b (w lanes each: 4, or 8 for the
+ * 8-wide nodes of bvh_traverse_avx2.c) are found from the 4-wide offsets
+ * nr, fr. */
+static unsigned box_real(const float *b, int w, const ray_pre *pre, uvt_real t0, uvt_real t1, float *tn_out)
 {
     unsigned mask = 0;
     int j, k;
-    for (j = 0; j < 4; j++) {
+    for (j = 0; j < w; j++) {
         double tn = t0, tf = t1;
         for (k = 0; k < 3; k++) {
-            const float *lo = (const float *)(const void *)((const char *)nd->b + pre->nr[k]);
-            const float *hi = (const float *)(const void *)((const char *)nd->b + pre->fr[k]);
+            const float *lo = b + pre->nr[k] / sizeof(float[4]) * (size_t)w;
+            const float *hi = b + pre->fr[k] / sizeof(float[4]) * (size_t)w;
             double a = ((double)lo[j] - pre->o[k]) * pre->invr[k];
             double c = ((double)hi[j] - pre->o[k]) * pre->invr[k];
             tn = a > tn ? a : tn;
@@ -461,6 +462,12 @@ static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real
         if (tn <= tf) mask |= 1u << j;
     }
     return mask;
+}
+
+static inline unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                                 float tn_out[4])
+{
+    return box_real(&nd->b[0][0], 4, pre, t0, t1, tn_out);
 }
 #endif
 
@@ -596,8 +603,8 @@ typedef struct stack_entry {
 static const unsigned char low_lane[16] = {0, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
 
 /* Puts the n entries s[0 .. n - 1] in order of decreasing entry distance,
- * so the nearest is on top (n = 3 or 4; the order only affects speed,
- * never the result). */
+ * so the nearest is on top (n = 3 or 4, up to 8 for 8-wide nodes; the
+ * order only affects speed, never the result). */
 static inline void sort_far_to_near(stack_entry *s, int n)
 {
     int i, j;
@@ -672,6 +679,47 @@ static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real
     return better;
 }
 
+/* The end of a closest-hit query: false when nothing beat the caller's
+ * best, else the winner's record and primitive (either may be NULL). */
+static inline bool finish_hit(const uvt__bvh *bvh, uvt_ray ray, const best_state *b, uvt_hit *hit,
+                              uvt__bvh_prim *prim)
+{
+    if (!b->pk && !b->quad) return false;
+    if (hit) {
+        if (b->pk) {
+            /* The record uvt_triangle_hit would have returned for this face:
+             * the same candidate and the same normal computation. The normal
+             * is non-zero (zero-area faces are never hit, bvh.h). */
+            const uvt__bvh_tri4 *pk = b->pk;
+            const int l = b->lane;
+            uvt_vec3 nrm;
+            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
+                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
+                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
+            uvt__wt_record(ray, &b->c, nrm, hit);
+        } else {
+            *hit = b->qhit;
+        }
+    }
+    if (prim) {
+        /* The mesh: the last with first_global <= the winner's number (a
+         * mesh without faces shares its first_global with the next one). */
+        size_t lo = 0, hi = bvh->n_meshes - 1;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo + 1) / 2;
+            if (bvh->first_global[mid] <= b->global) lo = mid;
+            else hi = mid - 1;
+        }
+        prim->mesh = (uint32_t)lo;
+        prim->face = (uint32_t)(b->global - bvh->first_global[lo]);
+        prim->global = b->global;
+    }
+    return true;
+}
+
+/* The 4-wide queries; bvh_traverse_avx2.c has 8-wide ones instead
+ * (UVT__TRAVERSE_WIDE8) and takes the helpers above. */
+#ifndef UVT__TRAVERSE_WIDE8
 bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_prim *prim)
@@ -764,38 +812,9 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene
         word = stack[sp].word;
     }
 done:
-    if (!b.pk && !b.quad) return false;
-    if (hit) {
-        if (b.pk) {
-            /* The record uvt_triangle_hit would have returned for this face:
-             * the same candidate and the same normal computation. The normal
-             * is non-zero (zero-area faces are never hit, bvh.h). */
-            const uvt__bvh_tri4 *pk = b.pk;
-            const int l = b.lane;
-            uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
-                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
-                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
-            uvt__wt_record(ray, &b.c, nrm, hit);
-        } else {
-            *hit = b.qhit;
-        }
-    }
-    if (prim) {
-        /* The mesh: the last with first_global <= the winner's number (a
-         * mesh without faces shares its first_global with the next one). */
-        size_t lo = 0, hi = bvh->n_meshes - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo + 1) / 2;
-            if (bvh->first_global[mid] <= b.global) lo = mid;
-            else hi = mid - 1;
-        }
-        prim->mesh = (uint32_t)lo;
-        prim->face = (uint32_t)(b.global - bvh->first_global[lo]);
-        prim->global = b.global;
-    }
-    return true;
+    return finish_hit(bvh, ray, &b, hit, prim);
 }
+#endif
 
 /* Any triangle of n packets hit. */
 static inline bool any_tri4(ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n)
@@ -818,6 +837,7 @@ static bool any_quad(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real t
     return false;
 }
 
+#ifndef UVT__TRAVERSE_WIDE8
 bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax)
 {
@@ -860,3 +880,4 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene 
         word = stack[--sp];
     }
 }
+#endif

@@ -10,14 +10,252 @@
  * operands: `vsubps x, y, z` where SSE needs a copy and `subps`) and
  * bvh_simd.h takes a 256-bit register per packet row in the double build.
  * bvh_dispatch.c calls this copy only when the CPU and the OS support
- * AVX2. Elsewhere (SIMD=portable, other targets, the sanitizer builds of
+ * AVX2. Its two queries are not bvh_traverse.c's: they walk the 8-wide
+ * tree the build makes for this path (bvh8.c), eight boxes to a __m256
+ * (below), with bvh_traverse.c's per-ray set-up, leaf tests and
+ * records. Elsewhere (SIMD=portable, other targets, the sanitizer builds of
  * tests/tsan.sh that do not pass the flag) the file is empty. */
 #if defined(UVT_BVH_AVX2) && !defined(UVT_SIMD_PORTABLE)
 #if !defined(__AVX2__)
 #error "bvh_traverse_avx2.c must be compiled with -mavx2 where UVT_BVH_AVX2 is defined (see the Makefile)"
 #endif
 #define UVT__TRAVERSE_NAME(f) f##_avx2
+#define UVT__TRAVERSE_WIDE8 1 /* the helpers of bvh_traverse.c, not its 4-wide queries */
 #include "bvh_traverse.c"
+
+/* ---- 8-wide traversal (bvh.h: uvt__bvh8_node) ---------------------------- */
+
+/* The box test's ray in eight lanes: bvh_traverse.c's broadcast rows
+ * widened, and the row offsets of an 8-wide node (32 bytes a row, twice
+ * the 4-wide ones). */
+typedef struct ray8 {
+    __m256 on[3], of[3], inv[3];
+    size_t nr[3], fr[3];
+} ray8;
+
+static inline void ray8_set(const ray_pre *pre, ray8 *r)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        r->on[k] = _mm256_broadcastss_ps(pre->on4[k]);
+        r->of[k] = _mm256_broadcastss_ps(UVT__BOX_OF4(pre, k));
+        r->inv[k] = _mm256_broadcastss_ps(pre->inv4[k]);
+        r->nr[k] = 2 * pre->nr[k];
+        r->fr[k] = 2 * pre->fr[k];
+    }
+}
+
+/* The interval [t0, t1] and the margin E in eight lanes, and t1 + E for
+ * the stack (bvh_traverse.c, box_interval). */
+typedef struct box8_interval {
+    __m256 t0, t1, e;
+    float t1e;
+} box8_interval;
+
+static inline void box8_interval_set(box8_interval *iv, float t0, float t1, float e)
+{
+    iv->t0 = _mm256_set1_ps(t0);
+    iv->t1 = _mm256_set1_ps(t1);
+    iv->e = _mm256_set1_ps(e);
+    iv->t1e = t1 + e;
+}
+
+/* box4 of bvh_traverse.c on eight lanes: per lane the same operations on
+ * the same operands in the same order (vsubps, vmulps, vmaxps / vminps
+ * with the NaN-taking operand second, vaddps, and an ordered <=), so each
+ * lane decides as box4 decides that box, and box4's argument (the
+ * conservative float test, the margin E, the origins rounded per plane in
+ * the double build) holds lane by lane. No FMA: vmulps then vaddps, each
+ * rounded, as -ffp-contract=off keeps them. Empty slots (low +inf, high
+ * -inf) give tn = +inf or NaN against tf = -inf or NaN: never entered, as
+ * in box4. uvt__bl_box_admits (bvh_traverse.c) argues with box4's
+ * decisions, which are these. */
+#define UVT__BOX8_ROW(nd, off) _mm256_loadu_ps((const float *)(const void *)((const char *)(nd)->b + (off)))
+static inline unsigned box8(const uvt__bvh8_node *nd, const ray8 *r, const box8_interval *iv, __m256 *tn_out)
+{
+    const __m256 nx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[0]), r->on[0]), r->inv[0]);
+    const __m256 ny = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[1]), r->on[1]), r->inv[1]);
+    const __m256 nz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[2]), r->on[2]), r->inv[2]);
+    const __m256 fx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[0]), r->of[0]), r->inv[0]);
+    const __m256 fy = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[1]), r->of[1]), r->inv[1]);
+    const __m256 fz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[2]), r->of[2]), r->inv[2]);
+    const __m256 tn = _mm256_max_ps(_mm256_max_ps(nx, ny), _mm256_max_ps(nz, iv->t0));
+    const __m256 tf = _mm256_min_ps(_mm256_min_ps(fx, fy), _mm256_min_ps(fz, iv->t1));
+    *tn_out = tn;
+    return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(tn, _mm256_add_ps(tf, iv->e), _CMP_LE_OQ));
+}
+
+/* The node's entered children: box8, or in the double build, for a ray
+ * outside the float test's range, bvh_traverse.c's box_real on eight
+ * lanes (t0, t1 then the uvt_real ends), as node_test does for four. */
+static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray8 *r, const ray_pre *pre,
+                                  const box8_interval *iv, uvt_real t0, uvt_real t1, float tn[8])
+{
+    __m256 v;
+    unsigned mask;
+#if UVT__BOX_FLOAT_RAY
+    if (!pre->fast) return box_real(&nd->b[0][0], 8, pre, t0, t1, tn);
+#else
+    (void)pre, (void)t0, (void)t1;
+#endif
+    mask = box8(nd, r, iv, &v);
+    _mm256_storeu_ps(tn, v);
+    return mask;
+}
+
+/* The lowest set bit of a non-zero 8-bit mask. */
+static inline unsigned low_lane8(unsigned m)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return (unsigned)__builtin_ctz(m);
+#else
+    return m & 15u ? low_lane[m & 15u] : 4u + low_lane[m >> 4];
+#endif
+}
+
+/* The closest hit, as bvh_traverse.c's 4-wide query (the same interval,
+ * the same pruning on pop with t1 + E, the same leaf tests and tie rule),
+ * on 8-wide nodes: one child entered is taken, two are ordered by entry
+ * distance, three to eight are pushed and sorted far to near and the
+ * nearest taken. The stack holds at most 7 siblings a level
+ * (UVT__BVH8_STACK). */
+bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+                             uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
+                             uvt__bvh_prim *prim)
+{
+    ray_pre pre;
+    ray8 r8;
+    stack_entry stack[UVT__BVH8_STACK];
+    int sp = 0;
+    uint32_t word = 0; /* word 0: the root node */
+    uvt_real lo_t;
+    box8_interval iv;
+    best_state b;
+
+    (void)scene; /* the faces are copied into the BVH (bvh.h) */
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
+    if (!(tmin < tmax)) return false;
+    ray8_set(&pre, &r8);
+    lo_t = tmin - pre.slack;
+    box8_interval_set(&iv, float_down(lo_t), float_up(best_t + pre.slack), pre.margin);
+    b.t = best_t;
+    b.global = best_global;
+    b.pk = NULL;
+    b.quad = NULL;
+    b.lane = 0; /* b.c and b.qhit are written with b.pk and b.quad */
+
+    for (;;) {
+        if (!(word & UVT__BVH4_LEAF)) {
+            const uvt__bvh8_node *nd = &bvh->nodes8[word];
+            float tn[8];
+            unsigned mask = node_test8(nd, &r8, &pre, &iv, lo_t, b.t + pre.slack, tn), a, c;
+            if (mask) {
+                a = low_lane8(mask);
+                mask &= mask - 1;
+                if (!mask) {
+                    word = nd->child[a];
+                    continue;
+                }
+                c = low_lane8(mask);
+                mask &= mask - 1;
+                if (!mask) {
+                    /* Two: the nearer next (equal: the lower lane). */
+                    if (tn[c] < tn[a]) {
+                        unsigned s = a;
+                        a = c;
+                        c = s;
+                    }
+                    stack[sp].tnear = tn[c];
+                    stack[sp++].word = nd->child[c];
+                    word = nd->child[a];
+                    continue;
+                }
+                {
+                    int first = sp;
+                    stack[sp].word = nd->child[a];
+                    stack[sp++].tnear = tn[a];
+                    stack[sp].word = nd->child[c];
+                    stack[sp++].tnear = tn[c];
+                    for (; mask; mask &= mask - 1) {
+                        const unsigned l = low_lane8(mask);
+                        stack[sp].word = nd->child[l];
+                        stack[sp++].tnear = tn[l];
+                    }
+                    sort_far_to_near(stack + first, sp - first);
+                    word = stack[--sp].word;
+                    continue;
+                }
+            }
+        } else {
+            bool better;
+            if (!(word & UVT__BVH4_MIXED)) {
+                better = leaf_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
+                                   (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1, &b);
+            } else {
+                const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
+                better = leaf_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4, &b);
+                if (leaf_quads(bvh->quads + lf->quad_first, lf->n_quads, ray, tmin, tmax, &b)) better = true;
+            }
+            if (better) {
+                float t1f = float_up(b.t + pre.slack);
+                iv.t1 = _mm256_set1_ps(t1f);
+                iv.t1e = t1f + pre.margin;
+            }
+        }
+        /* Pop the next child that can still hold a winner. */
+        for (;;) {
+            if (sp == 0) goto done;
+            sp--;
+            if (stack[sp].tnear <= iv.t1e) break;
+        }
+        word = stack[sp].word;
+    }
+done:
+    return finish_hit(bvh, ray, &b, hit, prim);
+}
+
+/* Any face hit: entered children pushed unsorted, the first hit ends it. */
+bool uvt__bvh_occluded_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
+                            uvt_real tmax)
+{
+    ray_pre pre;
+    ray8 r8;
+    uint32_t stack[UVT__BVH8_STACK];
+    int sp = 0;
+    uint32_t word = 0;
+    uvt_real lo_t, hi_t;
+    box8_interval iv;
+
+    (void)scene;
+    if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
+    if (!(tmin < tmax)) return false;
+    ray8_set(&pre, &r8);
+    lo_t = tmin - pre.slack;
+    hi_t = tmax + pre.slack;
+    box8_interval_set(&iv, float_down(lo_t), float_up(hi_t), pre.margin);
+    for (;;) {
+        if (!(word & UVT__BVH4_LEAF)) {
+            const uvt__bvh8_node *nd = &bvh->nodes8[word];
+            float tn[8];
+            unsigned mask = node_test8(nd, &r8, &pre, &iv, lo_t, hi_t, tn);
+            if (mask) {
+                word = nd->child[low_lane8(mask)];
+                for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = nd->child[low_lane8(mask)];
+                continue;
+            }
+        } else if (!(word & UVT__BVH4_MIXED)) {
+            if (any_tri4(&pre, bvh->tri4 + (word & UVT__BVH4_FIRST_MASK),
+                         (word >> UVT__BVH4_COUNT_SHIFT & UVT__BVH4_COUNT_MASK) + 1))
+                return true;
+        } else {
+            const uvt__bvh_leaf *lf = &bvh->leaves[word & UVT__BVH4_MIXED_MASK];
+            if (any_tri4(&pre, bvh->tri4 + lf->tri4_first, lf->n_tri4)) return true;
+            if (any_quad(bvh->quads + lf->quad_first, lf->n_quads, ray, tmin, tmax)) return true;
+        }
+        if (sp == 0) return false;
+        word = stack[--sp];
+    }
+}
 #else
 /* ISO C wants at least one declaration in a translation unit. */
 typedef int uvt__bvh_traverse_avx2_empty;

@@ -433,6 +433,12 @@ static void run_rays(const char *name, const uvt_renderer *r, const uvt_scene *s
     report(name, &ta);
 }
 
+/* The node width of the path renderers built now take (lib/bvh.h). */
+static size_t wide_width(void) { return strcmp(uvt_bvh_simd(), "avx2") == 0 ? 8 : 4; }
+
+/* Trees of one node holding 5 to 8 leaves seen (only 8-wide nodes can). */
+static int wide8_roots;
+
 static void print_stats(const char *name, const uvt_renderer *r)
 {
     uvt_bvh_stats st;
@@ -442,11 +448,16 @@ static void print_stats(const char *name, const uvt_renderer *r)
            name, (unsigned long)st.primitives, (unsigned long)st.nodes, (unsigned long)st.leaves,
            st.max_depth, (unsigned long)st.bytes,
            st.primitives ? (double)st.bytes / (double)st.primitives : 0.0, 1e3 * st.build_seconds);
-    /* 4-wide nodes: every node but a lone root has 2 to 4 children, each a
-     * node or a leaf, so nodes <= leaves <= 3 nodes + 1; a leaf holds 1 to
-     * 16 faces. */
+    /* W-wide nodes (W = 8 on the avx2 path, lib/bvh8.c; 4 on the others):
+     * every node but a lone root has 2 to W children, each a node or a
+     * leaf, so nodes <= leaves <= (W - 1) nodes + 1, and a tree of at most
+     * W leaves is one node (the collapse opens inner children until W); a
+     * leaf holds 1 to 16 faces. */
+    const size_t w = wide_width();
     CHECK(st.primitives == 0 || (st.nodes >= 1 && st.nodes <= st.leaves));
-    CHECK(st.primitives == 0 || st.leaves <= 3 * st.nodes + 1);
+    CHECK(st.primitives == 0 || st.leaves <= (w - 1) * st.nodes + 1);
+    CHECK(st.primitives == 0 || st.leaves > w || st.nodes == 1);
+    if (st.nodes == 1 && st.leaves > 4) wide8_roots++;
     CHECK(st.leaves <= st.primitives && st.primitives <= 16 * st.leaves);
     CHECK(st.max_depth <= 96);
 }
@@ -906,9 +917,11 @@ static void test_wide(void)
     CHECK(strcmp(uvt_bvh_simd(), "sse2") == 0 || strcmp(uvt_bvh_simd(), "avx2") == 0);
 #endif
     printf("box tests: %s\n", uvt_bvh_simd());
-    /* 2, 8, 18 and 32 triangles: leaves of up to 8, so roots with 1 to 4
-     * children. */
-    for (n = 1; n <= 4; n++) {
+    /* 2, 8, 18, 32, 50, 72 and 98 triangles: leaves of up to 8, so roots
+     * with 1 to 4 children, and on the avx2 path (8-wide nodes) roots with
+     * 5 to 8 children and empty slots. */
+    wide8_roots = 0;
+    for (n = 1; n <= 7; n++) {
         empty_scene(&s);
         m = make_grid(n, -1);
         s.meshes = &m;
@@ -920,6 +933,10 @@ static void test_wide(void)
         uvt_renderer_free(r);
         mesh_release(&m);
     }
+    /* The avx2 path really runs the 8-wide tree: some of these roots hold
+     * more than four leaves; the 4-wide paths never. */
+    if (wide_width() == 8) CHECK(wide8_roots > 0);
+    else CHECK_INT(wide8_roots, 0);
     for (k = 0; k < (int)(sizeof scales / sizeof scales[0]); k++) {
         double sc = scales[k], sh = shifts[k];
 #if defined(UVT_REAL_FLOAT) && UVT_REAL_FLOAT
