@@ -292,7 +292,12 @@ uvt_status uvt__bvh_build(uvt__bvh *bvh, const uvt_scene *scene, const size_t *f
     cx.bvh = bvh;
     cx.max_depth = 0;
     if (bvh->nodes8) {
-        uvt__bvh8_collapse(&cx, 0, 0);
+        st = uvt__bvh8_collapse(&cx, bin.n_nodes);
+        if (st != UVT_OK) {
+            uvt__bvh_binary_free(&bin);
+            uvt__bvh_free(bvh);
+            return st;
+        }
         bvh->nodes8 = (uvt__bvh8_node *)shrink(bvh->nodes8, bvh->n_nodes, n_wide_max, node_size);
     } else {
         collapse(&cx, 0, 0);

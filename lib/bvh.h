@@ -332,9 +332,10 @@ uint32_t uvt__bvh_leaf_word(uvt__bvh_collapse_ctx *cx, size_t bi);
 /* Half the surface area of a float box (0 for an empty or NaN box). */
 double uvt__bvh_half_area(const float b[6]);
 
-/* The 8-wide collapse of binary node bi at wide depth `depth` into
- * bvh->nodes8 (bvh8.c); returns the node's index. */
-uint32_t uvt__bvh8_collapse(uvt__bvh_collapse_ctx *cx, size_t bi, int depth);
+/* The 8-wide collapse of the whole binary tree (n_bin nodes) into
+ * bvh->nodes8 (bvh8.c), root first; UVT_ERR_NOMEM when its temporary
+ * tables cannot be had. */
+uvt_status uvt__bvh8_collapse(uvt__bvh_collapse_ctx *cx, size_t n_bin);
 
 /* Builds over every face of scene->meshes (indices already validated).
  * global number of face f of mesh m = first_global[m] + f. On failure *bvh

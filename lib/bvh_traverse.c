@@ -80,13 +80,24 @@
  * bound X, plus FLT_MIN for distances in float's subnormal range. */
 #define UVT__BOX_REL (6 * FLT_EPSILON)
 
+#if UVT__BVH_SSE
+/* A ray constant broadcast to the lanes of a box test: four, or eight in
+ * the 8-wide copy (bvh_traverse_avx2.c defines UVT__TRAVERSE_WIDE8 and
+ * tests eight boxes at once). */
+#ifdef UVT__TRAVERSE_WIDE8
+typedef __m256 box_row;
+#else
+typedef __m128 box_row;
+#endif
+#endif
+
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
 #if UVT__BVH_SSE
-    /* on, inv (and of in the double build) broadcast to four lanes. */
-    __m128 on4[3], inv4[3];
+    /* on, inv (and of in the double build) broadcast to the lanes. */
+    box_row on4[3], inv4[3];
 #if UVT__BOX_FLOAT_RAY
-    __m128 of4[3];
+    box_row of4[3];
 #endif
 #endif
     /* The box test's ray, in float: on[k] the origin used against the near
@@ -143,12 +154,18 @@ static inline float float_up(double x)
 }
 
 #if UVT__BVH_SSE
-/* Lanes 0, 1, 2 of v, each broadcast to four lanes. */
-static inline void broadcast3(__m128 v, __m128 out[3])
+/* Lanes 0, 1, 2 of v, each broadcast to the lanes of a box_row. */
+static inline void broadcast3(__m128 v, box_row out[3])
 {
+#ifdef UVT__TRAVERSE_WIDE8
+    out[0] = _mm256_broadcastss_ps(v);
+    out[1] = _mm256_broadcastss_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)));
+    out[2] = _mm256_broadcastss_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2)));
+#else
     out[0] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0));
     out[1] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1));
     out[2] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2));
+#endif
 }
 
 /* The rows of the near and the far planes (ray_pre.nr, fr) for each sign
@@ -381,12 +398,13 @@ static inline void tri_prepare(ray_pre *pre)
  * (the second operand when either is NaN), subps / mulps / addps round as
  * the scalar operations do, so the SSE and the portable path decide every
  * lane identically. */
-#if UVT__BVH_SSE
 #if UVT__BOX_FLOAT_RAY
 #define UVT__BOX_OF4(pre, k) ((pre)->of4[k])
 #else
 #define UVT__BOX_OF4(pre, k) ((pre)->on4[k])
 #endif
+#ifndef UVT__TRAVERSE_WIDE8 /* bvh_traverse_avx2.c has box8 instead */
+#if UVT__BVH_SSE
 /* A row of four planes at byte offset off of the node. */
 #define UVT__BOX_ROW(nd, off) _mm_loadu_ps((const float *)(const void *)((const char *)(nd)->b + (off)))
 static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, __m128 t0, __m128 t1, __m128 e,
@@ -431,6 +449,7 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float 
     return mask;
 }
 #endif
+#endif /* !UVT__TRAVERSE_WIDE8 */
 
 #if UVT__BOX_FLOAT_RAY
 /* The double build's test for a ray outside the float test's range: the
@@ -472,10 +491,15 @@ static inline unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, u
 #endif
 
 /* The ends of the box test's interval and its margin, as box4 takes them
- * (broadcast to four lanes in the SSE path), and t1 + E for the stack. */
+ * (broadcast to four lanes in the SSE path, eight for box8), and t1 + E
+ * for the stack. */
 #if UVT__BVH_SSE
-typedef __m128 box_lanes;
+typedef box_row box_lanes;
+#ifdef UVT__TRAVERSE_WIDE8
+static inline box_lanes box_bcast(float x) { return _mm256_set1_ps(x); }
+#else
 static inline box_lanes box_bcast(float x) { return _mm_set1_ps(x); }
+#endif
 #else
 typedef float box_lanes;
 static inline box_lanes box_bcast(float x) { return x; }
@@ -493,6 +517,7 @@ static inline void box_interval_set(box_interval *iv, float t0, float t1, float 
     iv->t1e = t1 + e;
 }
 
+#ifndef UVT__TRAVERSE_WIDE8
 /* The node's entered children (box4, or box4_real for a ray outside the
  * float test's range; t0 and t1 are then the uvt_real ends). */
 static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, const box_interval *iv,
@@ -514,6 +539,7 @@ static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, c
     return box4(nd, pre, iv->t0, iv->t1, iv->e, tn);
 #endif
 }
+#endif
 
 #ifdef UVT__TRAVERSE_BASELINE
 /* The box condition of the bilinear-patch test (bilinear.h): true when

@@ -25,41 +25,6 @@
 
 /* ---- 8-wide traversal (bvh.h: uvt__bvh8_node) ---------------------------- */
 
-/* The box test's ray in eight lanes: bvh_traverse.c's broadcast rows
- * widened, and the row offsets of an 8-wide node (32 bytes a row, twice
- * the 4-wide ones). */
-typedef struct ray8 {
-    __m256 on[3], of[3], inv[3];
-    size_t nr[3], fr[3];
-} ray8;
-
-static inline void ray8_set(const ray_pre *pre, ray8 *r)
-{
-    int k;
-    for (k = 0; k < 3; k++) {
-        r->on[k] = _mm256_broadcastss_ps(pre->on4[k]);
-        r->of[k] = _mm256_broadcastss_ps(UVT__BOX_OF4(pre, k));
-        r->inv[k] = _mm256_broadcastss_ps(pre->inv4[k]);
-        r->nr[k] = 2 * pre->nr[k];
-        r->fr[k] = 2 * pre->fr[k];
-    }
-}
-
-/* The interval [t0, t1] and the margin E in eight lanes, and t1 + E for
- * the stack (bvh_traverse.c, box_interval). */
-typedef struct box8_interval {
-    __m256 t0, t1, e;
-    float t1e;
-} box8_interval;
-
-static inline void box8_interval_set(box8_interval *iv, float t0, float t1, float e)
-{
-    iv->t0 = _mm256_set1_ps(t0);
-    iv->t1 = _mm256_set1_ps(t1);
-    iv->e = _mm256_set1_ps(e);
-    iv->t1e = t1 + e;
-}
-
 /* box4 of bvh_traverse.c on eight lanes: per lane the same operations on
  * the same operands in the same order (vsubps, vmulps, vmaxps / vminps
  * with the NaN-taking operand second, vaddps, and an ordered <=), so each
@@ -70,15 +35,18 @@ static inline void box8_interval_set(box8_interval *iv, float t0, float t1, floa
  * -inf) give tn = +inf or NaN against tf = -inf or NaN: never entered, as
  * in box4. uvt__bl_box_admits (bvh_traverse.c) argues with box4's
  * decisions, which are these. */
-#define UVT__BOX8_ROW(nd, off) _mm256_loadu_ps((const float *)(const void *)((const char *)(nd)->b + (off)))
-static inline unsigned box8(const uvt__bvh8_node *nd, const ray8 *r, const box8_interval *iv, __m256 *tn_out)
+/* A row of eight planes: the 4-wide byte offset off (ray_pre.nr, fr) of
+ * the same row, doubled (32 bytes a row; the doubling folds into the
+ * load's address). */
+#define UVT__BOX8_ROW(nd, off) _mm256_loadu_ps((const float *)(const void *)((const char *)(nd)->b + 2 * (off)))
+static inline unsigned box8(const uvt__bvh8_node *nd, const ray_pre *pre, const box_interval *iv, __m256 *tn_out)
 {
-    const __m256 nx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[0]), r->on[0]), r->inv[0]);
-    const __m256 ny = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[1]), r->on[1]), r->inv[1]);
-    const __m256 nz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->nr[2]), r->on[2]), r->inv[2]);
-    const __m256 fx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[0]), r->of[0]), r->inv[0]);
-    const __m256 fy = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[1]), r->of[1]), r->inv[1]);
-    const __m256 fz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, r->fr[2]), r->of[2]), r->inv[2]);
+    const __m256 nx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->nr[0]), pre->on4[0]), pre->inv4[0]);
+    const __m256 ny = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->nr[1]), pre->on4[1]), pre->inv4[1]);
+    const __m256 nz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->nr[2]), pre->on4[2]), pre->inv4[2]);
+    const __m256 fx = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->fr[0]), UVT__BOX_OF4(pre, 0)), pre->inv4[0]);
+    const __m256 fy = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->fr[1]), UVT__BOX_OF4(pre, 1)), pre->inv4[1]);
+    const __m256 fz = _mm256_mul_ps(_mm256_sub_ps(UVT__BOX8_ROW(nd, pre->fr[2]), UVT__BOX_OF4(pre, 2)), pre->inv4[2]);
     const __m256 tn = _mm256_max_ps(_mm256_max_ps(nx, ny), _mm256_max_ps(nz, iv->t0));
     const __m256 tf = _mm256_min_ps(_mm256_min_ps(fx, fy), _mm256_min_ps(fz, iv->t1));
     *tn_out = tn;
@@ -88,17 +56,17 @@ static inline unsigned box8(const uvt__bvh8_node *nd, const ray8 *r, const box8_
 /* The node's entered children: box8, or in the double build, for a ray
  * outside the float test's range, bvh_traverse.c's box_real on eight
  * lanes (t0, t1 then the uvt_real ends), as node_test does for four. */
-static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray8 *r, const ray_pre *pre,
-                                  const box8_interval *iv, uvt_real t0, uvt_real t1, float tn[8])
+static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray_pre *pre, const box_interval *iv,
+                                  uvt_real t0, uvt_real t1, float tn[8])
 {
     __m256 v;
     unsigned mask;
 #if UVT__BOX_FLOAT_RAY
     if (!pre->fast) return box_real(&nd->b[0][0], 8, pre, t0, t1, tn);
 #else
-    (void)pre, (void)t0, (void)t1;
+    (void)t0, (void)t1;
 #endif
-    mask = box8(nd, r, iv, &v);
+    mask = box8(nd, pre, iv, &v);
     _mm256_storeu_ps(tn, v);
     return mask;
 }
@@ -124,20 +92,18 @@ bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ra
                              uvt__bvh_prim *prim)
 {
     ray_pre pre;
-    ray8 r8;
     stack_entry stack[UVT__BVH8_STACK];
     int sp = 0;
     uint32_t word = 0; /* word 0: the root node */
     uvt_real lo_t;
-    box8_interval iv;
+    box_interval iv;
     best_state b;
 
     (void)scene; /* the faces are copied into the BVH (bvh.h) */
     if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
-    ray8_set(&pre, &r8);
     lo_t = tmin - pre.slack;
-    box8_interval_set(&iv, float_down(lo_t), float_up(best_t + pre.slack), pre.margin);
+    box_interval_set(&iv, float_down(lo_t), float_up(best_t + pre.slack), pre.margin);
     b.t = best_t;
     b.global = best_global;
     b.pk = NULL;
@@ -148,7 +114,7 @@ bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ra
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh8_node *nd = &bvh->nodes8[word];
             float tn[8];
-            unsigned mask = node_test8(nd, &r8, &pre, &iv, lo_t, b.t + pre.slack, tn), a, c;
+            unsigned mask = node_test8(nd, &pre, &iv, lo_t, b.t + pre.slack, tn), a, c;
             if (mask) {
                 a = low_lane8(mask);
                 mask &= mask - 1;
@@ -198,7 +164,7 @@ bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ra
             }
             if (better) {
                 float t1f = float_up(b.t + pre.slack);
-                iv.t1 = _mm256_set1_ps(t1f);
+                iv.t1 = box_bcast(t1f);
                 iv.t1e = t1f + pre.margin;
             }
         }
@@ -219,25 +185,23 @@ bool uvt__bvh_occluded_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray
                             uvt_real tmax)
 {
     ray_pre pre;
-    ray8 r8;
     uint32_t stack[UVT__BVH8_STACK];
     int sp = 0;
     uint32_t word = 0;
     uvt_real lo_t, hi_t;
-    box8_interval iv;
+    box_interval iv;
 
     (void)scene;
     if (bvh->n_nodes == 0 || !ray_prepare(bvh->scale, true, ray, tmin, tmax, &pre)) return false;
     if (!(tmin < tmax)) return false;
-    ray8_set(&pre, &r8);
     lo_t = tmin - pre.slack;
     hi_t = tmax + pre.slack;
-    box8_interval_set(&iv, float_down(lo_t), float_up(hi_t), pre.margin);
+    box_interval_set(&iv, float_down(lo_t), float_up(hi_t), pre.margin);
     for (;;) {
         if (!(word & UVT__BVH4_LEAF)) {
             const uvt__bvh8_node *nd = &bvh->nodes8[word];
             float tn[8];
-            unsigned mask = node_test8(nd, &r8, &pre, &iv, lo_t, hi_t, tn);
+            unsigned mask = node_test8(nd, &pre, &iv, lo_t, hi_t, tn);
             if (mask) {
                 word = nd->child[low_lane8(mask)];
                 for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = nd->child[low_lane8(mask)];
