@@ -61,7 +61,8 @@ static int info_main(int argc, char **argv)
     printf("precision:  uvt_real = %s (%d bytes, epsilon %.3g)\n",
            uvt_real_size() == 4 ? "float" : "double", uvt_real_size(), (double)UVT_REAL_EPSILON);
     printf("images:     %s\n", cli_backend_name());
-    printf("bvh:        4-wide, box and packet tests %s\n", uvt_bvh_simd());
+    printf("bvh:        %s, box and packet tests %s\n", strcmp(uvt_bvh_simd(), "avx2") == 0 ? "8-wide" : "4-wide",
+           uvt_bvh_simd());
     if (uvt_real_size() != (int)sizeof(uvt_real))
         printf("warning:    this program was compiled for a %d-byte uvt_real\n",
                (int)sizeof(uvt_real));

@@ -24,7 +24,9 @@
  *     (uvt__bvh.simd) the tree is collapsed into 8-wide nodes instead
  *     (uvt__bvh8_node, bvh8.c), with the same leaves and the same words.
  *
- * Traversal (bvh_traverse.c): iterative with a fixed stack (UVT__BVH4_STACK entries of 8
+ * Traversal (bvh_traverse.c; the 8-wide one in bvh_traverse_avx2.c, the
+ * same steps with eight boxes and UVT__BVH8_STACK entries): iterative with
+ * a fixed stack (UVT__BVH4_STACK entries of 8
  * bytes), the four child boxes of a node tested at once in float in both
  * builds (SSE2, or the portable loop that decides the same; the double
  * build rounds the ray's origin to float up or down per plane so the test
@@ -99,9 +101,12 @@
  * The node of the example above as an 8-wide root holds the same three
  * children in lanes 0..2 and +inf / -inf / UVT__BVH4_EMPTY in lanes 3..7;
  * the test of each lane is box4's on that lane (bvh_traverse_avx2.c), so
- * it enters children 0 and 1 as before. About one node per 7 binary inner
- * nodes instead of 3, twice the bytes each: the node bytes per face stay
- * about the same (BENCHMARKS.md, issue 15).
+ * it enters children 0 and 1 as before. Which binary nodes become 8-wide
+ * nodes is chosen by dynamic programming (bvh8.c), not by the greedy rule
+ * above, which left half the slots empty. Spot's triangles: 265 nodes
+ * (644 4-wide), 6.1 children each, 59.2 bytes per face in float, 103.4 in
+ * double; the generated 1e5-triangle mesh 4245 nodes (10922), 58.5 and
+ * 102.5; Spot's quads 570 (1442), 111.4 and 159.4.
  */
 #ifndef UVT_BVH_H
 #define UVT_BVH_H
@@ -116,9 +121,10 @@
  * __m128d) unless UVT_SIMD_PORTABLE is defined (`make SIMD=portable`) or
  * the target has no SSE2; then plain C99. At run time, on x86-64 builds
  * where the compiler takes -mavx2 (the Makefile then defines
- * UVT_BVH_AVX2): bvh_traverse.c compiled a second time with -mavx2
- * (bvh_traverse_avx2.c), the same code VEX-encoded, with one __m256d per
- * packet row in double (bvh_simd.h), taken when the CPU and the OS
+ * UVT_BVH_AVX2): bvh_traverse.c's helpers compiled a second time with
+ * -mavx2 (bvh_traverse_avx2.c), VEX-encoded, with one __m256d per packet
+ * row in double (bvh_simd.h) and its own queries on 8-wide nodes (eight
+ * boxes to a __m256, uvt__bvh8_node), taken when the CPU and the OS
  * support AVX2 (bvh_dispatch.c). All three decide every box identically
  * (bvh_traverse.c, box4) and compute the same bits in every packet lane
  * (bvh_simd.h), so they give the same hits; `make check-simd` compares

@@ -50,11 +50,12 @@ typedef struct dp_ctx {
 
 /* A box's area as the program reads it: half_area's 0 for an empty box,
  * and no NaN (an infinite box, from coordinates beyond float's range,
- * can give inf * 0) or inf, so sums stay finite and comparable. */
+ * can give inf * 0) or inf: at most 1e290, so a sum over the at most 2^28
+ * nodes stays finite and comparable. */
 static double dp_area(const float b[6])
 {
     double a = uvt__bvh_half_area(b);
-    return a < 1e300 ? a : 1e300;
+    return a < 1e290 ? a : 1e290;
 }
 
 static uint32_t write_node(const dp_ctx *dc, size_t bi, int depth);

@@ -41,7 +41,15 @@
  * vmulpd issues like a 128-bit one, so fewer instructions should mean
  * less time (AMD's Zen 1 splits it in two); the benchmarks, not this
  * comment, have to show it. The dispatch itself adds 3 instructions per
- * query. */
+ * query.
+ *
+ * Those figures are the 4-wide tree VEX-encoded. The path now also picks
+ * the tree (bvh.c): the avx2 path's renderer gets 8-wide nodes (bvh8.c,
+ * tested eight boxes to a __m256 in bvh_traverse_avx2.c), the others the
+ * 4-wide tree. Same rays, avx2 4-wide -> 8-wide: double primary 876 ->
+ * 862, shadow alone 704 -> 661, incoherent 1888 -> 1743; float 731 ->
+ * 718, 554 -> 519, 1703 -> 1580; the generated 1e5-triangle mesh, double
+ * 1630 -> 1503, 1557 -> 1339, 2542 -> 2264 (issue 15). */
 #include <stdlib.h>
 #include <string.h>
 

@@ -187,8 +187,8 @@ void uvt_render_options_init(uvt_render_options *opt);
 typedef struct uvt_bvh_stats {
     size_t primitives;    /* triangles and quads in the BVH */
     size_t spheres;       /* spheres, tested outside the BVH */
-    size_t nodes;         /* 4-wide nodes (1 for one leaf alone) */
-    size_t leaves;        /* nodes <= leaves <= 3 nodes + 1 */
+    size_t nodes;         /* wide nodes, 8-wide on the avx2 path, else 4-wide (1 for one leaf alone) */
+    size_t leaves;        /* nodes <= leaves <= 7 (avx2) or 3 nodes + 1 */
     int max_depth;        /* of the wide nodes, root = 0 */
     size_t bytes;         /* memory of nodes, references and face copies */
     double build_seconds; /* wall-clock time of the BVH build */

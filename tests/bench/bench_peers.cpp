@@ -471,7 +471,8 @@ int main(int argc, char **argv)
                  "max_diff\n");
     printf("\nPeers, uvt_real = %s: millions per second (median [min max] of %d), ratio = uvtrace / peer\n",
            UVT_REAL_NAME, bench_reps());
-    printf("uvtrace BVH: 4-wide, box and triangle-packet tests %s\n", uvt_bvh_simd());
+    printf("uvtrace BVH: %s, box and triangle-packet tests %s\n",
+           strcmp(uvt_bvh_simd(), "avx2") == 0 ? "8-wide" : "4-wide", uvt_bvh_simd());
     fprintf(ver, "uvtrace_bvh_simd,%s\n", uvt_bvh_simd());
 #ifdef BENCH_HAVE_EMBREE
     bench_embree(spot, ver);

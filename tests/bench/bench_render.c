@@ -317,7 +317,8 @@ int main(int argc, char **argv)
                         "build_s,bvh_bytes,bvh_nodes,bvh_depth\n");
     printf("\nWhole renders, uvt_real = %s: Mrays/s (median [min max] of %d), ns/ray = per thread\n", UVT_REAL_NAME,
            bench_reps());
-    printf("BVH: 4-wide, box and packet tests %s\n", uvt_bvh_simd());
+    printf("BVH: %s, box and packet tests %s\n", strcmp(uvt_bvh_simd(), "avx2") == 0 ? "8-wide" : "4-wide",
+           uvt_bvh_simd());
     for (q = 0; q < 2; q++) {
         uvt_mesh m;
         uvt_diag dg;
