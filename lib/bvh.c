@@ -1,7 +1,8 @@
 /* bvh.c - step 2 of the build: the binary SAH tree of bvh_build.c
  * collapsed into the 4-wide nodes and leaf packets the traversal reads
  * (see bvh.h for the layout; bvh_traverse.c holds the queries and the
- * argument that they are exact).
+ * argument that they are exact). For the AVX2 path bvh8.c collapses it
+ * into 8-wide nodes instead, with the leaves made here (uvt__bvh_leaf_word).
  */
 #include <float.h>
 #include <math.h>

@@ -705,44 +705,6 @@ static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real
     return better;
 }
 
-/* The end of a closest-hit query: false when nothing beat the caller's
- * best, else the winner's record and primitive (either may be NULL). */
-static inline bool finish_hit(const uvt__bvh *bvh, uvt_ray ray, const best_state *b, uvt_hit *hit,
-                              uvt__bvh_prim *prim)
-{
-    if (!b->pk && !b->quad) return false;
-    if (hit) {
-        if (b->pk) {
-            /* The record uvt_triangle_hit would have returned for this face:
-             * the same candidate and the same normal computation. The normal
-             * is non-zero (zero-area faces are never hit, bvh.h). */
-            const uvt__bvh_tri4 *pk = b->pk;
-            const int l = b->lane;
-            uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
-                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
-                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
-            uvt__wt_record(ray, &b->c, nrm, hit);
-        } else {
-            *hit = b->qhit;
-        }
-    }
-    if (prim) {
-        /* The mesh: the last with first_global <= the winner's number (a
-         * mesh without faces shares its first_global with the next one). */
-        size_t lo = 0, hi = bvh->n_meshes - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo + 1) / 2;
-            if (bvh->first_global[mid] <= b->global) lo = mid;
-            else hi = mid - 1;
-        }
-        prim->mesh = (uint32_t)lo;
-        prim->face = (uint32_t)(b->global - bvh->first_global[lo]);
-        prim->global = b->global;
-    }
-    return true;
-}
-
 /* The 4-wide queries; bvh_traverse_avx2.c has 8-wide ones instead
  * (UVT__TRAVERSE_WIDE8) and takes the helpers above. */
 #ifndef UVT__TRAVERSE_WIDE8
@@ -838,7 +800,37 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene
         word = stack[sp].word;
     }
 done:
-    return finish_hit(bvh, ray, &b, hit, prim);
+    if (!b.pk && !b.quad) return false;
+    if (hit) {
+        if (b.pk) {
+            /* The record uvt_triangle_hit would have returned for this face:
+             * the same candidate and the same normal computation. The normal
+             * is non-zero (zero-area faces are never hit, bvh.h). */
+            const uvt__bvh_tri4 *pk = b.pk;
+            const int l = b.lane;
+            uvt_vec3 nrm;
+            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
+                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
+                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
+            uvt__wt_record(ray, &b.c, nrm, hit);
+        } else {
+            *hit = b.qhit;
+        }
+    }
+    if (prim) {
+        /* The mesh: the last with first_global <= the winner's number (a
+         * mesh without faces shares its first_global with the next one). */
+        size_t lo = 0, hi = bvh->n_meshes - 1;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo + 1) / 2;
+            if (bvh->first_global[mid] <= b.global) lo = mid;
+            else hi = mid - 1;
+        }
+        prim->mesh = (uint32_t)lo;
+        prim->face = (uint32_t)(b.global - bvh->first_global[lo]);
+        prim->global = b.global;
+    }
+    return true;
 }
 #endif
 

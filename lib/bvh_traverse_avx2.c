@@ -1,19 +1,17 @@
-/* bvh_traverse_avx2.c - the BVH queries of bvh_traverse.c compiled a
- * second time, for CPUs with AVX2 (bvh.h: the SIMD paths).
+/* bvh_traverse_avx2.c - the BVH queries for CPUs with AVX2 (bvh.h: the
+ * SIMD paths), on the 8-wide tree the build makes for this path (bvh8.c).
  *
- * Not a copy: this file names the copy's two queries
- * uvt__bvh_intersect_avx2 / uvt__bvh_occluded_avx2 and includes
- * bvh_traverse.c. The Makefile builds this object alone with -mavx2 (and,
- * like every object, -ffp-contract=off and no -mfma), and defines
- * UVT_BVH_AVX2 for the whole library only on x86-64 compilers that take
- * the flag. The compiler then VEX-encodes the same SSE intrinsics (three
- * operands: `vsubps x, y, z` where SSE needs a copy and `subps`) and
- * bvh_simd.h takes a 256-bit register per packet row in the double build.
- * bvh_dispatch.c calls this copy only when the CPU and the OS support
- * AVX2. Its two queries are not bvh_traverse.c's: they walk the 8-wide
- * tree the build makes for this path (bvh8.c), eight boxes to a __m256
- * (below), with bvh_traverse.c's per-ray set-up, leaf tests and
- * records. Elsewhere (SIMD=portable, other targets, the sanitizer builds of
+ * Not a copy: this file includes bvh_traverse.c for its per-ray set-up,
+ * leaf tests and records, and defines the two queries
+ * uvt__bvh_intersect_avx2 / uvt__bvh_occluded_avx2 below. The Makefile
+ * builds this object alone with -mavx2 (and, like every object,
+ * -ffp-contract=off and no -mfma), and defines UVT_BVH_AVX2 for the whole
+ * library only on x86-64 compilers that take the flag. The compiler then
+ * VEX-encodes the SSE intrinsics of the leaf tests (three operands:
+ * `vsubps x, y, z` where SSE needs a copy and `subps`) and bvh_simd.h
+ * takes a 256-bit register per packet row in the double build.
+ * bvh_dispatch.c calls these queries only when the CPU and the OS support
+ * AVX2. Elsewhere (SIMD=portable, other targets, the sanitizer builds of
  * tests/tsan.sh that do not pass the flag) the file is empty. */
 #if defined(UVT_BVH_AVX2) && !defined(UVT_SIMD_PORTABLE)
 #if !defined(__AVX2__)
@@ -32,12 +30,11 @@
  * conservative float test, the margin E, the origins rounded per plane in
  * the double build) holds lane by lane. No FMA: vmulps then vaddps, each
  * rounded, as -ffp-contract=off keeps them. Empty slots (low +inf, high
- * -inf) give tn = +inf or NaN against tf = -inf or NaN: never entered, as
- * in box4. uvt__bl_box_admits (bvh_traverse.c) argues with box4's
- * decisions, which are these. */
-/* A row of eight planes: the 4-wide byte offset off (ray_pre.nr, fr) of
- * the same row, doubled (32 bytes a row; the doubling folds into the
- * load's address). */
+ * -inf) give tn = +inf against tf = -inf: never entered, as in box4.
+ * uvt__bl_box_admits (bvh_traverse.c) argues with box4's decisions, which
+ * are these. The rows: the 4-wide byte offset off (ray_pre.nr, fr) of the
+ * same row, doubled (32 bytes a row; the doubling folds into the load's
+ * address). */
 #define UVT__BOX8_ROW(nd, off) _mm256_loadu_ps((const float *)(const void *)((const char *)(nd)->b + 2 * (off)))
 static inline unsigned box8(const uvt__bvh8_node *nd, const ray_pre *pre, const box_interval *iv, __m256 *tn_out)
 {
@@ -69,6 +66,48 @@ static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray_pre *pre, 
     mask = box8(nd, pre, iv, &v);
     _mm256_storeu_ps(tn, v);
     return mask;
+}
+
+/* The end of a closest-hit query: false when nothing beat the caller's
+ * best, else the winner's record and primitive (either may be NULL); the
+ * same steps as the end of bvh_traverse.c's 4-wide query. (Kept inline
+ * there: calling this function from it changed GCC's inlining of that
+ * query, 772 -> 797 instructions per primary ray on the SSE2 path, float
+ * Spot, callgrind.) */
+static inline bool finish_hit(const uvt__bvh *bvh, uvt_ray ray, const best_state *b, uvt_hit *hit,
+                              uvt__bvh_prim *prim)
+{
+    if (!b->pk && !b->quad) return false;
+    if (hit) {
+        if (b->pk) {
+            /* The record uvt_triangle_hit would have returned for this face:
+             * the same candidate and the same normal computation. The normal
+             * is non-zero (zero-area faces are never hit, bvh.h). */
+            const uvt__bvh_tri4 *pk = b->pk;
+            const int l = b->lane;
+            uvt_vec3 nrm;
+            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
+                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
+                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
+            uvt__wt_record(ray, &b->c, nrm, hit);
+        } else {
+            *hit = b->qhit;
+        }
+    }
+    if (prim) {
+        /* The mesh: the last with first_global <= the winner's number (a
+         * mesh without faces shares its first_global with the next one). */
+        size_t lo = 0, hi = bvh->n_meshes - 1;
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo + 1) / 2;
+            if (bvh->first_global[mid] <= b->global) lo = mid;
+            else hi = mid - 1;
+        }
+        prim->mesh = (uint32_t)lo;
+        prim->face = (uint32_t)(b->global - bvh->first_global[lo]);
+        prim->global = b->global;
+    }
+    return true;
 }
 
 /* The lowest set bit of a non-zero 8-bit mask. */
