@@ -80,13 +80,24 @@
  * bound X, plus FLT_MIN for distances in float's subnormal range. */
 #define UVT__BOX_REL (6 * FLT_EPSILON)
 
+#if UVT__BVH_SSE
+/* A ray constant broadcast to the lanes of a box test: four, or eight in
+ * the 8-wide copy (bvh_traverse_avx2.c defines UVT__TRAVERSE_WIDE8 and
+ * tests eight boxes at once). */
+#ifdef UVT__TRAVERSE_WIDE8
+typedef __m256 box_row;
+#else
+typedef __m128 box_row;
+#endif
+#endif
+
 /* What a query computes once per ray, not once per box or face. */
 typedef struct ray_pre {
 #if UVT__BVH_SSE
-    /* on, inv (and of in the double build) broadcast to four lanes. */
-    __m128 on4[3], inv4[3];
+    /* on, inv (and of in the double build) broadcast to the lanes. */
+    box_row on4[3], inv4[3];
 #if UVT__BOX_FLOAT_RAY
-    __m128 of4[3];
+    box_row of4[3];
 #endif
 #endif
     /* The box test's ray, in float: on[k] the origin used against the near
@@ -143,12 +154,18 @@ static inline float float_up(double x)
 }
 
 #if UVT__BVH_SSE
-/* Lanes 0, 1, 2 of v, each broadcast to four lanes. */
-static inline void broadcast3(__m128 v, __m128 out[3])
+/* Lanes 0, 1, 2 of v, each broadcast to the lanes of a box_row. */
+static inline void broadcast3(__m128 v, box_row out[3])
 {
+#ifdef UVT__TRAVERSE_WIDE8
+    out[0] = _mm256_broadcastss_ps(v);
+    out[1] = _mm256_broadcastss_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1)));
+    out[2] = _mm256_broadcastss_ps(_mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2)));
+#else
     out[0] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(0, 0, 0, 0));
     out[1] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(1, 1, 1, 1));
     out[2] = _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 2, 2, 2));
+#endif
 }
 
 /* The byte offsets of the rows of the near and the far planes (ray_pre.nr,
@@ -385,12 +402,13 @@ static inline void tri_prepare(ray_pre *pre)
  * (the second operand when either is NaN), subps / mulps / addps round as
  * the scalar operations do, so the SSE and the portable path decide every
  * lane identically. */
-#if UVT__BVH_SSE
 #if UVT__BOX_FLOAT_RAY
 #define UVT__BOX_OF4(pre, k) ((pre)->of4[k])
 #else
 #define UVT__BOX_OF4(pre, k) ((pre)->on4[k])
 #endif
+#ifndef UVT__TRAVERSE_WIDE8 /* bvh_traverse_avx2.c has box8 instead */
+#if UVT__BVH_SSE
 /* A row of four planes at byte offset off of the node. */
 #define UVT__BOX_ROW(nd, off) _mm_loadu_ps((const float *)(const void *)((const char *)(nd)->b + (off)))
 static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, __m128 t0, __m128 t1, __m128 e,
@@ -435,6 +453,7 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float 
     return mask;
 }
 #endif
+#endif /* !UVT__TRAVERSE_WIDE8 */
 
 #if UVT__BOX_FLOAT_RAY
 /* The double build's test for a ray outside the float test's range: the
@@ -443,17 +462,18 @@ static inline unsigned box4(const uvt__bvh4_node *nd, const ray_pre *pre, float 
  * three roundings in double and a relative widening, 2^-1074 the absolute
  * error below DBL_MIN). The entry distances are rounded down to float for
  * the stack. Rare (a direction component below 2^-60, a scene beyond
- * 2^60), so plain C. */
-static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
-                          float tn_out[4])
+ * 2^60), so plain C. The rows of b (w lanes each: 4, or 8 for the
+ * 8-wide nodes of bvh_traverse_avx2.c) are found from the 4-wide offsets
+ * nr, fr. */
+static unsigned box_real(const float *b, int w, const ray_pre *pre, uvt_real t0, uvt_real t1, float *tn_out)
 {
     unsigned mask = 0;
     int j, k;
-    for (j = 0; j < 4; j++) {
+    for (j = 0; j < w; j++) {
         double tn = t0, tf = t1;
         for (k = 0; k < 3; k++) {
-            const float *lo = (const float *)(const void *)((const char *)nd->b + pre->nr[k]);
-            const float *hi = (const float *)(const void *)((const char *)nd->b + pre->fr[k]);
+            const float *lo = b + pre->nr[k] / sizeof(float[4]) * (size_t)w;
+            const float *hi = b + pre->fr[k] / sizeof(float[4]) * (size_t)w;
             double a = ((double)lo[j] - pre->o[k]) * pre->invr[k];
             double c = ((double)hi[j] - pre->o[k]) * pre->invr[k];
             tn = a > tn ? a : tn;
@@ -466,13 +486,24 @@ static unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real
     }
     return mask;
 }
+
+static inline unsigned box4_real(const uvt__bvh4_node *nd, const ray_pre *pre, uvt_real t0, uvt_real t1,
+                                 float tn_out[4])
+{
+    return box_real(&nd->b[0][0], 4, pre, t0, t1, tn_out);
+}
 #endif
 
 /* The ends of the box test's interval and its margin, as box4 takes them
- * (broadcast to four lanes in the SSE path), and t1 + E for the stack. */
+ * (broadcast to four lanes in the SSE path, eight for box8), and t1 + E
+ * for the stack. */
 #if UVT__BVH_SSE
-typedef __m128 box_lanes;
+typedef box_row box_lanes;
+#ifdef UVT__TRAVERSE_WIDE8
+static inline box_lanes box_bcast(float x) { return _mm256_set1_ps(x); }
+#else
 static inline box_lanes box_bcast(float x) { return _mm_set1_ps(x); }
+#endif
 #else
 typedef float box_lanes;
 static inline box_lanes box_bcast(float x) { return x; }
@@ -490,6 +521,7 @@ static inline void box_interval_set(box_interval *iv, float t0, float t1, float 
     iv->t1e = t1 + e;
 }
 
+#ifndef UVT__TRAVERSE_WIDE8
 /* The node's entered children (box4, or box4_real for a ray outside the
  * float test's range; t0 and t1 are then the uvt_real ends). */
 static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, const box_interval *iv,
@@ -511,6 +543,7 @@ static inline unsigned node_test(const uvt__bvh4_node *nd, const ray_pre *pre, c
     return box4(nd, pre, iv->t0, iv->t1, iv->e, tn);
 #endif
 }
+#endif
 
 #ifdef UVT__TRAVERSE_BASELINE
 /* The box condition of the bilinear-patch test (bilinear.h): true when
@@ -600,8 +633,8 @@ typedef struct stack_entry {
 static const unsigned char low_lane[16] = {0, 0, 1, 0, 2, 0, 1, 0, 3, 0, 1, 0, 2, 0, 1, 0};
 
 /* Puts the n entries s[0 .. n - 1] in order of decreasing entry distance,
- * so the nearest is on top (n = 3 or 4; the order only affects speed,
- * never the result). */
+ * so the nearest is on top (n = 3 or 4, up to 8 for 8-wide nodes; the
+ * order only affects speed, never the result). */
 static inline void sort_far_to_near(stack_entry *s, int n)
 {
     int i, j;
@@ -676,6 +709,9 @@ static bool leaf_quads(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real
     return better;
 }
 
+/* The 4-wide queries; bvh_traverse_avx2.c has 8-wide ones instead
+ * (UVT__TRAVERSE_WIDE8) and takes the helpers above. */
+#ifndef UVT__TRAVERSE_WIDE8
 bool UVT__TRAVERSE_NAME(uvt__bvh_intersect)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_winner *win)
@@ -794,6 +830,7 @@ done:
     }
     return true;
 }
+#endif
 
 /* Any triangle of n packets hit. */
 static inline bool any_tri4(ray_pre *pre, const uvt__bvh_tri4 *pk, uint32_t n)
@@ -816,6 +853,7 @@ static bool any_quad(const uvt__bvh_quad *q, uint32_t n, uvt_ray ray, uvt_real t
     return false;
 }
 
+#ifndef UVT__TRAVERSE_WIDE8
 bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                        uvt_real tmax)
 {
@@ -871,3 +909,4 @@ bool UVT__TRAVERSE_NAME(uvt__bvh_occluded)(const uvt__bvh *bvh, const uvt_scene 
         word = stack[--sp];
     }
 }
+#endif
