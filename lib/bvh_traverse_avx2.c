@@ -69,44 +69,33 @@ static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray_pre *pre, 
 }
 
 /* The end of a closest-hit query: false when nothing beat the caller's
- * best, else the winner's record and primitive (either may be NULL); the
- * same steps as the end of bvh_traverse.c's 4-wide query. (Kept inline
- * there: calling this function from it changed GCC's inlining of that
- * query, 772 -> 797 instructions per primary ray on the SSE2 path, float
- * Spot, callgrind.) */
-static inline bool finish_hit(const uvt__bvh *bvh, uvt_ray ray, const best_state *b, uvt_hit *hit,
-                              uvt__bvh_prim *prim)
+ * best, else the winner's hit (for a triangle only t and coords, bvh.h)
+ * and where it was found; the same steps as the end of bvh_traverse.c's
+ * 4-wide query. (Kept inline there: calling this function from it changed
+ * GCC's inlining of that query, 772 -> 797 instructions per primary ray on
+ * the SSE2 path, float Spot, callgrind.) */
+static inline bool finish_hit(const uvt__bvh *bvh, const best_state *b, uvt_hit *hit, uvt__bvh_winner *win)
 {
+    size_t lo = 0, hi = bvh->n_meshes - 1;
     if (!b->pk && !b->quad) return false;
-    if (hit) {
-        if (b->pk) {
-            /* The record uvt_triangle_hit would have returned for this face:
-             * the same candidate and the same normal computation. The normal
-             * is non-zero (zero-area faces are never hit, bvh.h). */
-            const uvt__bvh_tri4 *pk = b->pk;
-            const int l = b->lane;
-            uvt_vec3 nrm;
-            (void)uvt__triangle_normal(uvt_v3(pk->p[0][l], pk->p[1][l], pk->p[2][l]),
-                                       uvt_v3(pk->p[3][l], pk->p[4][l], pk->p[5][l]),
-                                       uvt_v3(pk->p[6][l], pk->p[7][l], pk->p[8][l]), &nrm);
-            uvt__wt_record(ray, &b->c, nrm, hit);
-        } else {
-            *hit = b->qhit;
-        }
+    if (b->quad) {
+        *hit = b->qhit;
+    } else {
+        hit->t = b->c.t;
+        hit->coords = uvt__wt_coords(&b->c);
     }
-    if (prim) {
-        /* The mesh: the last with first_global <= the winner's number (a
-         * mesh without faces shares its first_global with the next one). */
-        size_t lo = 0, hi = bvh->n_meshes - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo + 1) / 2;
-            if (bvh->first_global[mid] <= b->global) lo = mid;
-            else hi = mid - 1;
-        }
-        prim->mesh = (uint32_t)lo;
-        prim->face = (uint32_t)(b->global - bvh->first_global[lo]);
-        prim->global = b->global;
+    win->pk = b->pk;
+    win->lane = b->lane;
+    /* The mesh: the last with first_global <= the winner's number (a mesh
+     * without faces shares its first_global with the next one). */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo + 1) / 2;
+        if (bvh->first_global[mid] <= b->global) lo = mid;
+        else hi = mid - 1;
     }
+    win->prim.mesh = (uint32_t)lo;
+    win->prim.face = (uint32_t)(b->global - bvh->first_global[lo]);
+    win->prim.global = b->global;
     return true;
 }
 
@@ -128,7 +117,7 @@ static inline unsigned low_lane8(unsigned m)
  * (UVT__BVH8_STACK). */
 bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                              uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
-                             uvt__bvh_prim *prim)
+                             uvt__bvh_winner *win)
 {
     ray_pre pre;
     stack_entry stack[UVT__BVH8_STACK];
@@ -216,10 +205,11 @@ bool uvt__bvh_intersect_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ra
         word = stack[sp].word;
     }
 done:
-    return finish_hit(bvh, ray, &b, hit, prim);
+    return finish_hit(bvh, &b, hit, win);
 }
 
-/* Any face hit: entered children pushed unsorted, the first hit ends it. */
+/* Any face hit: the farthest entered child next, the others pushed
+ * unsorted; the first hit ends it. */
 bool uvt__bvh_occluded_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray, uvt_real tmin,
                             uvt_real tmax)
 {
@@ -242,8 +232,14 @@ bool uvt__bvh_occluded_avx2(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray
             float tn[8];
             unsigned mask = node_test8(nd, &pre, &iv, lo_t, hi_t, tn);
             if (mask) {
-                word = nd->child[low_lane8(mask)];
-                for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = nd->child[low_lane8(mask)];
+                /* The child that begins farthest along the ray first, as
+                 * in bvh_traverse.c's occlusion query (which says why). */
+                unsigned far = low_lane8(mask), m2;
+                for (m2 = mask & (mask - 1); m2; m2 &= m2 - 1)
+                    if (tn[low_lane8(m2)] > tn[far]) far = low_lane8(m2);
+                word = nd->child[far];
+                for (; mask; mask &= mask - 1)
+                    if (low_lane8(mask) != far) stack[sp++] = nd->child[low_lane8(mask)];
                 continue;
             }
         } else if (!(word & UVT__BVH4_MIXED)) {
