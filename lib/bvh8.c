@@ -28,8 +28,9 @@
  * with S(n, 1) = N(n) and S(n, i) = min(N(n), D(n, i)). The root is a
  * wide node; the tree is then written top down from the recorded choices.
  * Ties open rather than make a node (fewer nodes). Cost: 9 choice bytes
- * and 64 cost bytes per binary node during the build (freed before the
- * build returns), and about 30 additions and comparisons each. */
+ * per binary node during the build (freed before the build returns), the
+ * costs of one path on the stack, and about 30 additions and comparisons
+ * a node. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -110,52 +111,54 @@ static uint32_t write_node(const dp_ctx *dc, size_t bi, int depth)
     return (uint32_t)idx;
 }
 
+/* S(n, 1..8) of binary node n into s[0..7] (a leaf: 0), and the choices
+ * of n's subtree into ch[], children first. Recursive, so the costs live
+ * on the stack along one path (the tree is at most UVT__BVH_STACK deep,
+ * bvh.h) rather than in an array of 64 bytes per binary node: that array
+ * (368 KB for Spot's quads) came fresh from the kernel at every build,
+ * and its page faults cost Spot's quads 0.7 ms a build, more than the
+ * rest of the collapse (perf stat: 26776 page faults for 101 builds
+ * against 1103 for the 4-wide collapse). */
+static void dp_costs(const uvt__bvh_node *bin, size_t n, double s[8], dp_choice *ch)
+{
+    double sl[8], sr[8], d[9], node;
+    int i, j, k;
+    if (bin[n].count > 0) {
+        for (i = 0; i < 8; i++) s[i] = 0;
+        return;
+    }
+    dp_costs(bin, n + 1, sl, ch);
+    dp_costs(bin, bin[n].offset, sr, ch);
+    /* No branch on the costs (a comparison of two sums is a coin toss
+     * for the branch predictor): selects, the same choices. */
+    for (j = 2; j <= 8; j++) {
+        double best = sl[0] + sr[j - 2];
+        int best_k = 1;
+        for (k = 2; k < j; k++) {
+            const double c = sl[k - 1] + sr[j - k - 1];
+            const int lt = c < best;
+            best_k = lt ? k : best_k;
+            best = lt ? c : best;
+        }
+        d[j] = best;
+        ch[n].split[j - 1] = (unsigned char)best_k;
+    }
+    node = dp_area(bin[n].box) + d[8];
+    s[0] = node;
+    for (i = 2; i <= 8; i++) {
+        const unsigned le = d[i] <= node;
+        s[i - 1] = le ? d[i] : node;
+        ch[n].open = (unsigned char)(ch[n].open | le << (i - 1));
+    }
+}
+
 uvt_status uvt__bvh8_collapse(uvt__bvh_collapse_ctx *cx, size_t n_bin)
 {
-    const uvt__bvh_node *bin = cx->bin;
-    double (*s)[8] = (double (*)[8])calloc(n_bin, sizeof *s);
     dp_choice *ch = (dp_choice *)calloc(n_bin, sizeof *ch);
     dp_ctx dc;
-    size_t n;
-    if (!s || !ch) {
-        free(s);
-        free(ch);
-        return UVT_ERR_NOMEM;
-    }
-    /* Children follow their parent in the depth-first layout (bvh.h), so
-     * decreasing indices visit every node after its children. */
-    for (n = n_bin; n-- > 0;) {
-        const double *sl, *sr;
-        double d[9], node;
-        int i, j, k;
-        if (bin[n].count > 0) continue; /* S = 0 */
-        sl = s[n + 1];
-        sr = s[bin[n].offset];
-        for (j = 2; j <= 8; j++) {
-            double best = sl[0] + sr[j - 2];
-            int best_k = 1;
-            for (k = 2; k < j; k++) {
-                const double c = sl[k - 1] + sr[j - k - 1];
-                if (c < best) {
-                    best = c;
-                    best_k = k;
-                }
-            }
-            d[j] = best;
-            ch[n].split[j - 1] = (unsigned char)best_k;
-        }
-        node = dp_area(bin[n].box) + d[8];
-        s[n][0] = node;
-        for (i = 2; i <= 8; i++) {
-            if (d[i] <= node) {
-                s[n][i - 1] = d[i];
-                ch[n].open |= (unsigned char)(1u << (i - 1));
-            } else {
-                s[n][i - 1] = node;
-            }
-        }
-    }
-    free(s);
+    double s[8];
+    if (!ch) return UVT_ERR_NOMEM;
+    dp_costs(cx->bin, 0, s, ch);
     dc.cx = cx;
     dc.ch = ch;
     (void)write_node(&dc, 0, 0);

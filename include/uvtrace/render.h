@@ -310,9 +310,10 @@ typedef struct uvt_closest {
 /* The hit uvt_renderer_intersect finds, with the same t, coords and
  * primitive (the same bits), without making its record: no point, unit
  * normal, uv, shading normal or material. Writes *out (which may be NULL)
- * only when it returns true. On Spot's triangles in the float build a
- * primary ray costs about 20 % fewer instructions than with the record
- * (BENCHMARKS.md). */
+ * only when it returns true. On Spot's triangles a primary ray costs 612
+ * instructions instead of uvt_renderer_intersect's 695 in the float build,
+ * 738 instead of 830 in double (callgrind, tests/bench/ray_batch.c, AVX2;
+ * 29 % of those rays hit, and the record is made for them only). */
 bool uvt_renderer_closest(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                           uvt_closest *out);
 
