@@ -236,6 +236,35 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
          * not at all). The sign bit of each float inv, kept when it
          * underflows to -0, is the sign of the double inv and picks the
          * rows (movmskps) and the origins (a mask made from it). */
+#if defined(__AVX__)
+        /* The same lanes in one 256-bit register (the AVX2 copy): x, y, z
+         * and a fourth lane (o 0, d 0, so 1 / d = inf there) that only
+         * fills it; vdivpd, vcvtpd2ps and the rest round lane by lane as
+         * the two-register form below does. The registers are loaded from
+         * memory: built with _mm256_setr_pd, GCC moves lanes with a
+         * register form of vmovq that valgrind 3.19 cannot decode. */
+        const __m256d o4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(o)), _mm_load_sd(o + 2), 1);
+        const __m256d d4 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d)), _mm_load_sd(d + 2), 1);
+        const __m256d sign = _mm256_set1_pd(-0.0), id = _mm256_div_pd(_mm256_set1_pd(1), d4);
+        const __m256d w = _mm256_add_pd(_mm256_mul_pd(_mm256_andnot_pd(sign, o4), _mm256_set1_pd(0x1p-23)),
+                                        _mm256_set1_pd(0x1p-149));
+        const __m128 up = _mm256_cvtpd_ps(_mm256_add_pd(o4, w)), down = _mm256_cvtpd_ps(_mm256_sub_pd(o4, w));
+        const __m128 i4 = _mm256_cvtpd_ps(id);
+        const __m128 negm = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(i4), 31));
+        const __m128 on = _mm_or_ps(_mm_and_ps(negm, down), _mm_andnot_ps(negm, up));
+        const __m128 of = _mm_or_ps(_mm_and_ps(negm, up), _mm_andnot_ps(negm, down));
+        const unsigned neg = (unsigned)_mm_movemask_ps(i4) & 7u;
+        /* The float test's range (box4); the fourth lane (d = o = 0)
+         * passes it. */
+        const __m256d ad = _mm256_andnot_pd(sign, d4);
+        const __m256d out = _mm256_or_pd(
+            _mm256_cmp_pd(_mm256_max_pd(ad, _mm256_andnot_pd(sign, o4)), _mm256_set1_pd(0x1p60), _CMP_GT_OQ),
+            _mm256_and_pd(_mm256_cmp_pd(ad, _mm256_set1_pd(0x1p-60), _CMP_LT_OQ),
+                          _mm256_cmp_pd(ad, _mm256_setzero_pd(), _CMP_GT_OQ)));
+        pre->fast = scale <= 0x1p60 && !_mm256_movemask_pd(out);
+        _mm_storeu_pd(pre->invr, _mm256_castpd256_pd128(id));
+        _mm_store_sd(pre->invr + 2, _mm256_extractf128_pd(id, 1));
+#else
         const __m128d oxy = _mm_setr_pd(o[0], o[1]), oz = _mm_set_sd(o[2]), one = _mm_set1_pd(1);
         const __m128d ixy = _mm_div_pd(one, _mm_setr_pd(d[0], d[1])), iz = _mm_div_sd(one, _mm_set_sd(d[2]));
         const __m128d sign = _mm_set1_pd(-0.0), k23 = _mm_set1_pd(0x1p-23), sub = _mm_set1_pd(0x1p-149);
@@ -257,11 +286,12 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
         const __m128d outz = _mm_or_pd(_mm_cmpgt_sd(_mm_max_sd(az, _mm_andnot_pd(sign, oz)), big),
                                        _mm_and_pd(_mm_cmplt_sd(az, small), _mm_cmpgt_sd(az, zero)));
         pre->fast = scale <= 0x1p60 && !(_mm_movemask_pd(outxy) | (_mm_movemask_pd(outz) & 1));
+        _mm_storeu_pd(pre->invr, ixy);
+        _mm_store_sd(pre->invr + 2, iz);
+#endif
         broadcast3(on, pre->on4);
         broadcast3(of, pre->of4);
         broadcast3(i4, pre->inv4);
-        _mm_storeu_pd(pre->invr, ixy);
-        _mm_store_sd(pre->invr + 2, iz);
         memcpy(pre->nr, near_far_rows[neg], sizeof pre->nr);
         memcpy(pre->fr, near_far_rows[neg] + 3, sizeof pre->fr);
         memcpy(pre->o, o, sizeof pre->o);
