@@ -250,10 +250,6 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
                                         _mm256_set1_pd(0x1p-149));
         const __m128 up = _mm256_cvtpd_ps(_mm256_add_pd(o4, w)), down = _mm256_cvtpd_ps(_mm256_sub_pd(o4, w));
         const __m128 i4 = _mm256_cvtpd_ps(id);
-        const __m128 negm = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(i4), 31));
-        const __m128 on = _mm_or_ps(_mm_and_ps(negm, down), _mm_andnot_ps(negm, up));
-        const __m128 of = _mm_or_ps(_mm_and_ps(negm, up), _mm_andnot_ps(negm, down));
-        const unsigned neg = (unsigned)_mm_movemask_ps(i4) & 7u;
         /* The float test's range (box4); the fourth lane (d = o = 0)
          * passes it. */
         const __m256d ad = _mm256_andnot_pd(sign, d4);
@@ -273,10 +269,6 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
         const __m128 up = _mm_movelh_ps(_mm_cvtpd_ps(_mm_add_pd(oxy, wxy)), _mm_cvtpd_ps(_mm_add_pd(oz, wz)));
         const __m128 down = _mm_movelh_ps(_mm_cvtpd_ps(_mm_sub_pd(oxy, wxy)), _mm_cvtpd_ps(_mm_sub_pd(oz, wz)));
         const __m128 i4 = _mm_movelh_ps(_mm_cvtpd_ps(ixy), _mm_cvtpd_ps(iz));
-        const __m128 negm = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(i4), 31));
-        const __m128 on = _mm_or_ps(_mm_and_ps(negm, down), _mm_andnot_ps(negm, up));
-        const __m128 of = _mm_or_ps(_mm_and_ps(negm, up), _mm_andnot_ps(negm, down));
-        const unsigned neg = (unsigned)_mm_movemask_ps(i4) & 7u;
         /* The float test's range (box4): |o_k|, the scene's scale and |d_k|
          * (a non-zero one) within [2^-60, 2^60]. */
         const __m128d big = _mm_set1_pd(0x1p60), small = _mm_set1_pd(0x1p-60), zero = _mm_setzero_pd();
@@ -289,12 +281,20 @@ static bool ray_prepare(uvt_real scale, bool tiny_rule, uvt_ray ray, uvt_real tm
         _mm_storeu_pd(pre->invr, ixy);
         _mm_store_sd(pre->invr + 2, iz);
 #endif
-        broadcast3(on, pre->on4);
-        broadcast3(of, pre->of4);
-        broadcast3(i4, pre->inv4);
-        memcpy(pre->nr, near_far_rows[neg], sizeof pre->nr);
-        memcpy(pre->fr, near_far_rows[neg] + 3, sizeof pre->fr);
-        memcpy(pre->o, o, sizeof pre->o);
+        {
+            /* Either form: the origins per plane and the rows from the
+             * signs of the float inv. */
+            const __m128 negm = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(i4), 31));
+            const __m128 on = _mm_or_ps(_mm_and_ps(negm, down), _mm_andnot_ps(negm, up));
+            const __m128 of = _mm_or_ps(_mm_and_ps(negm, up), _mm_andnot_ps(negm, down));
+            const unsigned neg = (unsigned)_mm_movemask_ps(i4) & 7u;
+            broadcast3(on, pre->on4);
+            broadcast3(of, pre->of4);
+            broadcast3(i4, pre->inv4);
+            memcpy(pre->nr, near_far_rows[neg], sizeof pre->nr);
+            memcpy(pre->fr, near_far_rows[neg] + 3, sizeof pre->fr);
+            memcpy(pre->o, o, sizeof pre->o);
+        }
     }
 #else
     {
