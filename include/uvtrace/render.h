@@ -312,7 +312,7 @@ typedef struct uvt_closest {
  * normal, uv, shading normal or material. Writes *out (which may be NULL)
  * only when it returns true. On Spot's triangles a primary ray costs 612
  * instructions instead of uvt_renderer_intersect's 695 in the float build,
- * 738 instead of 830 in double (callgrind, tests/bench/ray_batch.c, AVX2;
+ * 714 instead of 806 in double (callgrind, tests/bench/ray_batch.c, AVX2;
  * 29 % of those rays hit, and the record is made for them only). */
 bool uvt_renderer_closest(const uvt_renderer *r, uvt_ray ray, uvt_real tmin, uvt_real tmax,
                           uvt_closest *out);
