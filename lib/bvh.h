@@ -372,6 +372,20 @@ bool uvt__bvh_intersect(const uvt__bvh *bvh, const uvt_scene *scene, uvt_ray ray
                         uvt_real tmax, uvt_real best_t, uint32_t best_global, uvt_hit *hit,
                         uvt__bvh_winner *win);
 
+/* The mesh of global number g (render.h): the last m < n_meshes with
+ * first_global[m] <= g (a mesh without faces shares its first_global with
+ * the next one), by bisection; n_meshes > 0. */
+static inline size_t uvt__bvh_mesh_of(const size_t *first_global, size_t n_meshes, size_t g)
+{
+    size_t lo = 0, hi = n_meshes - 1;
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo + 1) / 2;
+        if (first_global[mid] <= g) lo = mid;
+        else hi = mid - 1;
+    }
+    return lo;
+}
+
 /* Completes the record of uvt__bvh_intersect's hit: for a triangle, the
  * point and the normal uvt_triangle_hit would have returned (the same
  * operations on the same copies of the corners, watertight.h; the normal

@@ -846,16 +846,9 @@ done:
     win->pk = b.pk;
     win->lane = b.lane;
     {
-        /* The mesh: the last with first_global <= the winner's number (a
-         * mesh without faces shares its first_global with the next one). */
-        size_t lo = 0, hi = bvh->n_meshes - 1;
-        while (lo < hi) {
-            size_t mid = lo + (hi - lo + 1) / 2;
-            if (bvh->first_global[mid] <= b.global) lo = mid;
-            else hi = mid - 1;
-        }
-        win->prim.mesh = (uint32_t)lo;
-        win->prim.face = (uint32_t)(b.global - bvh->first_global[lo]);
+        const size_t m = uvt__bvh_mesh_of(bvh->first_global, bvh->n_meshes, b.global);
+        win->prim.mesh = (uint32_t)m;
+        win->prim.face = (uint32_t)(b.global - bvh->first_global[m]);
         win->prim.global = b.global;
     }
     return true;

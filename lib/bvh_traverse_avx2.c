@@ -76,7 +76,7 @@ static inline unsigned node_test8(const uvt__bvh8_node *nd, const ray_pre *pre, 
  * the SSE2 path, float Spot, callgrind.) */
 static inline bool finish_hit(const uvt__bvh *bvh, const best_state *b, uvt_hit *hit, uvt__bvh_winner *win)
 {
-    size_t lo = 0, hi = bvh->n_meshes - 1;
+    size_t m;
     if (!b->pk && !b->quad) return false;
     if (b->quad) {
         *hit = b->qhit;
@@ -86,15 +86,9 @@ static inline bool finish_hit(const uvt__bvh *bvh, const best_state *b, uvt_hit 
     }
     win->pk = b->pk;
     win->lane = b->lane;
-    /* The mesh: the last with first_global <= the winner's number (a mesh
-     * without faces shares its first_global with the next one). */
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo + 1) / 2;
-        if (bvh->first_global[mid] <= b->global) lo = mid;
-        else hi = mid - 1;
-    }
-    win->prim.mesh = (uint32_t)lo;
-    win->prim.face = (uint32_t)(b->global - bvh->first_global[lo]);
+    m = uvt__bvh_mesh_of(bvh->first_global, bvh->n_meshes, b->global);
+    win->prim.mesh = (uint32_t)m;
+    win->prim.face = (uint32_t)(b->global - bvh->first_global[m]);
     win->prim.global = b->global;
     return true;
 }

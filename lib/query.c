@@ -7,8 +7,7 @@
  * stops before: it returns t, the primitive's coordinates and its number,
  * which is what Embree's rtcIntersect1 returns (t, u, v, the primitive and
  * an unnormalised normal), and skips the point, the unit normal (a square
- * root and a division), the mesh and face of the number, uv and the
- * shading normal. uvt_renderer_record then makes the record of one such hit
+ * root and a division), uv, the shading normal and the material. uvt_renderer_record then makes the record of one such hit
  * by running the primitive's own hit test again on the same ray and
  * interval: the BVH reports what that test reports, bit for bit (bvh.h,
  * tests/test_bvh.c), so the record is the one uvt_renderer_intersect
@@ -186,16 +185,8 @@ uvt_status uvt_renderer_record(const uvt_renderer *r, uvt_ray ray, uvt_real tmin
     if (c->primitive < scene->n_spheres) {
         hit = uvt_sphere_hit(scene->spheres[c->primitive].sphere, ray, tmin, tmax, &h);
     } else {
-        /* The mesh: the last with first_global <= the number (a mesh
-         * without faces shares its first_global with the next one). */
-        size_t hi;
         if (scene->n_meshes == 0) return UVT_ERR_ARG;
-        hi = scene->n_meshes - 1;
-        while (mesh < hi) {
-            size_t mid = mesh + (hi - mesh + 1) / 2;
-            if (r->first_global[mid] <= c->primitive) mesh = mid;
-            else hi = mid - 1;
-        }
+        mesh = uvt__bvh_mesh_of(r->first_global, scene->n_meshes, c->primitive);
         if (c->primitive < r->first_global[mesh]) return UVT_ERR_ARG;
         face = c->primitive - r->first_global[mesh];
         if (face >= scene->meshes[mesh].n_faces) return UVT_ERR_ARG;
